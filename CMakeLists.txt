@@ -1,0 +1,20 @@
+# drycoat: C++17 coupling library, LIGGGHTS driver and tests.
+cmake_minimum_required(VERSION 3.18)
+project(drycoat VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+find_package(MPI REQUIRED COMPONENTS CXX)
+find_package(VTK 9 REQUIRED COMPONENTS IOGeometry CommonCore CommonDataModel FiltersCore)
+find_package(GTest REQUIRED)
+find_library(LIGGGHTS_LIBRARY NAMES liggghts REQUIRED)
+
+enable_testing()
+add_subdirectory(coupling)
+add_subdirectory(tests)

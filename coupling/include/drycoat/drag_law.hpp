@@ -1,0 +1,54 @@
+// drycoat: drag on a sphere in a gas stream (one-way coupling), SPEC.md section 3.
+//
+//   F = 1/2 C_D rho_g (pi d^2 / 4) |u - v| (u - v),   Re = rho_g |u - v| d / mu_g
+//
+// The projected area pi d^2/4 is used (the thesis says "surface area", which would
+// overstate the drag 4x). Two laws:
+//   piecewise (thesis 5.2):  C_D = 24/Re (Re < re_stokes = 2),
+//                            C_D = 18.5/Re^0.6 (2 <= Re < re_newton = 500),
+//                            C_D = cd_newton (Re >= 500), default 0.44: the thesis writes
+//                            0.4, but 18.5/500^0.6 = 0.445, so 0.44 keeps C_D continuous.
+//   Schiller & Naumann (1933): C_D = 24/Re (1 + 0.15 Re^0.687) (Re < 1000), 0.44 above.
+#pragma once
+#include <string>
+
+#include "drycoat/vec3.hpp"
+
+namespace drycoat {
+
+enum class DragLawKind { Piecewise, SchillerNaumann };
+
+struct DragLawParams {
+  DragLawKind kind = DragLawKind::Piecewise;
+  double re_stokes = 2.0;      // upper end of the Stokes regime
+  double re_newton = 500.0;    // start of the Newton regime
+  double c_intermediate = 18.5;
+  double exp_intermediate = 0.6;
+  double cd_newton = 0.44;
+};
+
+// Drag coefficient C_D(Re); Re > 0.
+double drag_coefficient(double re, const DragLawParams& p);
+
+// C_D * Re, finite as Re -> 0 (24 in the Stokes limit); used for relaxation times.
+double cd_times_re(double re, const DragLawParams& p);
+
+struct Gas {
+  double rho = 1.2;      // kg/m^3, air at 20 C
+  double mu = 1.8e-5;    // Pa s (nu = 1.5e-5 m^2/s times rho)
+};
+
+double reynolds(double slip_speed, double d, const Gas& g);
+
+// Drag force on a sphere of diameter d moving with v in gas velocity u.
+Vec3 drag_force(const Vec3& u, const Vec3& v, double d, const Gas& g, const DragLawParams& p);
+
+// Momentum relaxation time tau = m / (3 pi mu d (C_D Re / 24)) of a sphere of mass m at
+// the slip speed w: the drag is m (u - v) / tau. Stokes limit: rho_p d^2 / (18 mu).
+double relaxation_time(double mass, double d, double slip_speed, const Gas& g, const DragLawParams& p);
+
+DragLawKind parse_drag_law(const std::string& name);  // "piecewise" | "schiller-naumann"
+void validate(const DragLawParams& p);                  // throws std::invalid_argument
+void validate(const Gas& g);
+
+}  // namespace drycoat
