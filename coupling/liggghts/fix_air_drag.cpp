@@ -1,0 +1,188 @@
+#include "fix_air_drag.h"
+
+#include <liggghts/atom.h>
+#include <liggghts/comm.h>
+#include <liggghts/error.h>
+#include <liggghts/memory.h>
+#include <liggghts/update.h>
+
+#include <mpi.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+#include "drycoat/openfoam_case.hpp"
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+namespace {
+double number(Error *error, const char *key, const char *text) {
+  char *end = nullptr;
+  const double v = std::strtod(text, &end);
+  if (end == text || *end != '\0' || !std::isfinite(v)) {
+    std::string m = std::string("fix air/drag: ") + key + " expects a number, got '" + text + "'";
+    error->all(FLERR, m.c_str());
+  }
+  return v;
+}
+}  // namespace
+
+FixAirDrag::FixAirDrag(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) {
+  const char *usage =
+      "fix ID group air/drag field CASE_DIR|uniform ux uy uz|rotation omega x0 y0 [interpolation "
+      "nearest|cell|linear] [frame mrf|stationary|sector] [sectors N] [phase deg] [law piecewise|schiller-naumann] "
+      "[cd_newton C] [rho_g kg/m3] [mu_g Pa.s] [integration auto|explicit|implicit] [time_offset s] "
+      "[outside zero|error]";
+  if (!atom->radius_flag || !atom->rmass_flag)
+    error->all(FLERR, "fix air/drag needs per-particle radius and mass (atom_style granular/sphere)");
+  if (narg < 5 || std::strcmp(arg[3], "field") != 0) error->all(FLERR, usage);
+  int iarg = 4;
+  std::string source = arg[iarg++];
+  drycoat::Vec3 uni{0, 0, 0};
+  double rot_omega = 0, rx = 0, ry = 0;
+  if (source == "uniform") {
+    if (iarg + 3 > narg) error->all(FLERR, "fix air/drag: field uniform needs ux uy uz");
+    for (int d = 0; d < 3; ++d) uni[d] = number(error, "field uniform", arg[iarg++]);
+  } else if (source == "rotation") {
+    if (iarg + 3 > narg) error->all(FLERR, "fix air/drag: field rotation needs omega x0 y0");
+    rot_omega = number(error, "field rotation omega", arg[iarg++]);
+    rx = number(error, "field rotation x0", arg[iarg++]);
+    ry = number(error, "field rotation y0", arg[iarg++]);
+  }
+  drycoat::Interpolation interp = drycoat::Interpolation::Linear;
+  drycoat::FrameOptions frame;
+  try {
+    while (iarg < narg) {
+      const std::string k = arg[iarg];
+      if (iarg + 1 >= narg) error->all(FLERR, ("fix air/drag: keyword " + k + " needs a value").c_str());
+      const char *v = arg[iarg + 1];
+      if (k == "interpolation") interp = drycoat::parse_interpolation(v);
+      else if (k == "frame") frame.mode = drycoat::parse_frame(v);
+      else if (k == "sectors") frame.n_sectors = static_cast<int>(number(error, "sectors", v));
+      else if (k == "phase") frame.phase = number(error, "phase", v) * M_PI / 180.0;
+      else if (k == "law") law_.kind = drycoat::parse_drag_law(v);
+      else if (k == "cd_newton") law_.cd_newton = number(error, "cd_newton", v);
+      else if (k == "rho_g") gas_.rho = number(error, "rho_g", v);
+      else if (k == "mu_g") gas_.mu = number(error, "mu_g", v);
+      else if (k == "integration") integration_ = drycoat::parse_integration(v);
+      else if (k == "time_offset") time_offset_ = number(error, "time_offset", v);
+      else if (k == "outside") {
+        if (std::strcmp(v, "zero") && std::strcmp(v, "error"))
+          error->all(FLERR, "fix air/drag: outside accepts zero or error");
+        outside_is_error_ = std::strcmp(v, "error") == 0;
+      } else error->all(FLERR, ("fix air/drag: unknown keyword '" + k + "'. Usage: " + usage).c_str());
+      iarg += 2;
+    }
+    drycoat::validate(gas_);
+    drycoat::validate(law_);
+    if (frame.n_sectors < 1 || frame.n_sectors > 360)
+      throw std::invalid_argument("sectors must lie in [1, 360]");
+    if (source == "uniform") {
+      sampler_ = std::make_unique<drycoat::UniformFlow>(uni);
+    } else if (source == "rotation") {
+      sampler_ = std::make_unique<drycoat::SolidBodyRotation>(rot_omega, drycoat::Vec3{rx, ry, 0});
+    } else {
+      auto f = drycoat::read_openfoam_case(source);
+      sampler_ = std::make_unique<drycoat::MeshFieldSampler>(f.mesh, f.field, f.zone, interp, frame);
+    }
+  } catch (const std::exception &e) {
+    error->all(FLERR, (std::string("fix air/drag: ") + e.what()).c_str());
+  }
+  if (comm->me == 0) {
+    const std::string msg = "fix air/drag: " + sampler_->describe() + ", law " +
+                            (law_.kind == drycoat::DragLawKind::Piecewise ? "piecewise" : "schiller-naumann") +
+                            ", rho_g " + std::to_string(gas_.rho) + ", mu_g " + std::to_string(gas_.mu) + "\n";
+    if (screen) fputs(msg.c_str(), screen);
+    if (logfile) fputs(msg.c_str(), logfile);
+  }
+  vector_flag = 1;
+  size_vector = 7;
+  global_freq = 1;
+  extvector = 0;
+  atom->add_callback(0);
+  grow_arrays(atom->nmax);
+}
+
+FixAirDrag::~FixAirDrag() { atom->delete_callback(id, 0); }
+
+int FixAirDrag::setmask() { return POST_FORCE; }
+
+void FixAirDrag::init() {}
+
+void FixAirDrag::setup(int vflag) { post_force(vflag); }
+
+void FixAirDrag::post_force(int) {
+  double **x = atom->x, **v = atom->v, **f = atom->f;
+  const double *radius = atom->radius, *rmass = atom->rmass;
+  const int *mask = atom->mask;
+  const int nlocal = atom->nlocal;
+  const double dt = update->dt;
+  const double t = update->get_cur_time() + time_offset_;
+  n_sampled_ = n_outside_ = n_implicit_ = sum_re_ = max_re_ = 0;
+  for (int i = 0; i < nlocal; ++i) {
+    if (!(mask[i] & groupbit)) continue;
+    const drycoat::Vec3 xi{x[i][0], x[i][1], x[i][2]};
+    const drycoat::Sample s = sampler_->sample(xi, t, state_[i]);
+    n_sampled_ += 1;
+    if (!s.inside) {
+      n_outside_ += 1;   // no field here (inside a blade, outside the mesh): no drag, counted
+      continue;
+    }
+    const drycoat::Vec3 vi{v[i][0], v[i][1], v[i][2]};
+    const auto st = drycoat::drag_step(s.U, vi, rmass[i], 2 * radius[i], dt, gas_, law_, integration_);
+    f[i][0] += st.force[0];
+    f[i][1] += st.force[1];
+    f[i][2] += st.force[2];
+    sum_re_ += st.re;
+    if (st.re > max_re_) max_re_ = st.re;
+    if (st.implicit) n_implicit_ += 1;
+  }
+  cum_outside_ += n_outside_;
+  if (outside_is_error_ && n_outside_ > 0)
+    error->one(FLERR, "fix air/drag: a particle lies outside the air field (outside error)");
+}
+
+void FixAirDrag::reduce_stats() {
+  if (stats_step_ == update->ntimestep) return;
+  double loc[5] = {n_sampled_, n_outside_, n_implicit_, sum_re_, cum_outside_}, glob[5];
+  MPI_Allreduce(loc, glob, 5, MPI_DOUBLE, MPI_SUM, world);
+  double mx;
+  MPI_Allreduce(&max_re_, &mx, 1, MPI_DOUBLE, MPI_MAX, world);
+  const double inside = glob[0] - glob[1];
+  stats_[0] = glob[1];                                   // particles outside the field, this step
+  stats_[1] = inside > 0 ? glob[3] / inside : 0;         // mean Re
+  stats_[2] = mx;                                        // max Re
+  stats_[3] = inside > 0 ? glob[2] / inside : 0;         // fraction integrated implicitly
+  stats_[4] = glob[4];                                   // particle-steps outside, cumulative
+  stats_[5] = glob[0];                                   // particles sampled this step
+  stats_[6] = 0;
+  stats_step_ = update->ntimestep;
+}
+
+double FixAirDrag::compute_vector(int n) {
+  reduce_stats();
+  return (n >= 0 && n < 7) ? stats_[n] : 0.0;
+}
+
+void FixAirDrag::grow_arrays(int nmax) { state_.resize(nmax > 0 ? nmax : 1); }
+
+void FixAirDrag::copy_arrays(int i, int j, int) { state_[j] = state_[i]; }
+
+int FixAirDrag::pack_exchange(int i, double *buf) {
+  buf[0] = state_[i].lab_tet;
+  buf[1] = state_[i].rotor_tet;
+  return 2;
+}
+
+int FixAirDrag::unpack_exchange(int nlocal, double *buf) {
+  if (static_cast<int>(state_.size()) <= nlocal) state_.resize(nlocal + 1);
+  state_[nlocal].lab_tet = static_cast<int>(buf[0]);
+  state_[nlocal].rotor_tet = static_cast<int>(buf[1]);
+  return 2;
+}
+
+double FixAirDrag::memory_usage() { return static_cast<double>(state_.size() * sizeof(drycoat::SampleState)); }

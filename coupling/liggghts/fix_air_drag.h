@@ -1,0 +1,46 @@
+// drycoat: LIGGGHTS fix air/drag -- one-way air drag on granular particles.
+// Documentation: coupling/liggghts/fix_air_drag.md
+#pragma once
+#include <liggghts/fix.h>
+
+#include <memory>
+#include <vector>
+
+#include "drycoat/drag_integrator.hpp"
+#include "drycoat/sampler.hpp"
+
+namespace LAMMPS_NS {
+
+class FixAirDrag : public Fix {
+ public:
+  FixAirDrag(class LAMMPS *, int, char **);
+  ~FixAirDrag() override;
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void post_force(int) override;
+  double compute_vector(int) override;
+  // per-particle sampling cache (last tets) travels with the particles
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  double memory_usage() override;
+
+ private:
+  std::unique_ptr<drycoat::VelocitySampler> sampler_;
+  drycoat::Gas gas_;
+  drycoat::DragLawParams law_;
+  drycoat::DragIntegration integration_ = drycoat::DragIntegration::Auto;
+  bool outside_is_error_ = false;
+  double time_offset_ = 0;
+  std::vector<drycoat::SampleState> state_;
+  // statistics of the last step (local) and cumulative (local)
+  double n_sampled_ = 0, n_outside_ = 0, n_implicit_ = 0, sum_re_ = 0, max_re_ = 0;
+  double cum_outside_ = 0;
+  double stats_[7] = {0, 0, 0, 0, 0, 0, 0};
+  bigint stats_step_ = -1;
+  void reduce_stats();
+};
+
+}  // namespace LAMMPS_NS

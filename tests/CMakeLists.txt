@@ -1,0 +1,16 @@
+# drycoat tests. C++ unit tests (GoogleTest) and the Python/integration tests, all in ctest.
+add_executable(coupling_unit_tests
+  cpp/test_drag_law.cpp cpp/test_drag_integrator.cpp cpp/test_locator.cpp cpp/test_sampler.cpp)
+target_link_libraries(coupling_unit_tests PRIVATE drycoat_coupling GTest::gtest_main)
+include(GoogleTest)
+gtest_discover_tests(coupling_unit_tests DISCOVERY_TIMEOUT 60)
+
+# Python tests (Debian's interpreter has gmsh, meshio, numpy, matplotlib)
+set(DRYCOAT_PY /usr/bin/python3)
+foreach(t geometry postprocess allrun liggghts_drag air_smoke)
+  add_test(NAME python_${t}
+           COMMAND ${DRYCOAT_PY} -m unittest -v test_${t}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_${t} PROPERTIES ENVIRONMENT "DRYCOAT_BUILD=${CMAKE_BINARY_DIR}" TIMEOUT 1500)
+endforeach()
+set_tests_properties(python_air_smoke PROPERTIES RUN_SERIAL TRUE)
