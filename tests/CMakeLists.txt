@@ -14,3 +14,7 @@ foreach(t geometry postprocess allrun liggghts_drag air_smoke)
   set_tests_properties(python_${t} PROPERTIES ENVIRONMENT "DRYCOAT_BUILD=${CMAKE_BINARY_DIR}" TIMEOUT 1500)
 endforeach()
 set_tests_properties(python_air_smoke PROPERTIES RUN_SERIAL TRUE)
+
+# benchmarks: built, not run by ctest (see tests/bench/README.md)
+add_executable(bench_coupling bench/bench_coupling.cpp)
+target_link_libraries(bench_coupling PRIVATE drycoat_coupling VTK::FiltersCore VTK::CommonDataModel)

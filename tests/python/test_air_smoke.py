@@ -14,11 +14,28 @@ from common import ROOT
 PY = "/usr/bin/python3"
 
 
+def read_last_frame(path):
+    """Last frame of a LIGGGHTS custom dump (id x y z vx vy vz) -> {id: (x..vz)}."""
+    frames, cur, mode = [], None, None
+    for line in open(path):
+        if line.startswith("ITEM: ATOMS"):
+            cur = {}
+            frames.append(cur)
+            mode = "atoms"
+        elif line.startswith("ITEM:"):
+            mode = None
+        elif mode == "atoms" and line.strip():
+            v = line.split()
+            cur[int(v[0])] = tuple(map(float, v[1:7]))
+    return frames[-1]
+
+
 class AirSmoke(unittest.TestCase):
     @classmethod
     def setUpClass(cls):
         cls.tmp = tempfile.mkdtemp(prefix="drycoat-air-")
         mesh, case = os.path.join(cls.tmp, "mesh"), os.path.join(cls.tmp, "cfd")
+        cls.mesh = mesh
         subprocess.run([PY, os.path.join(ROOT, "meshes/hybridizer.py"), "--out", mesh, "mesh=coarse"], check=True,
                        capture_output=True)
         cls.rc = subprocess.run([PY, os.path.join(ROOT, "openfoam-cases/airflow.py"), "--mesh", mesh, "--case", case,
@@ -52,6 +69,35 @@ class AirSmoke(unittest.TestCase):
             self.assertTrue(os.path.getsize(os.path.join(out, f)) > 0)
         lines = os.listdir(os.path.join(self.case, "postProcessing", "radialLines"))
         self.assertTrue(lines)
+
+
+    def dem(self, nprocs, nsteps, drag=1, n=200, dt=2e-6):
+        from common import liggghts
+        out = tempfile.mkdtemp(dir=self.tmp)
+        dump = os.path.join(out, "dump.txt")
+        r = liggghts(os.path.join(ROOT, "dem/in.chamber_air"),
+                     {"case": self.case, "rotor_stl": os.path.join(self.mesh, "rotor.stl"),
+                      "chamber_stl": os.path.join(self.mesh, "chamber.stl"), "rpm": 5000, "n": n, "d": 75e-6,
+                      "rho": 2500, "dt": dt, "nsteps": nsteps, "seed": 49979687, "dump": dump, "drag": drag,
+                      "thermo_every": nsteps, "dump_every": nsteps}, nprocs=nprocs, cwd=out)
+        return read_last_frame(dump), r.stdout
+
+    def test_particles_pick_up_the_swirl(self):
+        # light particles (75 um, 2500 kg/m3, tau ~ 10 ms) released at rest in front of the hub
+        frame, out = self.dem(1, 5000)
+        self.assertEqual(len(frame), 200, "particles lost")
+        vt = [(x * vy - y * vx) / math.hypot(x, y) for x, y, z, vx, vy, vz in frame.values()]
+        mean_vt = sum(vt) / len(vt)
+        self.assertGreater(mean_vt, 1.0, f"mean swirl velocity {mean_vt} m/s after 10 ms")
+        self.assertGreater(sum(v > 0 for v in vt) / len(vt), 0.8)
+        self.assertIn("fix air/drag: OpenFOAM field", out)
+
+    def test_same_trajectories_on_one_and_two_ranks(self):
+        f1, _ = self.dem(1, 400)
+        f2, _ = self.dem(2, 400)
+        self.assertEqual(sorted(f1), sorted(f2))
+        worst = max(abs(a - b) for i in f1 for a, b in zip(f1[i][:3], f2[i][:3]))
+        self.assertLess(worst, 1e-9, "positions differ between 1 and 2 MPI ranks")
 
 
 if __name__ == "__main__":
