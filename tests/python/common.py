@@ -16,7 +16,7 @@ def liggghts(script, variables, nprocs=1, cwd=None, check=True):
            "-in", script, "-log", "none"]
     for k, v in variables.items():
         cmd += ["-var", k, str(v)]
-    r = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd, timeout=600)
+    r = subprocess.run(cmd, capture_output=True, text=True, errors="replace", cwd=cwd, timeout=600)
     if check and r.returncode != 0:
         raise AssertionError(f"LIGGGHTS failed ({r.returncode}):\n{r.stdout[-3000:]}\n{r.stderr[-2000:]}")
     return r

@@ -92,6 +92,37 @@ class AirSmoke(unittest.TestCase):
         self.assertGreater(sum(v > 0 for v in vt) / len(vt), 0.8)
         self.assertIn("fix air/drag: OpenFOAM field", out)
 
+    def test_sampling_a_known_field_on_the_real_case(self):
+        # write U = A x + b (cell centres and boundary face centres from writeCellCentres)
+        # into a copy of the case, then sample it with each interpolation scheme
+        import re
+        import shutil
+        from common import BUILD
+        import foamrun
+        case = os.path.join(self.tmp, "analytic")
+        shutil.copytree(self.case, case, ignore=shutil.ignore_patterns("processor*", "VTK"))
+        latest = max((d for d in os.listdir(case) if re.fullmatch(r"[0-9.]+", d) and d != "0"), key=float)
+        foamrun.run_app(case, ["foamDictionary", "system/controlDict", "-entry", "writeFormat", "-set", "ascii"])
+        foamrun.run_app(case, ["postProcess", "-func", "writeCellCentres", "-time", latest])
+        text = open(os.path.join(case, latest, "C")).read()
+
+        def field(m):
+            x, y, z = (float(v) for v in m.groups())
+            return f"({1 + 100 * x - 50 * y:.12g} {20 * x + 30 * z:.12g} {5 - 10 * y:.12g})"
+        num = r"([-+0-9.eE]+)"
+        body = re.sub(r"\(" + num + r" " + num + r" " + num + r"\)", field, text)
+        body = body.replace("object      C;", "object      U;").replace("[0 1 0 0 0 0 0]", "[0 1 -1 0 0 0 0]")
+        open(os.path.join(case, latest, "U"), "w").write(body)
+        r = subprocess.run([os.path.join(BUILD, "tests", "sample_case_check"), case], capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        err = {l.split()[0]: (float(l.split()[1]), float(l.split()[2])) for l in r.stdout.splitlines()}
+        print("\nsampling error on the real mesh (max, rms m/s):", err)
+        # linear (barycentric on the reader's point values) beats cell and nearest node
+        self.assertLess(err["linear"][1], 0.5 * err["cell"][1])
+        self.assertLess(err["linear"][1], 0.5 * err["nearest"][1])
+        # the field varies by ~10 m/s over the chamber: linear rms error well below 1 %
+        self.assertLess(err["linear"][1], 0.1)
+
     def test_same_trajectories_on_one_and_two_ranks(self):
         f1, _ = self.dem(1, 400)
         f2, _ = self.dem(2, 400)
