@@ -56,11 +56,11 @@ BEDS = {
 
 DEFAULTS = {"bed": "unary", "f": 2.6, "cycles": 20.0, "settle": 0.3, "seed": 1, "density": 2500.0,
             "steps_per_contact": 20, "stiffness_scale": 1.0, "damping_scale": 1.0, "mu": -1.0, "mu_wall": -1.0,
-            "n_scale": 1.0, "dumps_per_cycle": 40, "theta0_deg": -1.0, "nprocs": 1}
+            "n_scale": 1.0, "dumps_per_cycle": 40, "theta0_deg": -1.0, "nprocs": 1, "g": 9.81, "v_init": 100.0}
 RANGES = {"f": (0.05, 20.0), "cycles": (0.0, 1000.0), "settle": (0.0, 100.0), "seed": (1, 2 ** 31 - 1),
           "density": (10.0, 50000.0), "steps_per_contact": (5, 1000), "stiffness_scale": (1e-3, 1e3),
-          "damping_scale": (0.0, 100.0), "mu": (-1.0, 10.0), "mu_wall": (-1.0, 10.0), "n_scale": (0.01, 10.0),
-          "dumps_per_cycle": (4, 10000), "theta0_deg": (-1.0, 89.0), "nprocs": (1, 64)}
+          "damping_scale": (0.0, 100.0), "mu": (-1.0, 10.0), "mu_wall": (-1.0, 10.0), "n_scale": (1e-4, 10.0),
+          "dumps_per_cycle": (4, 10000), "theta0_deg": (-1.0, 89.0), "nprocs": (1, 64), "g": (0.0, 1000.0), "v_init": (0.0, 1e4)}
 PRIMES = [15485863, 15485867, 32452843, 32452867, 49979687, 49979693, 67867967, 67867979]
 
 
@@ -175,15 +175,11 @@ def initial_particles(p, b, rng):
             dphi = d * gap / r_c
             phi_max = half - (d * gap / 2) / r_c
             m = int(2 * phi_max / dphi) + 1
-            off = rng.uniform(0, 0.5) * dphi if m > 1 else 0.0
-            for k in range(m):
-                if left == 0:
-                    break
-                phi = -phi_max + off + k * dphi
-                if phi > phi_max:
-                    break
+            n_row = min(left, m)               # rows centred on phi = 0: a symmetric bed
+            for k in range(n_row):
+                phi = (k - (n_row - 1) / 2) * dphi
                 x, y = container_to_lab(r_c, phi)
-                v = 100 * d
+                v = p["v_init"] * d
                 out.append((ti + 1, d, t["rho2d"], x, y, rng.uniform(-v, v), rng.uniform(-v, v)))
                 left -= 1
             r = r_c
@@ -191,9 +187,12 @@ def initial_particles(p, b, rng):
     return out
 
 
-def write_walls_stl(path, b, zw, nseg=48):
+WALL_SEGMENTS = 49   # odd: a flat facet at the bottom of each arc
+
+
+def write_walls_stl(path, b, zw, nseg=WALL_SEGMENTS):
     """The container's four walls as a strip extruded in z (|z| <= zw), via meshio.
-    48 chords per arc: the chord deviates from the arc by R (1 - cos(psi/96)), 1.1 um
+    49 chords per arc: the chord deviates from the arc by R (1 - cos(psi/98)), 1.1 um
     for R2 = 30 mm (0.3 % of a 0.4 mm disc); fewer wall elements keep the moving-mesh
     contact search cheap."""
     import meshio
@@ -239,6 +238,9 @@ def matrix(values):
     return " ".join(f"{v:.9g}" for row in values for v in row)
 
 
+FMT = "%d %d %.10g %.10g %.17g %.17g %.10g %.10g %.10g"   # full precision for positions
+
+
 def write_input(path, p, b, dt, n_settle, n_osc, dump_every, theta0):
     nt = len(b["types"])
     W = nt + 1   # wall type
@@ -275,7 +277,7 @@ fix m_mu  all property/global coefficientFriction peratomtypepair {W} {matrix(mu
 pair_style      gran model hooke/stiffness tangential history absolute_damping on tangential_damping off
 pair_coeff      * *
 timestep        {dt:.9g}
-fix             grav all gravity 9.81 vector 0 -1 0
+fix             grav all gravity {p['g']:.9g} vector 0 -1 0
 fix             box all mesh/surface file walls.stl type {W}
 fix             walls all wall/gran model hooke/stiffness tangential history mesh n_meshes 1 meshes box absolute_damping on tangential_damping off
 fix             integr all nve/sphere
@@ -284,13 +286,16 @@ compute         ke all ke
 thermo_style    custom step time atoms c_ke cpu
 thermo          {max(1000, n_settle // 10)}
 thermo_modify   lost error norm no
-# settle with the container still
+# settle with the container still; the settled state goes to settled.dump
+dump            settled all custom {max(1, n_settle)} settled.dump id type radius mass x y vx vy omegaz
+dump_modify     settled sort id format "{FMT}"
 run             {n_settle}
+undump          settled
 reset_timestep  0
 # oscillate: theta = theta0 sin(2 pi f t) from theta = 0, theta' = 2 pi f theta0
 fix             shake all move/mesh mesh box riggle origin 0 0 0 axis 0 0 1 period {period:.12g} amplitude {theta0:.12g}
 dump            traj all custom {dump_every} dump.sector id type radius mass x y vx vy omegaz
-dump_modify     traj sort id
+dump_modify     traj sort id format "{FMT}"
 dump            walls all mesh/stl {dump_every} walls_*.stl box
 run             {n_osc}
 """
@@ -327,8 +332,8 @@ def main(argv=None):
     write_data(os.path.join(a.out, "initial.data"), parts, b, zw)
     period = 1.0 / p["f"]
     n_settle = int(round(p["settle"] / dt))
-    n_osc = int(round(p["cycles"] * period / dt))
     dump_every = max(1, int(round(period / p["dumps_per_cycle"] / dt)))
+    n_osc = int(round(p["cycles"] * p["dumps_per_cycle"])) * dump_every   # ends on a dump
     theta0 = b["theta0_deg"]
     write_input(os.path.join(a.out, "in.sector"), p, b, dt, n_settle, n_osc, dump_every, theta0)
     ts = b["types"]
@@ -345,7 +350,7 @@ def main(argv=None):
         json.dump(rec, open(os.path.join(a.out, "sector.json"), "w"), indent=1)
         return 0
     cmd = ["stdbuf", "-o0", "mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-np",
-           str(p["nprocs"]), "liggghts", "-in", "in.sector", "-log", "log.liggghts", "-screen", "none"]
+           str(p["nprocs"]), "liggghts", "-in", "in.sector", "-log", "log.liggghts"]  # (-screen none crashes the STL reader)
     t0 = time.time()
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
     rc = subprocess.call(cmd, cwd=a.out, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)

@@ -7,7 +7,7 @@ gtest_discover_tests(coupling_unit_tests DISCOVERY_TIMEOUT 60)
 
 # Python tests (Debian's interpreter has gmsh, meshio, numpy, matplotlib)
 set(DRYCOAT_PY /usr/bin/python3)
-foreach(t geometry postprocess allrun liggghts_drag air_smoke)
+foreach(t geometry postprocess allrun liggghts_drag sector air_smoke)
   add_test(NAME python_${t}
            COMMAND ${DRYCOAT_PY} -m unittest -v test_${t}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)

@@ -1,0 +1,264 @@
+#!/usr/bin/python3
+"""Diagnostics of an oscillating-sector run (dem/sector.py): mass-centre locus, unit
+fluctuation energy, heap asymmetry, snapshots and, for binary beds, the mixing measure.
+
+Definitions (SPEC.md section 5):
+  container angle    theta(t) = theta0 sin(2 pi f t), t from the start of the oscillation
+  heap asymmetry     phi_rel = angle of the bed's mass centre about the pivot, measured in
+                     the container from its symmetry line (positive towards +theta);
+                     per cycle A_k = (phi_rel(phase 0) - phi_rel(phase 1/2)) / 2, where
+                     phase 0 and 1/2 are the two passages through theta = 0. Mirror-image
+                     heaps below and above f_crit give A of opposite sign; A = 0 at f_crit.
+  fluctuation energy per unit mass: translational sum m |v - V|^2 / (2 M), V the mass-centre
+                     velocity; rotational sum I (w - <w>)^2 / (2 M), I = 2/5 m r^2 as
+                     integrated by LIGGGHTS (2D discs keep the sphere's inertia there).
+  mixing (binary)    cells of radial and mid-arc size alpha d0 (alpha = 5),
+                     d0 = ((N1 d1^3 + N2 d2^3)/(N1 + N2))^(1/3); per non-empty cell the
+                     large-particle concentration c_i = N_large,i / N_i; mean and standard
+                     deviation over non-empty cells; the standard deviation is fitted with
+                     s(t) = s0 exp(-lambda t f) (lambda per cycle) over the first 5 and all
+                     cycles. We fit the standard deviation (the segregation intensity),
+                     which decays to ~0 when mixed, while the mean tends to 198/1518 = 0.13.
+
+Usage: sector_diagnostics.py RUN_DIR [--out DIR] [--skip-cycles 2]
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+import numpy as np
+
+ALPHA = 5.0
+
+
+def read_dump(path):
+    """LIGGGHTS custom dump -> list of (step, columns dict of numpy arrays)."""
+    frames = []
+    with open(path) as f:
+        lines = f.read().split("ITEM: TIMESTEP\n")[1:]
+    for block in lines:
+        rows = block.splitlines()
+        step = int(rows[0])
+        n = int(rows[2])
+        header = rows[7].split()[2:]
+        data = np.loadtxt(rows[8:8 + n], ndmin=2) if n else np.zeros((0, len(header)))
+        frames.append((step, {h: data[:, i] for i, h in enumerate(header)}))
+    return frames
+
+
+def container_angle(t, theta0_deg, f):
+    return math.radians(theta0_deg) * math.sin(2 * math.pi * f * t)
+
+
+def to_container(x, y, theta):
+    """Lab -> container frame (undo the rotation theta about the pivot)."""
+    c, s = math.cos(-theta), math.sin(-theta)
+    return c * x - s * y, s * x + c * y
+
+
+def mass_centre_angle(xc, yc):
+    """Angle of a point about the pivot from the downward vertical, positive towards +x."""
+    return math.atan2(xc, -yc)
+
+
+def fluctuation_energy(fr):
+    m, vx, vy, w, r = fr["mass"], fr["vx"], fr["vy"], fr["omegaz"], fr["radius"]
+    M = m.sum()
+    V = (np.dot(m, vx) / M, np.dot(m, vy) / M)
+    trans = 0.5 * np.dot(m, (vx - V[0]) ** 2 + (vy - V[1]) ** 2) / M
+    inertia = 0.4 * m * r ** 2
+    wbar = np.dot(inertia, w) / inertia.sum()
+    rot = 0.5 * np.dot(inertia, (w - wbar) ** 2) / M
+    return trans, rot
+
+
+def mixing_cells(r, phi, is_large, R1, R2, psi, d0, alpha=ALPHA):
+    """Large-particle concentration statistics over non-empty cells (container frame
+    polar coordinates r, phi). Returns (mean, std, n_cells)."""
+    h = alpha * d0
+    nr = max(1, int(math.floor((R2 - R1) / h)))
+    ring = np.clip(((r - R1) / h).astype(int), 0, nr - 1)
+    conc = []
+    for k in range(nr):
+        rm = R1 + (k + 0.5) * h
+        na = max(1, int(math.floor(psi * rm / h)))
+        sel = ring == k
+        if not sel.any():
+            continue
+        cell = np.clip(((phi[sel] + psi / 2) / (psi / na)).astype(int), 0, na - 1)
+        large = is_large[sel]
+        for c in np.unique(cell):
+            inc = cell == c
+            conc.append(large[inc].sum() / inc.sum())
+    conc = np.array(conc)
+    return float(conc.mean()), float(conc.std()), len(conc)
+
+
+def fit_decay(cycles, s):
+    """Least squares of ln s = ln s0 - lambda * cycles. Returns (s0, lambda)."""
+    cycles, s = np.asarray(cycles, float), np.asarray(s, float)
+    ok = s > 0
+    A = np.vstack([np.ones(ok.sum()), cycles[ok]]).T
+    coef, *_ = np.linalg.lstsq(A, np.log(s[ok]), rcond=None)
+    return float(math.exp(coef[0])), float(-coef[1])
+
+
+def analyse(run, out=None, skip_cycles=2, plots=True):
+    rec = json.load(open(os.path.join(run, "sector.json")))
+    p, bed = rec["params"], rec["bed"]
+    f, th0, dt = p["f"], bed["theta0_deg"], rec["dt"]
+    R1, R2, psi = bed["R1"], bed["R2"], math.radians(bed["psi_deg"])
+    frames = read_dump(os.path.join(run, "dump.sector"))
+    out = out or os.path.join(run, "report")
+    os.makedirs(out, exist_ok=True)
+    types = bed["types"]
+    binary = len(types) > 1
+    if binary:
+        n1, n2 = types[0]["n"], types[1]["n"]
+        d0 = ((n1 * types[0]["d"] ** 3 + n2 * types[1]["d"] ** 3) / (n1 + n2)) ** (1 / 3)
+    rows = []
+    for step, fr in frames:
+        t = step * dt
+        th = container_angle(t, th0, f)
+        m = fr["mass"]
+        M = m.sum()
+        xc, yc = np.dot(m, fr["x"]) / M, np.dot(m, fr["y"]) / M
+        xcc, ycc = to_container(xc, yc, th)
+        trans, rot = fluctuation_energy(fr)
+        row = {"t": t, "cycle": t * f, "theta": th, "xc": xc, "yc": yc,
+               "phi_rel": mass_centre_angle(xcc, ycc), "e_trans": trans, "e_rot": rot}
+        if binary:
+            xr, yr = to_container(fr["x"], fr["y"], th)
+            rr, ph = np.hypot(xr, yr), np.arctan2(xr, -yr)
+            mean, std, nc = mixing_cells(rr, ph, fr["type"] == 2, R1, R2, psi, d0)
+            row.update(conc_mean=mean, conc_std=std, cells=nc)
+        rows.append(row)
+    with open(os.path.join(out, "timeseries.csv"), "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    # per cycle: values at the quarter phases (nearest dump)
+    cyc = np.array([r["cycle"] for r in rows])
+    n_cycles = int(math.floor(cyc[-1] + 1e-9))
+    per = []
+    for k in range(n_cycles):
+        def at(phase):
+            i = int(np.argmin(abs(cyc - (k + phase))))
+            return rows[i]
+        sel = [r for r in rows if k <= r["cycle"] < k + 1]
+        per.append({"cycle": k + 1, "phi_rel_0": at(0.0)["phi_rel"], "phi_rel_q": at(0.25)["phi_rel"],
+                    "phi_rel_h": at(0.5)["phi_rel"], "phi_rel_3q": at(0.75)["phi_rel"],
+                    "asymmetry": 0.5 * (at(0.0)["phi_rel"] - at(0.5)["phi_rel"]),
+                    "e_trans": float(np.mean([r["e_trans"] for r in sel])),
+                    "e_rot": float(np.mean([r["e_rot"] for r in sel]))})
+    with open(os.path.join(out, "cycles.csv"), "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(per[0]) if per else ["cycle"])
+        w.writeheader()
+        w.writerows(per)
+    used = [c["asymmetry"] for c in per[skip_cycles:]] or [c["asymmetry"] for c in per]
+    summary = {"f": f, "bed": p["bed"], "cycles": n_cycles, "asymmetry_deg": math.degrees(float(np.mean(used))),
+               "asymmetry_sem_deg": math.degrees(float(np.std(used) / math.sqrt(max(1, len(used) - 1)))) if used else None,
+               "mean_e_trans": float(np.mean([c["e_trans"] for c in per])) if per else None,
+               "particle_steps_per_s": rec.get("particle_steps_per_s"), "wall_s": rec.get("wall_s")}
+    if binary:
+        s = [r["conc_std"] for r in rows]
+        c = [r["cycle"] for r in rows]
+        first5 = [i for i, x in enumerate(c) if x <= 5]
+        s0, lam5 = fit_decay([c[i] for i in first5], [s[i] for i in first5]) if len(first5) > 2 else (None, None)
+        s0a, lam = fit_decay(c, s)
+        summary.update(lambda_first5=lam5, lambda_all=lam, conc_mean_end=rows[-1]["conc_mean"],
+                       conc_std_start=s[0], conc_std_end=s[-1])
+    json.dump(summary, open(os.path.join(out, "summary.json"), "w"), indent=1)
+    if plots:
+        make_plots(rows, per, frames, rec, out, summary)
+    return summary
+
+
+def make_plots(rows, per, frames, rec, out, summary):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.collections import PatchCollection
+    from matplotlib.patches import Circle
+    bed, p = rec["bed"], rec["params"]
+    f = p["f"]
+    t = np.array([r["t"] for r in rows])
+    fig, ax = plt.subplots(2, 2, figsize=(10, 7))
+    ax[0, 0].plot([r["xc"] * 1e3 for r in rows], [r["yc"] * 1e3 for r in rows], lw=0.6)
+    ax[0, 0].set_title("mass-centre locus (lab, mm)")
+    ax[0, 0].set_aspect("equal")
+    ax[0, 1].plot(t * f, [math.degrees(r["phi_rel"]) for r in rows], lw=0.7, label="mass centre in container")
+    ax[0, 1].plot(t * f, [math.degrees(r["theta"]) for r in rows], lw=0.7, label="container angle")
+    ax[0, 1].set_xlabel("cycles")
+    ax[0, 1].set_ylabel("deg")
+    ax[0, 1].legend(fontsize=7)
+    ax[1, 0].semilogy(t * f, [max(r["e_trans"], 1e-12) for r in rows], lw=0.7, label="translational")
+    ax[1, 0].semilogy(t * f, [max(r["e_rot"], 1e-12) for r in rows], lw=0.7, label="rotational")
+    ax[1, 0].set_xlabel("cycles")
+    ax[1, 0].set_ylabel("fluctuation energy per unit mass (J/kg)")
+    ax[1, 0].legend(fontsize=7)
+    if "conc_std" in rows[0]:
+        c = t * f
+        ax[1, 1].plot(c, [r["conc_std"] for r in rows], label="std of large-particle concentration")
+        ax[1, 1].plot(c, [r["conc_mean"] for r in rows], label="mean concentration")
+        if summary.get("lambda_all") is not None:
+            s0 = rows[0]["conc_std"]
+            ax[1, 1].plot(c, s0 * np.exp(-summary["lambda_all"] * c), "--", label=f"fit, lambda={summary['lambda_all']:.3f}/cycle")
+        ax[1, 1].axhline(198 / 1518, color="0.6", lw=0.6)
+        ax[1, 1].legend(fontsize=7)
+        ax[1, 1].set_xlabel("cycles")
+    else:
+        ax[1, 1].plot([c["cycle"] for c in per], [math.degrees(c["asymmetry"]) for c in per], "o-")
+        ax[1, 1].set_xlabel("cycle")
+        ax[1, 1].set_ylabel("heap asymmetry A (deg)")
+    fig.suptitle(f"{p['bed']} bed, f = {f} Hz")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "diagnostics.png"), dpi=100)
+    plt.close(fig)
+    # snapshots: end of the run and the quarter phases of the last cycle
+    cyc = np.array([s * rec["dt"] * f for s, _ in frames])
+    last = int(math.floor(cyc[-1] + 1e-9))
+    picks = [("end", len(frames) - 1)]
+    if last >= 1:
+        for q in (0.0, 0.25, 0.5, 0.75):
+            picks.append((f"cycle{last}_phase{q:.2f}", int(np.argmin(abs(cyc - (last - 1 + q))))))
+    half = math.radians(bed["psi_deg"]) / 2
+    for name, i in picks:
+        step, fr = frames[i]
+        th = container_angle(step * rec["dt"], bed["theta0_deg"], f)
+        fig, ax = plt.subplots(figsize=(5, 5))
+        circles = [Circle((x * 1e3, y * 1e3), r * 1e3) for x, y, r in zip(fr["x"], fr["y"], fr["radius"])]
+        col = PatchCollection(circles, facecolor=["tab:orange" if tt == 2 else "tab:blue" for tt in fr["type"]],
+                              edgecolor="none")
+        ax.add_collection(col)
+        phis = np.linspace(-half, half, 60) + th
+        for R in (bed["R1"], bed["R2"]):
+            ax.plot(R * 1e3 * np.sin(phis), -R * 1e3 * np.cos(phis), "k", lw=1)
+        for ph in (-half + th, half + th):
+            ax.plot([bed["R1"] * 1e3 * math.sin(ph), bed["R2"] * 1e3 * math.sin(ph)],
+                    [-bed["R1"] * 1e3 * math.cos(ph), -bed["R2"] * 1e3 * math.cos(ph)], "k", lw=1)
+        ax.set_aspect("equal")
+        ax.set_xlim(-bed["R2"] * 1e3, bed["R2"] * 1e3)
+        ax.set_ylim(-bed["R2"] * 1.05e3, 0.2 * bed["R2"] * 1e3)
+        ax.set_title(f"{p['bed']}, f={f} Hz, t={step * rec['dt']:.3f} s, theta={math.degrees(th):.1f} deg", fontsize=8)
+        fig.savefig(os.path.join(out, f"snapshot_{name}.png"), dpi=100)
+        plt.close(fig)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("run")
+    ap.add_argument("--out")
+    ap.add_argument("--skip-cycles", type=int, default=2)
+    a = ap.parse_args(argv)
+    s = analyse(a.run, a.out, a.skip_cycles)
+    print("sector diagnostics: " + ", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}"
+                                              for k, v in s.items()))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,173 @@
+"""Oscillating sector (dem/sector.py): the prescribed container angle, a disc resting on
+the wall, a head-on collision's restitution, the mixing measure and the lambda fit."""
+import glob
+import json
+import math
+import os
+import random
+import subprocess
+import tempfile
+import unittest
+
+import numpy as np
+
+from common import ROOT
+
+import sector
+import sector_diagnostics as sd
+
+PY = "/usr/bin/python3"
+
+
+def run_sector(out, *pairs):
+    r = subprocess.run([PY, os.path.join(ROOT, "dem/sector.py"), "--out", out, *pairs], capture_output=True,
+                       text=True, timeout=1200)
+    if r.returncode != 0:
+        raise AssertionError(r.stdout + r.stderr)
+    return json.load(open(os.path.join(out, "sector.json")))
+
+
+class Parameters(unittest.TestCase):
+    def test_refused_with_range(self):
+        for pair, needle in (("f=0", "f=0.0"), ("bed=ternary", "unary, binary"), ("steps_per_contact=2", "[5, 1000]"),
+                             ("damping_scale=500", "damping_scale")):
+            with self.assertRaises(sector.ParamError) as cm:
+                sector.parse_params([pair])
+            self.assertIn(needle, str(cm.exception))
+
+    def test_time_step_from_contact_time(self):
+        p = sector.parse_params([])
+        b = sector.bed_setup(p)
+        dt, tc = sector.time_step(b, 20)
+        self.assertAlmostEqual(dt, tc / 20)
+        m = 2500 * math.pi * 0.4e-3 ** 3 / 6
+        # particle-particle (m* = m/2) and particle-wall (m* = m): the shorter one
+        tc_pp = sector.contact_time(230.5, 0.0013, m / 2)
+        tc_pw = sector.contact_time(461.0, 0.0027, m)
+        self.assertAlmostEqual(tc, min(tc_pp, tc_pw))
+
+    def test_mass_preserving_2d_density(self):
+        b = sector.bed_setup(sector.parse_params(["bed=binary"]))
+        for t in b["types"]:
+            self.assertAlmostEqual(t["rho2d"] * math.pi * t["d"] ** 2 / 4, t["mass"])
+
+    def test_binary_initial_layers(self):
+        p = sector.parse_params(["bed=binary"])
+        b = sector.bed_setup(p)
+        parts = sector.initial_particles(p, b, random.Random(3))
+        self.assertEqual(sum(1 for q in parts if q[0] == 2), 198)
+        self.assertEqual(sum(1 for q in parts if q[0] == 1), 1320)
+        r_large = [math.hypot(q[3], q[4]) for q in parts if q[0] == 2]
+        r_small = [math.hypot(q[3], q[4]) for q in parts if q[0] == 1]
+        self.assertLess(max(r_small), b["R2"])
+        self.assertGreater(min(r_large), max(r_small))         # large under (outside of) small
+        # 4 layers of large: their radial extent is about 4 rows
+        self.assertLess(max(r_large) - min(r_large), 4 * 1.2e-3)
+
+
+class ContainerMotion(unittest.TestCase):
+    def test_prescribed_angle_over_20_cycles(self):
+        with tempfile.TemporaryDirectory() as d:
+            rec = run_sector(d, "n_scale=0.005", "f=10", "cycles=20", "settle=0.002", "steps_per_contact=5",
+                             "dumps_per_cycle=8")
+            files = sorted(glob.glob(os.path.join(d, "walls_*.stl")), key=lambda f: int(f.split("_")[-1][:-4]))
+            import meshio
+            worst = worst_lag = 0.0
+            first_cycle = last_cycle = 0.0
+            for f in files:
+                step = int(f.split("_")[-1][:-4])
+                pts = meshio.read(f).points
+                cx, cy = pts[:, 0].mean(), pts[:, 1].mean()
+                ang = math.atan2(cx, -cy)
+                t = step * rec["dt"]
+                exact = math.radians(30.0) * math.sin(2 * math.pi * 10 * t)
+                lagged = math.radians(30.0) * math.sin(2 * math.pi * 10 * (t - rec["dt"]))
+                worst = max(worst, abs(ang - exact))
+                worst_lag = max(worst_lag, abs(ang - lagged))
+                if t * 10 <= 1:
+                    first_cycle = max(first_cycle, abs(ang - lagged))
+                if t * 10 >= 19:
+                    last_cycle = max(last_cycle, abs(ang - lagged))
+            step_angle = math.radians(30.0) * 2 * math.pi * 10 * rec["dt"]
+            print(f"\nriggle over 20 cycles: max |theta - theta0 sin(2 pi f t)| = {math.degrees(worst):.3g} deg "
+                  f"(one step of phase = {math.degrees(step_angle):.3g} deg); against theta(t - dt): "
+                  f"{math.degrees(worst_lag):.3g} deg (cycle 1: {math.degrees(first_cycle):.3g}, "
+                  f"cycle 20: {math.degrees(last_cycle):.3g})")
+            self.assertGreater(len(files), 100)
+            # the mesh lags the formula by exactly one step and does not drift
+            self.assertLess(worst, 1.05 * step_angle)
+            self.assertLess(math.degrees(worst_lag), 1e-3)
+
+
+class Contacts(unittest.TestCase):
+    def test_disc_resting_on_wall(self):
+        # one disc, released at rest on the flat facet at the bottom of the outer arc
+        # (at R2 cos(psi / 2 nseg) from the pivot): overlap = m g / kn_pw
+        with tempfile.TemporaryDirectory() as d:
+            rec = run_sector(d, "n_scale=0.0007", "stiffness_scale=0.01", "damping_scale=0.1", "settle=0.2",
+                             "cycles=0", "v_init=0")
+            fr = sd.read_dump(os.path.join(d, "settled.dump"))[-1][1]
+            self.assertEqual(len(fr["x"]), 1)
+            r = math.hypot(fr["x"][0], fr["y"][0])
+            facet = rec["bed"]["R2"] * math.cos(math.radians(rec["bed"]["psi_deg"]) / (2 * sector.WALL_SEGMENTS))
+            overlap = r + fr["radius"][0] - facet    # centre is radius - overlap from the facet
+            self.assertLess(abs(fr["x"][0]), 1e-9)
+            m = fr["mass"][0]
+            self.assertAlmostEqual(m / (2500 * math.pi * 0.4e-3 ** 3 / 6), 1.0, places=6)   # disc mass = sphere mass
+            expected = m * 9.81 / (0.01 * 461.0)
+            self.assertAlmostEqual(overlap / expected, 1.0, delta=0.02)
+
+    def test_head_on_collision_restitution(self):
+        d, rho, kn, eta = 0.4e-3, 2500.0, 230.5, 0.0013
+        m = rho * math.pi * d ** 3 / 6
+        rho2d = m / (math.pi * d * d / 4)
+        e_exact = sector.restitution(kn, eta, m / 2)
+        tc = sector.contact_time(kn, eta, m / 2)
+        from common import liggghts
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "v")
+            r = liggghts(os.path.join(ROOT, "tests/liggghts/in.disc_collision"),
+                         {"d": d, "rho2d": rho2d, "kn": kn, "eta": eta, "v": 0.01, "dt": tc / 200,
+                          "nsteps": int(0.2 * d / 0.01 / (tc / 200) + 400), "out": out}, cwd=tmp)
+            with open(out) as fh:
+                v1, v2 = (float(x) for x in fh.read().split()[1:3])
+        self.assertIn(f"mass {m:.6g}"[:10], r.stdout)
+        e = (v2 - v1) / (2 * 0.01)
+        self.assertAlmostEqual(e / e_exact, 1.0, delta=0.01, msg=f"e = {e}, expected {e_exact}")
+
+
+class Mixing(unittest.TestCase):
+    R1, R2, PSI = 0.015, 0.060, math.radians(60)
+
+    def arrangement(self, segregated, n=4000, seed=2):
+        rng = np.random.default_rng(seed)
+        r = np.sqrt(rng.uniform(self.R1 ** 2, self.R2 ** 2, n))
+        phi = rng.uniform(-self.PSI / 2, self.PSI / 2, n)
+        frac = 198 / 1518
+        if segregated:
+            large = r > np.quantile(r, 1 - frac)
+        else:
+            large = rng.uniform(size=n) < frac
+        return r, phi, large
+
+    def test_segregated_vs_mixed(self):
+        d0 = ((1320 * 0.6e-3 ** 3 + 198 * 1.2e-3 ** 3) / 1518) ** (1 / 3)
+        m_seg, s_seg, n_seg = sd.mixing_cells(*self.arrangement(True), self.R1, self.R2, self.PSI, d0)
+        m_mix, s_mix, n_mix = sd.mixing_cells(*self.arrangement(False), self.R1, self.R2, self.PSI, d0)
+        self.assertGreater(s_seg, 0.25)
+        self.assertLess(s_mix, 0.15)
+        self.assertAlmostEqual(m_mix, 198 / 1518, delta=0.02)
+        self.assertGreater(n_seg, 50)
+
+    def test_lambda_fit(self):
+        c = np.linspace(0, 20, 81)
+        s = 0.4 * np.exp(-0.09 * c)
+        s0, lam = sd.fit_decay(c, s)
+        self.assertAlmostEqual(lam, 0.09, places=9)
+        self.assertAlmostEqual(s0, 0.4, places=9)
+        noisy = s * (1 + 0.02 * np.sin(7 * c))
+        self.assertAlmostEqual(sd.fit_decay(c, noisy)[1], 0.09, delta=0.005)
+
+
+if __name__ == "__main__":
+    unittest.main()
