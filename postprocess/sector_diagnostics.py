@@ -142,7 +142,7 @@ def analyse(run, out=None, skip_cycles=2, plots=True):
         w.writerows(rows)
     # per cycle: values at the quarter phases (nearest dump)
     cyc = np.array([r["cycle"] for r in rows])
-    n_cycles = int(math.floor(cyc[-1] + 1e-9))
+    n_cycles = int(math.floor(cyc[-1] + 0.5 / p["dumps_per_cycle"]))   # last dump ends the run
     per = []
     for k in range(n_cycles):
         def at(phase):
@@ -220,7 +220,7 @@ def make_plots(rows, per, frames, rec, out, summary):
     plt.close(fig)
     # snapshots: end of the run and the quarter phases of the last cycle
     cyc = np.array([s * rec["dt"] * f for s, _ in frames])
-    last = int(math.floor(cyc[-1] + 1e-9))
+    last = int(math.floor(cyc[-1] + 0.5 / p["dumps_per_cycle"]))
     picks = [("end", len(frames) - 1)]
     if last >= 1:
         for q in (0.0, 0.25, 0.5, 0.75):

@@ -1,0 +1,155 @@
+#!/usr/bin/python3
+"""Critical frequency of the oscillating sector: the frequency at which the heap is
+symmetric and nearly stagnant, where the heap asymmetry A (sector_diagnostics.py)
+changes sign.
+
+Search: a sweep over `freqs`, then rounds of refinement inside the bracket where A
+changes sign; each round runs `jobs` frequencies at once (runs are independent: one
+core each), splitting the bracket into jobs + 1 parts. Reported: f_crit as the linear
+interpolation of A = 0 inside the final bracket, with the bracket's half width as the
+uncertainty (and the scatter of A per cycle shown in the plot).
+
+Usage: fcrit.py --out DIR [--freqs 1.5,2,2.5,3,3.5] [--rounds 2] [--jobs 2] [sector key=value ...]
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path[:0] = [HERE, os.path.join(ROOT, "dem")]
+import sector  # noqa: E402
+import sector_diagnostics  # noqa: E402
+
+PY = "/usr/bin/python3"
+
+
+def run_many(jobs, tasks):
+    """tasks: list of (out_dir, [sector args]); runs them `jobs` at a time.
+    Returns {out_dir: exit code}."""
+    pending = list(tasks)
+    running = {}
+    codes = {}
+    while pending or running:
+        while pending and len(running) < jobs:
+            out, args = pending.pop(0)
+            rec = os.path.join(out, "sector.json")
+            if os.path.exists(os.path.join(out, "report", "summary.json")) and \
+                    json.load(open(rec))["params"] == sector.parse_params(args):
+                codes[out] = 0          # already computed with these parameters: reuse
+                continue
+            log = open(out + ".log", "w")
+            running[out] = (subprocess.Popen([PY, os.path.join(ROOT, "dem/sector.py"), "--out", out, "--force"] + args,
+                                             stdout=log, stderr=subprocess.STDOUT), log)
+        for out, (proc, log) in list(running.items()):
+            if proc.poll() is not None:
+                log.close()
+                codes[out] = proc.returncode
+                del running[out]
+        time.sleep(0.5)
+    return codes
+
+
+def asymmetry_at(out_root, freqs, jobs, sector_args, skip):
+    tasks = []
+    for f in freqs:
+        out = os.path.join(out_root, f"f{f:.4f}")
+        tasks.append((out, [f"f={f:.6g}"] + sector_args))
+    codes = run_many(jobs, tasks)
+    res = {}
+    for f, (out, _) in zip(freqs, tasks):
+        if codes[out] != 0:
+            raise RuntimeError(f"sector run at f = {f} failed (exit {codes[out]}); see {out}.log")
+        s = sector_diagnostics.analyse(out, skip_cycles=skip, plots=False)
+        res[f] = s
+    return res
+
+
+def bracket(points):
+    """Adjacent (f_lo, f_hi) with a sign change of A, lowest first; None if none."""
+    fs = sorted(points)
+    for a, b in zip(fs, fs[1:]):
+        if points[a]["asymmetry_deg"] == 0:
+            return a, a
+        if points[a]["asymmetry_deg"] * points[b]["asymmetry_deg"] < 0:
+            return a, b
+    return None
+
+
+def zero_crossing(fa, Aa, fb, Ab):
+    return fa + (fb - fa) * Aa / (Aa - Ab) if Aa != Ab else 0.5 * (fa + fb)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--freqs", default="1.5,2,2.5,3,3.5")
+    ap.add_argument("--rounds", type=int, default=2)
+    ap.add_argument("--jobs", type=int, default=max(1, os.cpu_count() or 1))
+    ap.add_argument("--skip-cycles", type=int, default=1)
+    ap.add_argument("params", nargs="*", help="sector parameters (bed=..., cycles=..., mu=...)")
+    a = ap.parse_args(argv)
+    if any(x.startswith("f=") for x in a.params):
+        print("fcrit: f is what the search varies; give --freqs instead", file=sys.stderr)
+        return 2
+    freqs = sorted(float(x) for x in a.freqs.split(","))
+    if len(freqs) < 2 or freqs[0] <= 0:
+        print("fcrit: --freqs needs at least two positive frequencies", file=sys.stderr)
+        return 2
+    os.makedirs(a.out, exist_ok=True)
+    t0 = time.time()
+    points = asymmetry_at(a.out, freqs, a.jobs, a.params, a.skip_cycles)
+    br = bracket(points)
+    for _ in range(a.rounds):
+        if br is None or br[0] == br[1]:
+            break
+        lo, hi = br
+        new = [lo + (hi - lo) * (k + 1) / (a.jobs + 1) for k in range(a.jobs)]
+        points.update(asymmetry_at(a.out, new, a.jobs, a.params, a.skip_cycles))
+        br = bracket(points)
+    wall = time.time() - t0
+    fs = sorted(points)
+    with open(os.path.join(a.out, "fcrit_sweep.csv"), "w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["f_Hz", "asymmetry_deg", "asymmetry_sem_deg", "mean_e_trans", "wall_s", "particle_steps_per_s"])
+        for f in fs:
+            s = points[f]
+            w.writerow([f"{f:.5g}", f"{s['asymmetry_deg']:.4f}", f"{s['asymmetry_sem_deg']:.4f}",
+                        f"{s['mean_e_trans']:.4g}", f"{s['wall_s']:.1f}", f"{s['particle_steps_per_s']:.4g}"])
+    result = {"params": a.params, "freqs": fs, "asymmetry_deg": [points[f]["asymmetry_deg"] for f in fs],
+              "search_wall_s": wall}
+    if br is None:
+        result.update(f_crit=None, note="no sign change of the asymmetry in the sweep: widen --freqs")
+        print(f"fcrit: no sign change of A over {fs}; widen --freqs")
+    else:
+        lo, hi = br
+        fz = zero_crossing(lo, points[lo]["asymmetry_deg"], hi, points[hi]["asymmetry_deg"])
+        result.update(f_crit=fz, bracket=[lo, hi], uncertainty=0.5 * (hi - lo))
+        print(f"fcrit: f_crit = {fz:.3f} Hz (bracket {lo:.3f}-{hi:.3f} Hz, +- {0.5 * (hi - lo):.3f}); "
+              f"{len(fs)} runs in {wall:.0f} s")
+    json.dump(result, open(os.path.join(a.out, "fcrit.json"), "w"), indent=1)
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    ax.errorbar(fs, [points[f]["asymmetry_deg"] for f in fs], yerr=[points[f]["asymmetry_sem_deg"] for f in fs],
+                fmt="o-")
+    ax.axhline(0, color="0.5", lw=0.7)
+    if result.get("f_crit"):
+        ax.axvline(result["f_crit"], color="C3", lw=0.8, label=f"f_crit = {result['f_crit']:.2f} Hz")
+        ax.legend()
+    ax.set_xlabel("frequency (Hz)")
+    ax.set_ylabel("heap asymmetry A (deg)")
+    ax.set_title("critical-frequency search " + " ".join(a.params), fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(a.out, "fcrit_sweep.png"), dpi=110)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
