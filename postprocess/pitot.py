@@ -145,6 +145,46 @@ def plot(results, path):
     plt.close(fig)
 
 
+def read_line(case, name):
+    """Latest radial line sample: (distance, |U|) from postProcessing/radialLines."""
+    base = os.path.join(case, "postProcessing", "radialLines")
+    if not os.path.isdir(base):
+        return None
+    t = max(os.listdir(base), key=float)
+    path = os.path.join(base, t, f"{name}_U.csv")
+    if not os.path.exists(path):
+        return None
+    dist, speed = [], []
+    with open(path) as f:
+        next(f)
+        for line in f:
+            v = [float(x) for x in line.split(",")]
+            dist.append(v[0])
+            speed.append(mag(v[1:4]))
+    return dist, speed
+
+
+def plot_profiles(results, path):
+    """|U| along the radial cuts (mid depth between blades; in front of the hub), scaled
+    by the tip speed so that rpm can be compared (the thesis: profiles barely change)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, axs = plt.subplots(1, 2, figsize=(10, 4))
+    for ax, name in zip(axs, ("radial_mid_depth", "radial_front")):
+        for j, res in enumerate(results):
+            line = read_line(res["case"], name)
+            if line:
+                ax.plot(line[0], line[1], color=f"C{j}", label=f"{res['rpm']:g} rpm")
+        ax.set_xlabel("distance along the cut (m)")
+        ax.set_ylabel("|U| (m/s)")
+        ax.set_title(name.replace("_", " "))
+        ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", required=True)
@@ -172,6 +212,7 @@ def main(argv=None):
     n_all = sum(len(res["rows"]) for res in results)
     print(f"pitot: {n_pass} of {n_all} reference bands met")
     plot(results, os.path.join(a.out, "pitot.png"))
+    plot_profiles(results, os.path.join(a.out, "radial_profiles.png"))
     if len(results) > 1:
         scaling(results, a.out)
     return 0 if ok else 4
