@@ -1,0 +1,97 @@
+#!/usr/bin/python3
+"""Diagnostics of a chamber DEM run (dem/chamber.py): particle number in the radial
+regions over time, mean swirl (tangential) and axial velocity, and the particles as an
+XDMF time series (meshio) that ParaView opens.
+
+Radial regions (SPEC section 3): Inner r < hub radius + (tip - hub)/3, Middle up to
+hub + 2 (tip - hub)/3, Blade beyond (up to the casing). The thesis separated them by
+the air velocity profile; equal thirds of the blade span are our default.
+
+Usage: chamber_dem.py RUN_DIR MESH_DIR --out DIR
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+import numpy as np
+
+
+def read_frames(path):
+    frames = []
+    with open(path) as f:
+        blocks = f.read().split("ITEM: TIMESTEP\n")[1:]
+    for b in blocks:
+        rows = b.splitlines()
+        step, n = int(rows[0]), int(rows[2])
+        head = rows[7].split()[2:]
+        data = np.loadtxt(rows[8:8 + n], ndmin=2) if n else np.zeros((0, len(head)))
+        frames.append((step, {h: data[:, i] for i, h in enumerate(head)}))
+    return frames
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("run")
+    ap.add_argument("mesh")
+    ap.add_argument("--out", required=True)
+    a = ap.parse_args(argv)
+    os.makedirs(a.out, exist_ok=True)
+    rec = json.load(open(os.path.join(a.run, "chamber.json")))
+    geo = json.load(open(os.path.join(a.mesh, "geometry.json")))["scaled"]
+    Rh, Rt = geo["hub_radius"], geo["blade_tip_radius"]
+    edges = [Rh + (Rt - Rh) / 3, Rh + 2 * (Rt - Rh) / 3]
+    dt = rec["params"]["dt"]
+    frames = read_frames(os.path.join(a.run, "dump.chamber"))
+    rows = []
+    import meshio
+    # XML data keeps the series in one file (meshio 5's HDF5 side file lands in the cwd)
+    with meshio.xdmf.TimeSeriesWriter(os.path.join(a.out, "particles.xdmf"), data_format="XML") as w:
+        pts0 = None
+        for step, fr in frames:
+            x, y, z = fr["x"], fr["y"], fr["z"]
+            r = np.hypot(x, y)
+            vt = (x * fr["vy"] - y * fr["vx"]) / np.maximum(r, 1e-12)
+            zone = np.digitize(r, edges)
+            rows.append({"t": step * dt, "n": len(x), "inner": int((zone == 0).sum()), "middle": int((zone == 1).sum()),
+                         "blade": int((zone == 2).sum()), "mean_swirl_m_per_s": float(vt.mean()) if len(x) else 0.0,
+                         "mean_axial_m_per_s": float(fr["vz"].mean()) if len(x) else 0.0})
+            pts = np.column_stack([x, y, z])
+            if pts0 is None and len(pts):
+                pts0 = pts
+                w.write_points_cells(pts, [("vertex", np.arange(len(pts)).reshape(-1, 1))])
+            if pts0 is not None and len(pts) == len(pts0):
+                w.write_data(step * dt, point_data={"velocity": np.column_stack([fr["vx"], fr["vy"], fr["vz"]]),
+                                                    "position": pts})
+    with open(os.path.join(a.out, "regions.csv"), "w", newline="") as f:
+        wr = csv.DictWriter(f, fieldnames=list(rows[0]))
+        wr.writeheader()
+        wr.writerows(rows)
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    t = [r["t"] for r in rows]
+    fig, ax = plt.subplots(1, 2, figsize=(10, 4))
+    for k in ("inner", "middle", "blade"):
+        ax[0].plot(t, [r[k] for r in rows], label=k)
+    ax[0].set_xlabel("t (s)")
+    ax[0].set_ylabel("particles")
+    ax[0].legend()
+    ax[1].plot(t, [r["mean_swirl_m_per_s"] for r in rows], label="swirl")
+    ax[1].plot(t, [r["mean_axial_m_per_s"] for r in rows], label="axial")
+    ax[1].set_xlabel("t (s)")
+    ax[1].set_ylabel("mean particle velocity (m/s)")
+    ax[1].legend()
+    fig.tight_layout()
+    fig.savefig(os.path.join(a.out, "regions.png"), dpi=100)
+    last = rows[-1]
+    print(f"chamber_dem: t = {last['t']:.4g} s, {last['n']} particles (inner {last['inner']}, middle {last['middle']}, "
+          f"blade {last['blade']}), mean swirl {last['mean_swirl_m_per_s']:.2f} m/s; ParaView: "
+          f"{os.path.join(a.out, 'particles.xdmf')}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
