@@ -19,14 +19,17 @@ class Allrun(unittest.TestCase):
         with tempfile.TemporaryDirectory() as d:
             r = allrun("--list", runs=d)
         self.assertEqual(r.returncode, 0)
-        for s in ("air", "air-sweep", "air-gci"):
+        for s in ("air", "air-sweep", "air-gci", "chamber-air", "sector", "sector-fcrit"):
             self.assertRegex(r.stdout, rf"(?m)^{s}\s+\S")
 
     def test_bad_parameters_refused_before_work(self):
         with tempfile.TemporaryDirectory() as d:
-            for arg, needle in (("rpm=-1", "rpm"), ("blade_tip_radius=0.5", "blade_tip_radius"),
-                                ("colour=red", "no parameter 'colour'")):
-                r = allrun("air", arg, runs=d)
+            for scene, arg, needle in (("air", "rpm=-1", "rpm"), ("air", "blade_tip_radius=0.5", "blade_tip_radius"),
+                                       ("air", "colour=red", "no parameter 'colour'"),
+                                       ("chamber-air", "seed=5", "seed"), ("sector", "bed=ternary", "bed"),
+                                       ("sector", "steps_per_contact=1", "steps_per_contact"),
+                                       ("sector-fcrit", "freqs=2", "freqs")):
+                r = allrun(scene, arg, runs=d)
                 self.assertEqual(r.returncode, 2, r.stdout + r.stderr)
                 self.assertIn(needle, r.stderr)
             self.assertEqual(os.listdir(d), [])
