@@ -40,8 +40,8 @@ TetLocator::TetLocator(const TetMesh& mesh, double tolerance) : mesh_(mesh), tol
     const double det = dot(a, cross(b, c));
     if (std::abs(det) < 1e-300) throw std::runtime_error("TetLocator: degenerate tet " + std::to_string(t));
     const Vec3 r0 = cross(b, c), r1 = cross(c, a), r2 = cross(a, b);
-    inv_[t] = {r0[0] / det, r0[1] / det, r0[2] / det, r1[0] / det, r1[1] / det,
-               r1[2] / det, r2[0] / det, r2[1] / det, r2[2] / det};
+    inv_[t] = {r0[0] / det, r0[1] / det, r0[2] / det, r1[0] / det, r1[1] / det, r1[2] / det,
+               r2[0] / det, r2[1] / det, r2[2] / det, p0[0],       p0[1],       p0[2]};
   }
   // face neighbours
   neighbour_.assign(nt, {-1, -1, -1, -1});
@@ -111,8 +111,8 @@ TetLocator::TetLocator(const TetMesh& mesh, double tolerance) : mesh_(mesh), tol
 }
 
 void TetLocator::barycentric(int t, const Vec3& x, std::array<double, 4>& b) const {
-  const Vec3 d = x - mesh_.points[mesh_.tets[t][0]];
   const auto& m = inv_[t];
+  const Vec3 d{x[0] - m[9], x[1] - m[10], x[2] - m[11]};
   b[1] = m[0] * d[0] + m[1] * d[1] + m[2] * d[2];
   b[2] = m[3] * d[0] + m[4] * d[1] + m[5] * d[2];
   b[3] = m[6] * d[0] + m[7] * d[1] + m[8] * d[2];
