@@ -15,6 +15,9 @@ import subprocess
 import sys
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "postprocess"))
+import keyvalue  # noqa: E402
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DRIVER = os.path.join(os.environ.get("DRYCOAT_BUILD", os.path.join(ROOT, "build")), "coupling", "liggghts",
                       "drycoat-liggghts")
@@ -26,28 +29,11 @@ CHOICES = {"interpolation": ("nearest", "cell", "linear"), "frame": ("mrf", "sta
 PRIMES = (15485863, 15485867, 32452843, 32452867, 49979687, 49979693, 67867967, 67867979, 86028121, 86028157)
 
 
-class ParamError(ValueError):
-    pass
+ParamError = keyvalue.ParamError
 
 
 def parse_params(pairs):
-    p = dict(DEFAULTS)
-    for item in pairs:
-        k, _, v = item.partition("=")
-        if k not in DEFAULTS:
-            raise ParamError(f"unknown chamber-DEM parameter '{k}'; known: {', '.join(DEFAULTS)}")
-        if k in CHOICES:
-            if v not in CHOICES[k]:
-                raise ParamError(f"{k}={v}: accepted values are {', '.join(CHOICES[k])}")
-            p[k] = v
-            continue
-        try:
-            p[k] = int(v) if isinstance(DEFAULTS[k], int) else float(v)
-        except ValueError:
-            raise ParamError(f"{k}={v}: must be a number in {list(RANGES[k])}")
-    for k, (lo, hi) in RANGES.items():
-        if not (lo <= p[k] <= hi):
-            raise ParamError(f"{k}={p[k]}: accepted range is [{lo}, {hi}]")
+    p = keyvalue.parse_key_values(pairs, DEFAULTS, RANGES, CHOICES, what="chamber-DEM parameter")
     if p["seed"] not in PRIMES:
         raise ParamError(f"seed={p['seed']}: LIGGGHTS wants a prime > 10000, e.g. one of {PRIMES[:4]}")
     return p

@@ -41,6 +41,9 @@ import subprocess
 import sys
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "postprocess"))
+import keyvalue  # noqa: E402
+
 BEDS = {
     # SPEC.md section 5 table
     "unary": {"R1": 0.010, "R2": 0.030, "psi_deg": 60.0, "theta0_deg": 30.0,
@@ -61,32 +64,13 @@ RANGES = {"f": (0.05, 20.0), "cycles": (0.0, 1000.0), "settle": (0.0, 100.0), "s
           "density": (10.0, 50000.0), "steps_per_contact": (5, 1000), "stiffness_scale": (1e-3, 1e3),
           "damping_scale": (0.0, 100.0), "mu": (-1.0, 10.0), "mu_wall": (-1.0, 10.0), "n_scale": (1e-4, 10.0),
           "dumps_per_cycle": (4, 10000), "theta0_deg": (-1.0, 89.0), "nprocs": (1, 64), "g": (0.0, 1000.0), "v_init": (0.0, 1e4)}
-PRIMES = [15485863, 15485867, 32452843, 32452867, 49979687, 49979693, 67867967, 67867979]
 
 
-class ParamError(ValueError):
-    pass
+ParamError = keyvalue.ParamError
 
 
 def parse_params(pairs):
-    p = dict(DEFAULTS)
-    for item in pairs:
-        k, _, v = item.partition("=")
-        if k not in DEFAULTS:
-            raise ParamError(f"unknown sector parameter '{k}'; known: {', '.join(DEFAULTS)}")
-        if k == "bed":
-            if v not in BEDS:
-                raise ParamError(f"bed={v}: accepted values are {', '.join(BEDS)}")
-            p[k] = v
-            continue
-        try:
-            p[k] = int(v) if isinstance(DEFAULTS[k], int) else float(v)
-        except ValueError:
-            raise ParamError(f"{k}={v}: must be a number in {list(RANGES[k])}")
-    for k, (lo, hi) in RANGES.items():
-        if not (lo <= p[k] <= hi):
-            raise ParamError(f"{k}={p[k]}: accepted range is [{lo}, {hi}]")
-    return p
+    return keyvalue.parse_key_values(pairs, DEFAULTS, RANGES, {"bed": tuple(BEDS)}, what="sector parameter")
 
 
 def bed_setup(p):

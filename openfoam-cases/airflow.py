@@ -25,6 +25,9 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import foamrun  # noqa: E402
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "postprocess"))
+import keyvalue  # noqa: E402
+
 TEMPLATE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "hybridizer-mrf")
 
 DEFAULTS = {"rpm": 5000.0, "nprocs": 2, "max_iter": 2000, "tol_p": 2e-3, "tol_U": 2e-4,
@@ -34,24 +37,11 @@ RANGES = {"rpm": (100.0, 30000.0), "nprocs": (1, 64), "max_iter": (10, 100000),
           "nu": (1e-7, 1e-3), "rho": (0.01, 100.0)}
 
 
-class ParamError(ValueError):
-    pass
+ParamError = keyvalue.ParamError
 
 
 def parse_params(pairs):
-    p = dict(DEFAULTS)
-    for item in pairs:
-        k, _, v = item.partition("=")
-        if k not in DEFAULTS:
-            raise ParamError(f"unknown air-field parameter '{k}'; known: {', '.join(DEFAULTS)}")
-        try:
-            p[k] = int(v) if isinstance(DEFAULTS[k], int) else float(v)
-        except ValueError:
-            raise ParamError(f"{k}={v}: must be a number in {list(RANGES[k])}")
-    for k, (lo, hi) in RANGES.items():
-        if not (lo <= p[k] <= hi):
-            raise ParamError(f"{k}={p[k]}: accepted range is [{lo}, {hi}]")
-    return p
+    return keyvalue.parse_key_values(pairs, DEFAULTS, RANGES, None, what="air-field parameter")
 
 
 def omega(rpm):

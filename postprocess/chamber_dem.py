@@ -18,18 +18,8 @@ import sys
 
 import numpy as np
 
-
-def read_frames(path):
-    frames = []
-    with open(path) as f:
-        blocks = f.read().split("ITEM: TIMESTEP\n")[1:]
-    for b in blocks:
-        rows = b.splitlines()
-        step, n = int(rows[0]), int(rows[2])
-        head = rows[7].split()[2:]
-        data = np.loadtxt(rows[8:8 + n], ndmin=2) if n else np.zeros((0, len(head)))
-        frames.append((step, {h: data[:, i] for i, h in enumerate(head)}))
-    return frames
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from liggghts_dump import read_dump  # noqa: E402
 
 
 def main(argv=None):
@@ -44,7 +34,7 @@ def main(argv=None):
     Rh, Rt = geo["hub_radius"], geo["blade_tip_radius"]
     edges = [Rh + (Rt - Rh) / 3, Rh + 2 * (Rt - Rh) / 3]
     dt = rec["params"]["dt"]
-    frames = read_frames(os.path.join(a.run, "dump.chamber"))
+    frames = read_dump(os.path.join(a.run, "dump.chamber"))
     rows = []
     import meshio
     # XML data keeps the series in one file (meshio 5's HDF5 side file lands in the cwd)

@@ -31,22 +31,10 @@ import sys
 
 import numpy as np
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from liggghts_dump import read_dump  # noqa: E402,F401  (also used by the tests)
+
 ALPHA = 5.0
-
-
-def read_dump(path):
-    """LIGGGHTS custom dump -> list of (step, columns dict of numpy arrays)."""
-    frames = []
-    with open(path) as f:
-        lines = f.read().split("ITEM: TIMESTEP\n")[1:]
-    for block in lines:
-        rows = block.splitlines()
-        step = int(rows[0])
-        n = int(rows[2])
-        header = rows[7].split()[2:]
-        data = np.loadtxt(rows[8:8 + n], ndmin=2) if n else np.zeros((0, len(header)))
-        frames.append((step, {h: data[:, i] for i, h in enumerate(header)}))
-    return frames
 
 
 def container_angle(t, theta0_deg, f):
