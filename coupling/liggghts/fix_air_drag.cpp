@@ -9,6 +9,7 @@
 #include <mpi.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <stdexcept>
@@ -142,8 +143,29 @@ void FixAirDrag::post_force(int) {
     if (st.implicit) n_implicit_ += 1;
   }
   cum_outside_ += n_outside_;
+  cum_sampled_ += n_sampled_;
+  cum_implicit_ += n_implicit_;
+  cum_re_ += sum_re_;
+  if (max_re_ > run_max_re_) run_max_re_ = max_re_;
   if (outside_is_error_ && n_outside_ > 0)
     error->one(FLERR, "fix air/drag: a particle lies outside the air field (outside error)");
+}
+
+// End-of-run summary in the log: what the statistics vector says, over the whole run.
+void FixAirDrag::post_run() {
+  double loc[4] = {cum_sampled_, cum_outside_, cum_implicit_, cum_re_}, glob[4], mx;
+  MPI_Allreduce(loc, glob, 4, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(&run_max_re_, &mx, 1, MPI_DOUBLE, MPI_MAX, world);
+  if (comm->me != 0) return;
+  const double inside = glob[0] - glob[1];
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "fix air/drag summary: %.0f particle-steps sampled, %.0f outside the field (%.3g %%), "
+                "mean Re %.4g, max Re %.4g, implicit drag update for %.3g %% of particle-steps\n",
+                glob[0], glob[1], glob[0] > 0 ? 100.0 * glob[1] / glob[0] : 0.0, inside > 0 ? glob[3] / inside : 0.0,
+                mx, inside > 0 ? 100.0 * glob[2] / inside : 0.0);
+  if (screen) fputs(buf, screen);
+  if (logfile) fputs(buf, logfile);
 }
 
 void FixAirDrag::reduce_stats() {

@@ -19,6 +19,7 @@ class FixAirDrag : public Fix {
   void init() override;
   void setup(int) override;
   void post_force(int) override;
+  void post_run() override;
   double compute_vector(int) override;
   // per-particle sampling cache (last tets) travels with the particles
   void grow_arrays(int) override;
@@ -37,7 +38,7 @@ class FixAirDrag : public Fix {
   std::vector<drycoat::SampleState> state_;
   // statistics of the last step (local) and cumulative (local)
   double n_sampled_ = 0, n_outside_ = 0, n_implicit_ = 0, sum_re_ = 0, max_re_ = 0;
-  double cum_outside_ = 0;
+  double cum_outside_ = 0, cum_sampled_ = 0, cum_implicit_ = 0, cum_re_ = 0, run_max_re_ = 0;
   double stats_[7] = {0, 0, 0, 0, 0, 0, 0};
   bigint stats_step_ = -1;
   void reduce_stats();

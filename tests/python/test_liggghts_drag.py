@@ -43,6 +43,9 @@ class SingleParticle(unittest.TestCase):
 
     def test_stokes(self):          # Re = 0.67
         self.check_regime("stokes", 20e-6, 2500, 0.5, 1e-5, 600, 0.01)
+        _, out = self.run_case(20e-6, 2500, 0.5, 1e-5, 10)
+        self.assertIn("0 outside the field", out)
+        self.assertIn("max Re 0.6667", out)
 
     def test_intermediate(self):    # Re 267 -> 60
         self.check_regime("intermediate", 400e-6, 5000, 10.0, 1e-5, 20000, 0.01)
@@ -59,6 +62,7 @@ class SingleParticle(unittest.TestCase):
             self.assertLessEqual(vx, 0.01 * (1 + 1e-9))
             self.assertGreaterEqual(vx, 0.0)
         self.assertAlmostEqual(rows[-1][1], 0.01, places=9)
+        self.assertIn("implicit drag update for 100 % of particle-steps", out)
 
     def test_explicit_at_dt_over_tau_100_diverges_and_is_reported(self):
         # explicit drag at dt = 100 tau amplifies the slip 99x per step: the particle is
