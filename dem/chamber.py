@@ -4,7 +4,7 @@ turning at the air field's rpm and fix air/drag sampling the converged OpenFOAM 
 (one-way coupling). The walls are the STL files of the same Gmsh model as the CFD mesh.
 
 Usage: chamber.py --mesh MESH_DIR --case CFD_CASE --out DIR [n=200 d=75e-6 rho=2500
-       t_end=0.01 dt=2e-6 seed=49979687 drag=1 interpolation=linear frame=mrf dem_nprocs=1]
+       t_end=0.01 dt=2e-6 seed=1 drag=1 interpolation=linear frame=mrf dem_nprocs=1]
 Writes dump.chamber (id x y z vx vy vz), log.liggghts and chamber.json.
 """
 import argparse
@@ -21,22 +21,46 @@ import keyvalue  # noqa: E402
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DRIVER = os.path.join(os.environ.get("DRYCOAT_BUILD", os.path.join(ROOT, "build")), "coupling", "liggghts",
                       "drycoat-liggghts")
-DEFAULTS = {"n": 200, "d": 75e-6, "rho": 2500.0, "t_end": 0.01, "dt": 2e-6, "seed": 49979687, "drag": 1,
+DEFAULTS = {"n": 200, "d": 75e-6, "rho": 2500.0, "t_end": 0.01, "dt": 2e-6, "seed": 1, "drag": 1,
             "interpolation": "linear", "frame": "mrf", "dem_nprocs": 1, "dumps": 20}
 RANGES = {"n": (1, 10 ** 6), "d": (1e-6, 5e-3), "rho": (10.0, 30000.0), "t_end": (1e-6, 100.0),
-          "dt": (1e-9, 1e-3), "seed": (10001, 2 ** 31 - 1), "drag": (0, 1), "dem_nprocs": (1, 64), "dumps": (1, 10000)}
+          "dt": (1e-9, 1e-3), "seed": (0, 2 ** 31 - 1), "drag": (0, 1), "dem_nprocs": (1, 64), "dumps": (1, 10000)}
 CHOICES = {"interpolation": ("nearest", "cell", "linear"), "frame": ("mrf", "stationary", "sector")}
-PRIMES = (15485863, 15485867, 32452843, 32452867, 49979687, 49979693, 67867967, 67867979, 86028121, 86028157)
+START_REGION = {"r_max": 0.022, "z_min": 0.030, "z_max": 0.036}   # in front of the hub, unscaled (m)
+
+
+def write_start_positions(path, n, d, seed, scale=1.0):
+    """n particle centres in front of the hub (r < r_max, z_min < z < z_max, scaled),
+    at least 2 d apart, as LIGGGHTS create_atoms lines. Deterministic for a seed."""
+    import random
+    rng = random.Random(seed)
+    R = START_REGION["r_max"] * scale
+    z0, z1 = START_REGION["z_min"] * scale, START_REGION["z_max"] * scale
+    pts, tries, cells = [], 0, {}
+    h = 2 * d                      # hash cells of the minimum spacing: neighbours are in 27 cells
+    while len(pts) < n:
+        tries += 1
+        if tries > 1000 * n:
+            raise ParamError(f"n={n}: that many particles of d={d} do not fit the start region")
+        x, y, z = rng.uniform(-R, R), rng.uniform(-R, R), rng.uniform(z0 + d, z1 - d)
+        if x * x + y * y > (R - d) ** 2:
+            continue
+        key = (int(x // h), int(y // h), int(z // h))
+        near = (q for i in (-1, 0, 1) for j in (-1, 0, 1) for k in (-1, 0, 1)
+                for q in cells.get((key[0] + i, key[1] + j, key[2] + k), ()))
+        if all((x - a) ** 2 + (y - b) ** 2 + (z - c) ** 2 > h * h for a, b, c in near):
+            pts.append((x, y, z))
+            cells.setdefault(key, []).append((x, y, z))
+    with open(path, "w") as f:
+        for x, y, z in pts:
+            f.write(f"create_atoms 1 single {x:.12g} {y:.12g} {z:.12g} units box\n")
 
 
 ParamError = keyvalue.ParamError
 
 
 def parse_params(pairs):
-    p = keyvalue.parse_key_values(pairs, DEFAULTS, RANGES, CHOICES, what="chamber-DEM parameter")
-    if p["seed"] not in PRIMES:
-        raise ParamError(f"seed={p['seed']}: LIGGGHTS wants a prime > 10000, e.g. one of {PRIMES[:4]}")
-    return p
+    return keyvalue.parse_key_values(pairs, DEFAULTS, RANGES, CHOICES, what="chamber-DEM parameter")
 
 
 def main(argv=None):
@@ -62,9 +86,11 @@ def main(argv=None):
     if p["drag"] == 1:
         script = script.replace("interpolation linear frame mrf", f"interpolation {p['interpolation']} frame {p['frame']}")
     open(os.path.join(a.out, "in.chamber"), "w").write(script)
+    geo = json.load(open(os.path.join(a.mesh, "geometry.json")))
+    write_start_positions(os.path.join(a.out, "atoms.in"), p["n"], p["d"], p["seed"], geo["params"]["scale"])
     var = {"case": os.path.abspath(a.case), "rotor_stl": os.path.abspath(os.path.join(a.mesh, "rotor.stl")),
-           "chamber_stl": os.path.abspath(os.path.join(a.mesh, "chamber.stl")), "rpm": conv["rpm"], "n": p["n"],
-           "d": p["d"], "rho": p["rho"], "dt": p["dt"], "nsteps": nsteps, "seed": p["seed"], "dump": "dump.chamber",
+           "chamber_stl": os.path.abspath(os.path.join(a.mesh, "chamber.stl")), "rpm": conv["rpm"], "atoms": "atoms.in",
+           "d": p["d"], "rho": p["rho"], "dt": p["dt"], "nsteps": nsteps, "dump": "dump.chamber",
            "drag": p["drag"], "thermo_every": every, "dump_every": every}
     cmd = ["stdbuf", "-o0", "mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "core", "-np",
            str(p["dem_nprocs"]), DRIVER, "-in", "in.chamber", "-log", "log.liggghts"]

@@ -14,11 +14,13 @@ from common import ROOT, liggghts  # noqa: E402
 
 
 def loop_time(case, mesh, n, steps, drag):
+    import chamber
     with tempfile.TemporaryDirectory() as tmp:
+        chamber.write_start_positions(os.path.join(tmp, "atoms.in"), n, 75e-6, seed=1)
         r = liggghts(os.path.join(ROOT, "dem/in.chamber_air"),
                      {"case": case, "rotor_stl": os.path.join(mesh, "rotor.stl"),
-                      "chamber_stl": os.path.join(mesh, "chamber.stl"), "rpm": 5000, "n": n, "d": 75e-6,
-                      "rho": 2500, "dt": 2e-6, "nsteps": steps, "seed": 49979687, "dump": os.path.join(tmp, "d"),
+                      "chamber_stl": os.path.join(mesh, "chamber.stl"), "rpm": 5000, "atoms": "atoms.in",
+                      "d": 75e-6, "rho": 2500, "dt": 2e-6, "nsteps": steps, "dump": os.path.join(tmp, "d"),
                       "drag": drag, "thermo_every": steps, "dump_every": steps}, cwd=tmp)
     times = [float(x) for x in re.findall(r"Loop time of ([0-9.eE+-]+)", r.stdout)]
     return times[-1]

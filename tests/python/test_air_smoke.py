@@ -73,12 +73,14 @@ class AirSmoke(unittest.TestCase):
 
     def dem(self, nprocs, nsteps, drag=1, n=200, dt=2e-6):
         from common import liggghts
+        import chamber
         out = tempfile.mkdtemp(dir=self.tmp)
         dump = os.path.join(out, "dump.txt")
+        chamber.write_start_positions(os.path.join(out, "atoms.in"), n, 75e-6, seed=1)
         r = liggghts(os.path.join(ROOT, "dem/in.chamber_air"),
                      {"case": self.case, "rotor_stl": os.path.join(self.mesh, "rotor.stl"),
-                      "chamber_stl": os.path.join(self.mesh, "chamber.stl"), "rpm": 5000, "n": n, "d": 75e-6,
-                      "rho": 2500, "dt": dt, "nsteps": nsteps, "seed": 49979687, "dump": dump, "drag": drag,
+                      "chamber_stl": os.path.join(self.mesh, "chamber.stl"), "rpm": 5000, "atoms": "atoms.in",
+                      "d": 75e-6, "rho": 2500, "dt": dt, "nsteps": nsteps, "dump": dump, "drag": drag,
                       "thermo_every": nsteps, "dump_every": nsteps}, nprocs=nprocs, cwd=out)
         return read_last_frame(dump), r.stdout
 

@@ -26,7 +26,7 @@ class Allrun(unittest.TestCase):
         with tempfile.TemporaryDirectory() as d:
             for scene, arg, needle in (("air", "rpm=-1", "rpm"), ("air", "blade_tip_radius=0.5", "blade_tip_radius"),
                                        ("air", "colour=red", "no parameter 'colour'"),
-                                       ("chamber-air", "seed=5", "seed"), ("sector", "bed=ternary", "bed"),
+                                       ("chamber-air", "interpolation=cubic", "interpolation"), ("sector", "bed=ternary", "bed"),
                                        ("sector", "steps_per_contact=1", "steps_per_contact"),
                                        ("sector-fcrit", "freqs=2", "freqs")):
                 r = allrun(scene, arg, runs=d)
