@@ -71,12 +71,12 @@ class AirSmoke(unittest.TestCase):
         self.assertTrue(lines)
 
 
-    def dem(self, nprocs, nsteps, drag=1, n=200, dt=2e-6):
+    def dem(self, nprocs, nsteps, drag=1, n=200, dt=2e-7, start="front_gap"):
         from common import liggghts
         import chamber
         out = tempfile.mkdtemp(dir=self.tmp)
         dump = os.path.join(out, "dump.txt")
-        chamber.write_start_positions(os.path.join(out, "atoms.in"), n, 75e-6, seed=1)
+        chamber.write_start_positions(os.path.join(out, "atoms.in"), n, 75e-6, seed=1, region=start)
         r = liggghts(os.path.join(ROOT, "dem/in.chamber_air"),
                      {"case": self.case, "rotor_stl": os.path.join(self.mesh, "rotor.stl"),
                       "chamber_stl": os.path.join(self.mesh, "chamber.stl"), "rpm": 5000, "atoms": "atoms.in",
@@ -85,14 +85,24 @@ class AirSmoke(unittest.TestCase):
         return read_last_frame(dump), r.stdout
 
     def test_particles_pick_up_the_swirl(self):
-        # light particles (75 um, 2500 kg/m3, tau ~ 10 ms) released at rest in front of the hub
-        frame, out = self.dem(1, 5000)
+        # light particles (75 um, 2500 kg/m3, tau ~ 10 ms) released at rest in the gap in
+        # front of the blades: after 2 ms with the drag they swirl with the air (in the
+        # rotor's sense, +z); without it they do not
+        frame, out = self.dem(1, 10000)
+        still, _ = self.dem(1, 10000, drag=0)
         self.assertEqual(len(frame), 200, "particles lost")
-        vt = [(x * vy - y * vx) / math.hypot(x, y) for x, y, z, vx, vy, vz in frame.values()]
-        mean_vt = sum(vt) / len(vt)
-        self.assertGreater(mean_vt, 1.0, f"mean swirl velocity {mean_vt} m/s after 10 ms")
-        self.assertGreater(sum(v > 0 for v in vt) / len(vt), 0.8)
+
+        def swirl(fr):
+            vt = [(x * vy - y * vx) / math.hypot(x, y) for x, y, z, vx, vy, vz in fr.values()]
+            return sum(vt) / len(vt), sum(v > 0 for v in vt) / len(vt)
+        mean_vt, share = swirl(frame)
+        print(f"\nmean swirl after 2 ms: {mean_vt:.3f} m/s with drag ({100 * share:.0f} % positive), "
+              f"{swirl(still)[0]:.2e} m/s without")
+        self.assertGreater(mean_vt, 0.5)
+        self.assertGreater(share, 0.8)
+        self.assertLess(abs(swirl(still)[0]), 0.05 * mean_vt)
         self.assertIn("fix air/drag: OpenFOAM field", out)
+        self.assertIn("0 outside the field", out)
 
     def test_sampling_a_known_field_on_the_real_case(self):
         # write U = A x + b (cell centres and boundary face centres from writeCellCentres)
