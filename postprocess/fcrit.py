@@ -65,7 +65,7 @@ def asymmetry_at(out_root, freqs, jobs, sector_args, skip):
     for f, (out, _) in zip(freqs, tasks):
         if codes[out] != 0:
             raise RuntimeError(f"sector run at f = {f} failed (exit {codes[out]}); see {out}.log")
-        s = sector_diagnostics.analyse(out, skip_cycles=skip, plots=False)
+        s = sector_diagnostics.analyse(out, skip_cycles=skip, plots=True)
         res[f] = s
     return res
 
