@@ -24,7 +24,8 @@ def run_sector(out, *pairs):
                        text=True, timeout=1200)
     if r.returncode != 0:
         raise AssertionError(r.stdout + r.stderr)
-    return json.load(open(os.path.join(out, "sector.json")))
+    with open(os.path.join(out, "sector.json")) as f:
+        return json.load(f)
 
 
 class Parameters(unittest.TestCase):
@@ -72,7 +73,7 @@ class ContainerMotion(unittest.TestCase):
                              "dumps_per_cycle=8")
             files = sorted(glob.glob(os.path.join(d, "walls_*.stl")), key=lambda f: int(f.split("_")[-1][:-4]))
             import meshio
-            worst = worst_lag = 0.0
+            worst = worst_ahead = 0.0
             first_cycle = last_cycle = 0.0
             for f in files:
                 step = int(f.split("_")[-1][:-4])
@@ -81,22 +82,24 @@ class ContainerMotion(unittest.TestCase):
                 ang = math.atan2(cx, -cy)
                 t = step * rec["dt"]
                 exact = math.radians(30.0) * math.sin(2 * math.pi * 10 * t)
-                lagged = math.radians(30.0) * math.sin(2 * math.pi * 10 * (t - rec["dt"]))
+                # the mesh is moved in the step's first half: at a dump it already stands where
+                # the formula puts it one step later
+                ahead = math.radians(30.0) * math.sin(2 * math.pi * 10 * (t + rec["dt"]))
                 worst = max(worst, abs(ang - exact))
-                worst_lag = max(worst_lag, abs(ang - lagged))
+                worst_ahead = max(worst_ahead, abs(ang - ahead))
                 if t * 10 <= 1:
-                    first_cycle = max(first_cycle, abs(ang - lagged))
+                    first_cycle = max(first_cycle, abs(ang - ahead))
                 if t * 10 >= 19:
-                    last_cycle = max(last_cycle, abs(ang - lagged))
+                    last_cycle = max(last_cycle, abs(ang - ahead))
             step_angle = math.radians(30.0) * 2 * math.pi * 10 * rec["dt"]
             print(f"\nriggle over 20 cycles: max |theta - theta0 sin(2 pi f t)| = {math.degrees(worst):.3g} deg "
-                  f"(one step of phase = {math.degrees(step_angle):.3g} deg); against theta(t - dt): "
-                  f"{math.degrees(worst_lag):.3g} deg (cycle 1: {math.degrees(first_cycle):.3g}, "
+                  f"(one step of phase = {math.degrees(step_angle):.3g} deg); against theta(t + dt): "
+                  f"{math.degrees(worst_ahead):.3g} deg (cycle 1: {math.degrees(first_cycle):.3g}, "
                   f"cycle 20: {math.degrees(last_cycle):.3g})")
             self.assertGreater(len(files), 100)
-            # the mesh lags the formula by exactly one step and does not drift
+            # the mesh leads the formula by exactly one step and does not drift
             self.assertLess(worst, 1.05 * step_angle)
-            self.assertLess(math.degrees(worst_lag), 1e-3)
+            self.assertLess(math.degrees(worst_ahead), 1e-3)
 
 
 class Contacts(unittest.TestCase):
