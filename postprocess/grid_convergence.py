@@ -89,15 +89,18 @@ def main(argv=None):
         for q, phi, g in rows:
             w.writerow([q, f"{phi[2]:.4f}", f"{phi[1]:.4f}", f"{phi[0]:.4f}", f"{g['r21']:.4f}", f"{g['r32']:.4f}",
                         f"{g['p']:.4f}", f"{g['phi_ext']:.4f}", f"{100 * g['gci_fine']:.3f}", g["oscillatory"]])
-    # error against run time: relative error of each level w.r.t. the extrapolated value
-    print(f"\n{'mesh':8s} {'cells':>8} {'iterations':>10} {'wall_s':>8} {'status':>14}  mean |error| vs Richardson")
+    # error against run time: relative error of each level w.r.t. the extrapolated value,
+    # over the quantities whose extrapolation is credible (monotone, 0.5 <= p <= 4)
+    credible = [(q, g) for q, _, g in rows if not g["oscillatory"] and 0.5 <= g["p"] <= 4 and g["phi_ext"]]
+    print(f"\nRichardson-credible quantities: {', '.join(q for q, _ in credible) or 'none'}")
+    print(f"{'mesh':8s} {'cells':>8} {'iterations':>10} {'wall_s':>8} {'status':>14}  mean |error| vs Richardson")
     with open(os.path.join(a.out, "error_vs_walltime.csv"), "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["mesh", "cells", "h_m", "iterations", "solver_wall_s", "status", "mean_rel_error"])
+        w.writerow(["mesh", "cells", "h_m", "iterations", "solver_wall_s", "status", "mean_rel_error_credible"])
         pts = []
         for lv, i in (("coarse", coarse), ("medium", med), ("fine", fine)):
-            errs = [abs(i["values"][q] - g["phi_ext"]) / abs(g["phi_ext"]) for q, _, g in rows if g["phi_ext"]]
-            e = sum(errs) / len(errs)
+            errs = [abs(i["values"][q] - g["phi_ext"]) / abs(g["phi_ext"]) for q, g in credible]
+            e = sum(errs) / len(errs) if errs else float("nan")
             pts.append((i["wall_s"], e, lv))
             w.writerow([lv, i["cells"], f"{i['h']:.5g}", i["iterations"], f"{i['wall_s']:.1f}", i["status"], f"{e:.5f}"])
             print(f"{lv:8s} {i['cells']:8d} {i['iterations']:10d} {i['wall_s']:8.1f} {i['status']:>14}  {100 * e:.2f}%")

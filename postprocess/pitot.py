@@ -213,7 +213,7 @@ def main(argv=None):
     print(f"pitot: {n_pass} of {n_all} reference bands met")
     plot(results, os.path.join(a.out, "pitot.png"))
     plot_profiles(results, os.path.join(a.out, "radial_profiles.png"))
-    if len(results) > 1:
+    if len({r["rpm"] for r in results}) > 1:      # a speed sweep, not a mesh study
         scaling(results, a.out)
     return 0 if ok else 4
 
