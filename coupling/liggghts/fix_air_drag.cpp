@@ -197,14 +197,16 @@ void FixAirDrag::copy_arrays(int i, int j, int) { state_[j] = state_[i]; }
 int FixAirDrag::pack_exchange(int i, double *buf) {
   buf[0] = state_[i].lab_tet;
   buf[1] = state_[i].rotor_tet;
-  return 2;
+  buf[2] = state_[i].in_zone ? 1.0 : 0.0;
+  return 3;
 }
 
 int FixAirDrag::unpack_exchange(int nlocal, double *buf) {
   if (static_cast<int>(state_.size()) <= nlocal) state_.resize(nlocal + 1);
   state_[nlocal].lab_tet = static_cast<int>(buf[0]);
   state_[nlocal].rotor_tet = static_cast<int>(buf[1]);
-  return 2;
+  state_[nlocal].in_zone = buf[2] != 0.0;
+  return 3;
 }
 
 double FixAirDrag::memory_usage() { return static_cast<double>(state_.size() * sizeof(drycoat::SampleState)); }

@@ -58,6 +58,13 @@ Sample MeshFieldSampler::at(const Vec3& x, int& hint) const {
 
 Sample MeshFieldSampler::sample(const Vec3& x, double t, SampleState& st) const {
   if (frame_.mode == FrameMode::Stationary || !zone_.present) return at(x, st.lab_tet);
+  // The zone is a body of revolution about the axis, so "in the zone" is the same in both
+  // frames (up to the cell layer on its boundary). Try the frame the particle was in last
+  // time first: one locate per particle and step unless it crossed the zone boundary.
+  if (!st.in_zone) {
+    Sample s = at(x, st.lab_tet);
+    if (!s.inside || !s.in_zone) return s;      // outside the rotating zone: the field as solved
+  }
   // rotor-frame position: undo the rotor's rotation since the field was frozen
   double a = zone_.omega * t + frame_.phase;
   const Vec3 rel = x - zone_.origin;
@@ -75,10 +82,12 @@ Sample MeshFieldSampler::sample(const Vec3& x, double t, SampleState& st) const 
   }
   Sample s = at(zone_.origin + xr, st.rotor_tet);
   if (s.inside && s.in_zone) {
+    st.in_zone = true;
     s.U = rotate(s.U, zone_.axis, a);
     return s;
   }
-  return at(x, st.lab_tet);   // outside the rotating zone: the field as solved
+  st.in_zone = false;
+  return at(x, st.lab_tet);   // left the zone (or the zone's boundary layer): lab frame
 }
 
 std::string MeshFieldSampler::describe() const {

@@ -19,6 +19,7 @@ namespace drycoat {
 struct SampleState {
   int lab_tet = -1;     // last tet found for the lab-frame position
   int rotor_tet = -1;   // last tet found for the rotor-frame position
+  bool in_zone = false; // where the particle was last time: that frame is tried first
 };
 
 struct Sample {
