@@ -129,8 +129,6 @@ int TetLocator::locate_global(const Vec3& x, std::array<double, 4>* bary) const 
   }
   const size_t bin = (static_cast<size_t>(ijk[2]) * n_[1] + ijk[1]) * n_[0] + ijk[0];
   std::array<double, 4> b;
-  int best = -1;
-  double best_min = -1e300;
   for (int i = bin_start_[bin]; i < bin_start_[bin + 1]; ++i) {
     const int t = bin_items_[i];
     barycentric(t, x, b);
@@ -139,9 +137,7 @@ int TetLocator::locate_global(const Vec3& x, std::array<double, 4>* bary) const 
       if (bary) *bary = b;
       return t;
     }
-    if (mn > best_min) best_min = mn, best = t;
   }
-  (void)best;
   return -1;
 }
 

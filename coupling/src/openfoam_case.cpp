@@ -219,7 +219,6 @@ OpenFoamField read_openfoam_case(const std::string& case_dir, double time) {
   for (vtkIdType c = 0; c < nc; ++c) {
     cu->GetTuple(c, f.cell_U[c].data());
     vtkCell* cell = grid->GetCell(c);
-    const int owner = parent ? static_cast<int>(parent->GetTuple1(c)) : static_cast<int>(c);
     if (cell->GetCellType() == VTK_TETRA) {
       m.tets.push_back({static_cast<int>(cell->GetPointId(0)), static_cast<int>(cell->GetPointId(1)),
                         static_cast<int>(cell->GetPointId(2)), static_cast<int>(cell->GetPointId(3))});
@@ -232,7 +231,6 @@ OpenFoamField read_openfoam_case(const std::string& case_dir, double time) {
         m.tet_cell.push_back(static_cast<int>(c));
       }
     }
-    (void)owner;
   }
   m.n_cells = static_cast<int>(nc);
 
