@@ -9,6 +9,13 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 add_compile_options(-Wall -Wextra -Wpedantic)
+# Link-time optimisation lets the per-particle calls of the drag fix (locator, drag law,
+# interpolation: separate translation units) inline into one loop.
+include(CheckIPOSupported)
+check_ipo_supported(RESULT DRYCOAT_IPO OUTPUT _ipo_msg LANGUAGES CXX)
+if(DRYCOAT_IPO AND CMAKE_BUILD_TYPE STREQUAL "Release")
+  set(CMAKE_INTERPROCEDURAL_OPTIMIZATION ON)
+endif()
 
 find_package(MPI REQUIRED COMPONENTS CXX)
 find_package(VTK 9 REQUIRED COMPONENTS IOGeometry CommonCore CommonDataModel FiltersCore)

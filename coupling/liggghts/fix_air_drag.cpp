@@ -114,9 +114,14 @@ int FixAirDrag::setmask() { return POST_FORCE; }
 
 void FixAirDrag::init() {}
 
-void FixAirDrag::setup(int vflag) { post_force(vflag); }
+void FixAirDrag::setup(int vflag) {
+  post_force(vflag);
+  run_start_ = MPI_Wtime();   // the fix's own time is counted from here to post_run()
+  fix_time_ = 0;
+}
 
 void FixAirDrag::post_force(int) {
+  const double wall0 = MPI_Wtime();
   double **x = atom->x, **v = atom->v, **f = atom->f;
   const double *radius = atom->radius, *rmass = atom->rmass;
   const int *mask = atom->mask;
@@ -147,23 +152,28 @@ void FixAirDrag::post_force(int) {
   cum_implicit_ += n_implicit_;
   cum_re_ += sum_re_;
   if (max_re_ > run_max_re_) run_max_re_ = max_re_;
+  fix_time_ += MPI_Wtime() - wall0;
   if (outside_is_error_ && n_outside_ > 0)
     error->one(FLERR, "fix air/drag: a particle lies outside the air field (outside error)");
 }
 
 // End-of-run summary in the log: what the statistics vector says, over the whole run.
 void FixAirDrag::post_run() {
-  double loc[4] = {cum_sampled_, cum_outside_, cum_implicit_, cum_re_}, glob[4], mx;
+  double loc[4] = {cum_sampled_, cum_outside_, cum_implicit_, cum_re_}, glob[4];
   MPI_Allreduce(loc, glob, 4, MPI_DOUBLE, MPI_SUM, world);
-  MPI_Allreduce(&run_max_re_, &mx, 1, MPI_DOUBLE, MPI_MAX, world);
+  double locmax[2] = {run_max_re_, fix_time_}, globmax[2];
+  MPI_Allreduce(locmax, globmax, 2, MPI_DOUBLE, MPI_MAX, world);
+  const double mx = globmax[0], elapsed = MPI_Wtime() - run_start_;
   if (comm->me != 0) return;
   const double inside = glob[0] - glob[1];
   char buf[512];
   std::snprintf(buf, sizeof buf,
                 "fix air/drag summary: %.0f particle-steps sampled, %.0f outside the field (%.3g %%), "
-                "mean Re %.4g, max Re %.4g, implicit drag update for %.3g %% of particle-steps\n",
+                "mean Re %.4g, max Re %.4g, implicit drag update for %.3g %% of particle-steps; "
+                "time in the fix %.4g s of %.4g s (%.3g %% of the run)\n",
                 glob[0], glob[1], glob[0] > 0 ? 100.0 * glob[1] / glob[0] : 0.0, inside > 0 ? glob[3] / inside : 0.0,
-                mx, inside > 0 ? 100.0 * glob[2] / inside : 0.0);
+                mx, inside > 0 ? 100.0 * glob[2] / inside : 0.0, globmax[1], elapsed,
+                elapsed > 0 ? 100.0 * globmax[1] / elapsed : 0.0);
   if (screen) fputs(buf, screen);
   if (logfile) fputs(buf, logfile);
 }
@@ -172,8 +182,9 @@ void FixAirDrag::reduce_stats() {
   if (stats_step_ == update->ntimestep) return;
   double loc[5] = {n_sampled_, n_outside_, n_implicit_, sum_re_, cum_outside_}, glob[5];
   MPI_Allreduce(loc, glob, 5, MPI_DOUBLE, MPI_SUM, world);
-  double mx;
-  MPI_Allreduce(&max_re_, &mx, 1, MPI_DOUBLE, MPI_MAX, world);
+  double locmax[2] = {max_re_, fix_time_}, globmax[2];
+  MPI_Allreduce(locmax, globmax, 2, MPI_DOUBLE, MPI_MAX, world);
+  const double mx = globmax[0];
   const double inside = glob[0] - glob[1];
   stats_[0] = glob[1];                                   // particles outside the field, this step
   stats_[1] = inside > 0 ? glob[3] / inside : 0;         // mean Re
@@ -181,7 +192,7 @@ void FixAirDrag::reduce_stats() {
   stats_[3] = inside > 0 ? glob[2] / inside : 0;         // fraction integrated implicitly
   stats_[4] = glob[4];                                   // particle-steps outside, cumulative
   stats_[5] = glob[0];                                   // particles sampled this step
-  stats_[6] = 0;
+  stats_[6] = globmax[1];                               // seconds spent in the fix this run (slowest rank)
   stats_step_ = update->ntimestep;
 }
 

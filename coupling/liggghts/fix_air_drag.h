@@ -39,6 +39,7 @@ class FixAirDrag : public Fix {
   // statistics of the last step (local) and cumulative (local)
   double n_sampled_ = 0, n_outside_ = 0, n_implicit_ = 0, sum_re_ = 0, max_re_ = 0;
   double cum_outside_ = 0, cum_sampled_ = 0, cum_implicit_ = 0, cum_re_ = 0, run_max_re_ = 0;
+  double fix_time_ = 0, run_start_ = 0;   // wall time in post_force since setup(), MPI_Wtime at setup()
   double stats_[7] = {0, 0, 0, 0, 0, 0, 0};
   bigint stats_step_ = -1;
   void reduce_stats();

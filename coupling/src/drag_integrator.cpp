@@ -18,7 +18,8 @@ DragStep drag_step(const Vec3& u, const Vec3& v, double mass, double d, double d
   const Vec3 w = u - v;
   const double ws = norm(w);
   s.re = reynolds(ws, d, g);
-  s.tau = relaxation_time(mass, d, ws, g, law);
+  // tau = m / (3 pi mu d C_D Re / 24), as relaxation_time(), with Re computed once
+  s.tau = mass / (3.0 * M_PI * g.mu * d * cd_times_re(s.re, law) / 24.0);
   s.implicit = mode == DragIntegration::Implicit || (mode == DragIntegration::Auto && dt > 0.5 * s.tau);
   if (ws == 0.0) return s;
   if (s.implicit) {

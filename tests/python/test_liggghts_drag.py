@@ -2,6 +2,7 @@
 against the analytic solution of the same C_D law (Stokes, intermediate, Newton
 regimes), the stiff case dt/tau = 1e4, and bad arguments refused."""
 import math
+import re
 import os
 import tempfile
 import unittest
@@ -63,6 +64,13 @@ class SingleParticle(unittest.TestCase):
             self.assertGreaterEqual(vx, 0.0)
         self.assertAlmostEqual(rows[-1][1], 0.01, places=9)
         self.assertIn("implicit drag update for 100 % of particle-steps", out)
+        # the fix times itself: a share of the run between 0 and 100 %
+        m = re.search(r"time in the fix ([0-9.eE+-]+) s of ([0-9.eE+-]+) s \(([0-9.eE+-]+) % of the run\)", out)
+        self.assertIsNotNone(m, out[-2000:])
+        fix_s, run_s, share = (float(g) for g in m.groups())
+        self.assertGreaterEqual(fix_s, 0.0)
+        self.assertLessEqual(fix_s, run_s * (1 + 1e-6))
+        self.assertTrue(0.0 <= share <= 100.0)
 
     def test_explicit_at_dt_over_tau_100_diverges_and_is_reported(self):
         # explicit drag at dt = 100 tau amplifies the slip 99x per step: the particle is

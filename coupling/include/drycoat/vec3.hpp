@@ -17,9 +17,13 @@ inline Vec3 cross(const Vec3& a, const Vec3& b) {
 inline double norm(const Vec3& a) { return std::sqrt(dot(a, a)); }
 
 // Rotation of v by angle (rad) about the unit axis k (Rodrigues' formula).
-inline Vec3 rotate(const Vec3& v, const Vec3& k, double angle) {
-  const double c = std::cos(angle), s = std::sin(angle);
+// Rodrigues' rotation of v about the unit axis k, by the angle whose cosine and sine are c, s.
+inline Vec3 rotate_cs(const Vec3& v, const Vec3& k, double c, double s) {
   return c * v + s * cross(k, v) + (dot(k, v) * (1.0 - c)) * k;
+}
+
+inline Vec3 rotate(const Vec3& v, const Vec3& k, double angle) {
+  return rotate_cs(v, k, std::cos(angle), std::sin(angle));
 }
 
 }  // namespace drycoat
