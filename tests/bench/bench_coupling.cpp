@@ -16,6 +16,8 @@
 #include <vtkTetra.h>
 #include <vtkUnstructuredGrid.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -38,7 +40,6 @@ int main(int argc, char** argv) {
   const int steps = 10;
   auto f = read_openfoam_case(argv[1]);
   const TetMesh& m = *f.mesh;
-  TetLocator loc(m);
   // points: random tet centroids, then moved by 1e-4 m per step in random directions
   std::mt19937 rng(3);
   std::uniform_int_distribution<size_t> pick(0, m.tets.size() - 1);
@@ -51,22 +52,7 @@ int main(int argc, char** argv) {
   std::vector<std::vector<Vec3>> path(steps, x);
   for (int s = 1; s < steps; ++s)
     for (int i = 0; i < n; ++i) path[s][i] = path[s - 1][i] + Vec3{g(rng), g(rng), g(rng)};
-  std::vector<int> hint(n, -1);
-  long found = 0;
-  auto t0 = Clock::now();
-  for (int s = 0; s < steps; ++s)
-    for (int i = 0; i < n; ++i) {
-      hint[i] = loc.locate(path[s][i], hint[i]);
-      found += hint[i] >= 0;
-    }
-  const double t_walk = seconds(t0);
-  t0 = Clock::now();
-  long found_g = 0;
-  for (int s = 0; s < steps; ++s)
-    for (int i = 0; i < n; ++i) found_g += loc.locate_global(path[s][i]) >= 0;
-  const double t_glob = seconds(t0);
-
-  // vtkProbeFilter on the same mesh (as a vtkUnstructuredGrid of tets with point U)
+  // vtkProbeFilter's input: the same mesh as a vtkUnstructuredGrid of tets with point U
   vtkNew<vtkUnstructuredGrid> ug;
   vtkNew<vtkPoints> pts;
   for (const auto& p : m.points) pts->InsertNextPoint(p.data());
@@ -80,33 +66,78 @@ int main(int argc, char** argv) {
   U->SetNumberOfComponents(3);
   for (const auto& u : f.field->point_U) U->InsertNextTuple(u.data());
   ug->GetPointData()->AddArray(U);
-  double t_probe = 0;
-  long found_p = 0;
-  for (int s = 0; s < steps; ++s) {
-    vtkNew<vtkPolyData> probe;
-    vtkNew<vtkPoints> pp;
-    for (const auto& p : path[s]) pp->InsertNextPoint(p.data());
-    probe->SetPoints(pp);
-    vtkNew<vtkProbeFilter> pf;
-    pf->SetInputData(probe);
-    pf->SetSourceData(ug);
-    t0 = Clock::now();
-    pf->Update();
-    t_probe += seconds(t0);
-    auto* mask = pf->GetOutput()->GetPointData()->GetArray(pf->GetValidPointMaskArrayName());
-    for (vtkIdType i = 0; i < mask->GetNumberOfTuples(); ++i) found_p += mask->GetTuple1(i) > 0;
-  }
-  const double N = static_cast<double>(n) * steps;
   std::printf("mesh: %zu tets; %d points x %d steps (moves ~1e-4 m per step)\n", m.tets.size(), n, steps);
-  std::printf("%-28s %12s %10s\n", "locator", "points/s", "found");
-  std::printf("%-28s %12.3g %10ld\n", "TetLocator cached walk", N / t_walk, found);
-  std::printf("%-28s %12.3g %10ld\n", "TetLocator global search", N / t_glob, found_g);
-  std::printf("%-28s %12.3g %10ld\n", "vtkProbeFilter", N / t_probe, found_p);
-  std::printf("ratio walk / vtkProbeFilter: %.1f x (goal >= 50)\n", t_probe / t_walk);
-  std::printf("walk statistics: %.2f steps per hit, %llu global fallbacks\n\n",
-              static_cast<double>(loc.stats().walk_steps) / std::max<unsigned long long>(1, loc.stats().walk_hits),
-              static_cast<unsigned long long>(loc.stats().global_searches - n * steps));
-
+  std::printf("%-16s %-26s %12s %10s\n", "point order", "locator", "points/s", "found");
+  const double N = static_cast<double>(n) * steps;
+  // One measurement: the three look-ups on the same points (path), in their given order.
+  // Each method runs `reps` times, interleaved; the fastest pass of each is reported (on a
+  // shared machine the minimum is the least disturbed measurement).
+  const int reps = 3;
+  auto measure = [&](const char* order) {
+    TetLocator loc(m);
+    double t_walk = 1e300, t_glob = 1e300, t_probe = 1e300;
+    long found = 0, found_g = 0, found_p = 0;
+    for (int rep = 0; rep < reps; ++rep) {
+      std::vector<int> hint(n, -1);
+      found = found_g = found_p = 0;
+      auto t0 = Clock::now();
+      for (int s = 0; s < steps; ++s)
+        for (int i = 0; i < n; ++i) {
+          hint[i] = loc.locate(path[s][i], hint[i]);
+          found += hint[i] >= 0;
+        }
+      t_walk = std::min(t_walk, seconds(t0));
+      t0 = Clock::now();
+      for (int s = 0; s < steps; ++s)
+        for (int i = 0; i < n; ++i) found_g += loc.locate_global(path[s][i]) >= 0;
+      t_glob = std::min(t_glob, seconds(t0));
+      double tp = 0;
+      for (int s = 0; s < steps; ++s) {
+        vtkNew<vtkPolyData> probe;
+        vtkNew<vtkPoints> pp;
+        for (const auto& p : path[s]) pp->InsertNextPoint(p.data());
+        probe->SetPoints(pp);
+        vtkNew<vtkProbeFilter> pf;
+        pf->SetInputData(probe);
+        pf->SetSourceData(ug);
+        t0 = Clock::now();
+        pf->Update();
+        tp += seconds(t0);
+        auto* mask = pf->GetOutput()->GetPointData()->GetArray(pf->GetValidPointMaskArrayName());
+        for (vtkIdType i = 0; i < mask->GetNumberOfTuples(); ++i) found_p += mask->GetTuple1(i) > 0;
+      }
+      t_probe = std::min(t_probe, tp);
+    }
+    std::printf("%-16s %-26s %12.3g %10ld\n", order, "TetLocator cached walk", N / t_walk, found);
+    std::printf("%-16s %-26s %12.3g %10ld\n", order, "TetLocator global search", N / t_glob, found_g);
+    std::printf("%-16s %-26s %12.3g %10ld\n", order, "vtkProbeFilter", N / t_probe, found_p);
+    std::printf("%-16s ratio walk / vtkProbeFilter: %.1f x (goal >= 50); %.2f walk steps per hit, %llu global "
+                "fallbacks per pass\n",
+                order, t_probe / t_walk,
+                static_cast<double>(loc.stats().walk_steps) / std::max<unsigned long long>(1, loc.stats().walk_hits),
+                static_cast<unsigned long long>((loc.stats().global_searches - static_cast<unsigned long long>(reps) * n * steps) / reps));
+  };
+  measure("random");
+  // LIGGGHTS keeps its atoms sorted in space (atom_modify sort, bins of half the neighbour
+  // cutoff): the same points, ordered by 2 mm bins, as a DEM code hands them to the fix.
+  {
+    const double bin = 2e-3;
+    std::vector<int> order(n);
+    for (int i = 0; i < n; ++i) order[i] = i;
+    auto key = [&](int i) {
+      const Vec3& p = path[0][i];
+      return std::array<long, 3>{std::lround(std::floor(p[2] / bin)), std::lround(std::floor(p[1] / bin)),
+                                 std::lround(std::floor(p[0] / bin))};
+    };
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return key(a) < key(b); });
+    for (auto& step : path) {
+      std::vector<Vec3> sorted(n);
+      for (int i = 0; i < n; ++i) sorted[i] = step[order[i]];
+      step.swap(sorted);
+    }
+  }
+  measure("sorted (2 mm)");
+  std::printf("\n");
   // error vs run time of the interpolation schemes on an analytic field
   auto field = [](const Vec3& p) { return Vec3{std::sin(3 * p[0]) * std::cos(2 * p[1]), std::exp(p[2]) * p[0], p[1] * p[1]}; };
   std::printf("%-8s %6s %12s %14s %12s\n", "scheme", "cells", "max error", "samples/s", "error*time");
@@ -126,7 +157,7 @@ int main(int argc, char** argv) {
       for (auto& p : q) p = {u(r2), u(r2), u(r2)};
       SampleState st;
       double err = 0;
-      t0 = Clock::now();
+      const auto t0 = Clock::now();
       Vec3 acc{0, 0, 0};
       for (const auto& p : q) acc = acc + smp.sample(p, 0, st).U;
       const double dt = seconds(t0);
