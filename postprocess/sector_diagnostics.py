@@ -15,10 +15,12 @@ Definitions (SPEC.md section 5):
   mixing (binary)    cells of radial and mid-arc size alpha d0 (alpha = 5),
                      d0 = ((N1 d1^3 + N2 d2^3)/(N1 + N2))^(1/3); per non-empty cell the
                      large-particle concentration c_i = N_large,i / N_i; mean and standard
-                     deviation over non-empty cells; the standard deviation is fitted with
+                     deviation over non-empty cells. Both are fitted with
                      s(t) = s0 exp(-lambda t f) (lambda per cycle) over the first 5 and all
-                     cycles. We fit the standard deviation (the segregation intensity),
-                     which decays to ~0 when mixed, while the mean tends to 198/1518 = 0.13.
+                     cycles: the mean (the thesis' sigma_2 bar; lambda_mean_*, to compare
+                     with its lambda(3 Hz) ~ 0.09; it tends to 198/1518 = 0.13, not 0, when
+                     mixed) and the standard deviation (the segregation intensity, which
+                     falls to the random-mixture level; lambda_std_*).
 
 Usage: sector_diagnostics.py RUN_DIR [--out DIR] [--skip-cycles 2]
 """
@@ -152,13 +154,13 @@ def analyse(run, out=None, skip_cycles=2, plots=True):
                "mean_e_trans": float(np.mean([c["e_trans"] for c in per])) if per else None,
                "particle_steps_per_s": rec.get("particle_steps_per_s"), "wall_s": rec.get("wall_s")}
     if binary:
-        s = [r["conc_std"] for r in rows]
         c = [r["cycle"] for r in rows]
         first5 = [i for i, x in enumerate(c) if x <= 5]
-        s0, lam5 = fit_decay([c[i] for i in first5], [s[i] for i in first5]) if len(first5) > 2 else (None, None)
-        s0a, lam = fit_decay(c, s)
-        summary.update(lambda_first5=lam5, lambda_all=lam, conc_mean_end=rows[-1]["conc_mean"],
-                       conc_std_start=s[0], conc_std_end=s[-1])
+        for key in ("mean", "std"):
+            s = [r["conc_" + key] for r in rows]
+            lam5 = fit_decay([c[i] for i in first5], [s[i] for i in first5])[1] if len(first5) > 2 else None
+            summary.update({f"lambda_{key}_first5": lam5, f"lambda_{key}_all": fit_decay(c, s)[1],
+                            f"conc_{key}_start": s[0], f"conc_{key}_end": s[-1]})
     json.dump(summary, open(os.path.join(out, "summary.json"), "w"), indent=1)
     if plots:
         make_plots(rows, per, frames, rec, out, summary)
@@ -192,10 +194,14 @@ def make_plots(rows, per, frames, rec, out, summary):
         c = t * f
         ax[1, 1].plot(c, [r["conc_std"] for r in rows], label="std of large-particle concentration")
         ax[1, 1].plot(c, [r["conc_mean"] for r in rows], label="mean concentration")
-        if summary.get("lambda_all") is not None:
-            s0 = rows[0]["conc_std"]
-            ax[1, 1].plot(c, s0 * np.exp(-summary["lambda_all"] * c), "--", label=f"fit, lambda={summary['lambda_all']:.3f}/cycle")
-        ax[1, 1].axhline(198 / 1518, color="0.6", lw=0.6)
+        for key, col in (("std", "C0"), ("mean", "C1")):
+            lam = summary.get(f"lambda_{key}_all")
+            if lam is not None:
+                s0 = rows[0]["conc_" + key]
+                ax[1, 1].plot(c, s0 * np.exp(-lam * c), "--", color=col, lw=0.8,
+                              label=f"fit (all cycles), lambda = {lam:.3f}/cycle")
+        n_types = [t["n"] for t in bed["types"]]
+        ax[1, 1].axhline(n_types[1] / sum(n_types), color="0.6", lw=0.6, label="well-mixed mean")
         ax[1, 1].legend(fontsize=7)
         ax[1, 1].set_xlabel("cycles")
     else:
