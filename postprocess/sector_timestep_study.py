@@ -45,6 +45,22 @@ def main(argv=None):
                      "conc_std_end": s.get("conc_std_end"), "particle_steps_per_s": rec["particle_steps_per_s"]})
     ok = [r for r in rows if r["status"] == "ok" and r["case"].startswith("spc")]
     ref = min(ok, key=lambda r: r["dt_s"]) if ok else None
+    if ref is None:
+        print("sector-dt: no run finished; nothing to compare", file=sys.stderr)
+        return 3
+    # binary beds: the mixing curve (mean large-particle concentration per dump) against
+    # the finest step's, as an rms difference over the run
+    curves = {}
+    for (name, _), (out, _) in zip(cases, tasks):
+        ts = os.path.join(out, "report", "timeseries.csv")
+        if os.path.exists(ts):
+            with open(ts) as fh:
+                curves[name] = [float(r["conc_mean"]) for r in csv.DictReader(fh) if r.get("conc_mean")]
+    for r in rows:
+        mine, finest = curves.get(r["case"]), curves.get(ref["case"])
+        if r["status"] == "ok" and mine and finest:
+            n = min(len(mine), len(finest))
+            r["mixing_curve_rms_diff"] = (sum((x - y) ** 2 for x, y in zip(mine[:n], finest[:n])) / n) ** 0.5
     print(f"{'case':10s} {'dt (s)':>10} {'wall (s)':>9} {'A (deg)':>9} {'dA':>8} {'E_fluct':>10} {'dE/E':>7}  status")
     for r in rows:
         if r["status"] != "ok":
@@ -53,8 +69,9 @@ def main(argv=None):
         dA = r["asymmetry_deg"] - ref["asymmetry_deg"]
         dE = (r["mean_e_trans"] - ref["mean_e_trans"]) / ref["mean_e_trans"]
         r.update(dA_deg=dA, dE_rel=dE)
+        mix = f"  mixing curve rms diff {r['mixing_curve_rms_diff']:.4f}" if "mixing_curve_rms_diff" in r else ""
         print(f"{r['case']:10s} {r['dt_s']:10.3g} {r['wall_s']:9.0f} {r['asymmetry_deg']:9.3f} {dA:8.3f} "
-              f"{r['mean_e_trans']:10.4g} {dE:7.3f}  ok")
+              f"{r['mean_e_trans']:10.4g} {dE:7.3f}  ok{mix}")
     with open(os.path.join(a.out, "timestep_study.csv"), "w", newline="") as fh:
         keys = sorted({k for r in rows for k in r})
         w = csv.DictWriter(fh, fieldnames=keys)
