@@ -116,13 +116,16 @@ def main(argv=None):
     fs = sorted(points)
     with open(os.path.join(a.out, "fcrit_sweep.csv"), "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["f_Hz", "asymmetry_deg", "asymmetry_sem_deg", "mean_e_trans", "wall_s", "particle_steps_per_s"])
+        w.writerow(["f_Hz", "asymmetry_deg", "asymmetry_sem_deg", "swing_deg", "mean_e_trans", "wall_s",
+                    "particle_steps_per_s"])
         for f in fs:
             s = points[f]
-            w.writerow([f"{f:.5g}", f"{s['asymmetry_deg']:.4f}", f"{s['asymmetry_sem_deg']:.4f}",
+            w.writerow([f"{f:.5g}", f"{s['asymmetry_deg']:.4f}", f"{s['asymmetry_sem_deg']:.4f}", f"{s['swing_deg']:.4f}",
                         f"{s['mean_e_trans']:.4g}", f"{s['wall_s']:.1f}", f"{s['particle_steps_per_s']:.4g}"])
+    swing = [points[f]["swing_deg"] for f in fs]
+    f_still = fs[min(range(len(fs)), key=lambda i: swing[i])]
     result = {"params": a.params, "freqs": fs, "asymmetry_deg": [points[f]["asymmetry_deg"] for f in fs],
-              "search_wall_s": wall}
+              "swing_deg": swing, "f_min_swing": f_still, "search_wall_s": wall}
     if br is None:
         result.update(f_crit=None, note="no sign change of the asymmetry in the sweep: widen --freqs")
         print(f"fcrit: no sign change of A over {fs}; widen --freqs")
@@ -131,6 +134,7 @@ def main(argv=None):
         fz = zero_crossing(lo, points[lo]["asymmetry_deg"], hi, points[hi]["asymmetry_deg"])
         result.update(f_crit=fz, bracket=[lo, hi], uncertainty=0.5 * (hi - lo))
         print(f"fcrit: f_crit = {fz:.3f} Hz (bracket {lo:.3f}-{hi:.3f} Hz, +- {0.5 * (hi - lo):.3f}); "
+              f"most stagnant heap (smallest swing, {min(swing):.3g} deg) at {f_still:.3f} Hz; "
               f"{len(fs)} runs in {wall:.0f} s")
     json.dump(result, open(os.path.join(a.out, "fcrit.json"), "w"), indent=1)
     import matplotlib
@@ -140,6 +144,9 @@ def main(argv=None):
     ax.errorbar(fs, [points[f]["asymmetry_deg"] for f in fs], yerr=[points[f]["asymmetry_sem_deg"] for f in fs],
                 fmt="o-")
     ax.axhline(0, color="0.5", lw=0.7)
+    ax2 = ax.twinx()
+    ax2.semilogy(fs, [max(x, 1e-5) for x in swing], "s--", color="C2", ms=4, lw=0.8)
+    ax2.set_ylabel("heap swing S (deg, log)", color="C2")
     if result.get("f_crit"):
         ax.axvline(result["f_crit"], color="C3", lw=0.8, label=f"f_crit = {result['f_crit']:.2f} Hz")
         ax.legend()

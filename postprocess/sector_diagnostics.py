@@ -9,6 +9,11 @@ Definitions (SPEC.md section 5):
                      per cycle A_k = (phi_rel(phase 0) - phi_rel(phase 1/2)) / 2, where
                      phase 0 and 1/2 are the two passages through theta = 0. Mirror-image
                      heaps below and above f_crit give A of opposite sign; A = 0 at f_crit.
+  heap swing         per cycle S_k = (max - min of phi_rel over the cycle) / 2: how far the
+                     heap shifts inside the container. Below and above f_crit the heap moves
+                     from wall to wall (degrees); at f_crit it is symmetric and nearly
+                     stagnant (S -> 0: the bed rocks with the container, its mass centre
+                     draws a circular arc). A second, sign-free criterion for f_crit.
   fluctuation energy per unit mass: translational sum m |v - V|^2 / (2 M), V the mass-centre
                      velocity; rotational sum I (w - <w>)^2 / (2 M), I = 2/5 m r^2 as
                      integrated by LIGGGHTS (2D discs keep the sphere's inertia there).
@@ -139,7 +144,8 @@ def analyse(run, out=None, skip_cycles=2, plots=True):
             i = int(np.argmin(abs(cyc - (k + phase))))
             return rows[i]
         sel = [r for r in rows if k <= r["cycle"] < k + 1]
-        per.append({"cycle": k + 1, "phi_rel_0": at(0.0)["phi_rel"], "phi_rel_q": at(0.25)["phi_rel"],
+        phis = [r["phi_rel"] for r in sel]
+        per.append({"cycle": k + 1, "swing": 0.5 * (max(phis) - min(phis)), "phi_rel_0": at(0.0)["phi_rel"], "phi_rel_q": at(0.25)["phi_rel"],
                     "phi_rel_h": at(0.5)["phi_rel"], "phi_rel_3q": at(0.75)["phi_rel"],
                     "asymmetry": 0.5 * (at(0.0)["phi_rel"] - at(0.5)["phi_rel"]),
                     "e_trans": float(np.mean([r["e_trans"] for r in sel])),
@@ -149,8 +155,10 @@ def analyse(run, out=None, skip_cycles=2, plots=True):
         w.writeheader()
         w.writerows(per)
     used = [c["asymmetry"] for c in per[skip_cycles:]] or [c["asymmetry"] for c in per]
+    swings = [c["swing"] for c in per[skip_cycles:]] or [c["swing"] for c in per]
     summary = {"f": f, "bed": p["bed"], "cycles": n_cycles, "asymmetry_deg": math.degrees(float(np.mean(used))),
                "asymmetry_sem_deg": math.degrees(float(np.std(used) / math.sqrt(max(1, len(used) - 1)))) if used else None,
+               "swing_deg": math.degrees(float(np.mean(swings))) if swings else None,
                "mean_e_trans": float(np.mean([c["e_trans"] for c in per])) if per else None,
                "particle_steps_per_s": rec.get("particle_steps_per_s"), "wall_s": rec.get("wall_s")}
     if binary:

@@ -167,5 +167,54 @@ class Mixing(unittest.TestCase):
         self.assertAlmostEqual(sd.fit_decay(c, noisy)[1], 0.09, delta=0.005)
 
 
+class HeapMeasures(unittest.TestCase):
+    """Asymmetry and swing on synthetic dumps: a bed that rocks rigidly with the container
+    (stagnant, f_crit-like), and beds whose heap shifts by +-S about the container's
+    symmetry line in phase / in antiphase with the motion (below / above f_crit)."""
+
+    def make_run(self, tmp, shift_deg):
+        rec = run_sector(tmp, "--dry-run", "--force", "bed=unary", "f=2", "cycles=3", "n_scale=0.02")
+        dt, f = rec["dt"], 2.0
+        th0 = math.radians(rec["bed"]["theta0_deg"])
+        rng = np.random.default_rng(1)
+        n = 40
+        r = rng.uniform(0.02, 0.029, n)
+        phi = rng.uniform(-0.3, 0.3, n)
+        phi -= phi.mean()   # mass centre on the symmetry line at rest
+        every = rec["dump_every"]
+        with open(os.path.join(tmp, "dump.sector"), "w") as fh:
+            for k in range(0, rec["n_osc"] + 1, every):
+                t = k * dt
+                a = th0 * math.sin(2 * math.pi * f * t) + math.radians(shift_deg) * math.cos(2 * math.pi * f * t)
+                fh.write(f"ITEM: TIMESTEP\n{k}\nITEM: NUMBER OF ATOMS\n{n}\nITEM: BOX BOUNDS ff ff pp\n"
+                         "-1 1\n-1 1\n-1 1\nITEM: ATOMS id type radius mass x y vx vy omegaz\n")
+                for i in range(n):
+                    x, y = r[i] * math.sin(phi[i] + a), -r[i] * math.cos(phi[i] + a)
+                    fh.write(f"{i + 1} 1 2e-4 8e-8 {x:.17g} {y:.17g} 0 0 0\n")
+        return sd.analyse(tmp, skip_cycles=1, plots=False)
+
+    def test_stagnant_bed_has_no_asymmetry_or_swing(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            s = self.make_run(tmp, 0.0)
+        self.assertLess(abs(s["asymmetry_deg"]), 1e-9)
+        self.assertLess(s["swing_deg"], 1e-9)
+
+    def test_mirror_heaps_change_sign_swing_does_not(self):
+        for shift in (4.0, -4.0):
+            with tempfile.TemporaryDirectory() as tmp:
+                s = self.make_run(tmp, shift)
+            self.assertAlmostEqual(s["asymmetry_deg"], shift, delta=1e-3)   # dump phase rounding
+            self.assertAlmostEqual(s["swing_deg"], abs(shift), delta=0.05)   # dump sampling of the extremes
+
+
+class CriticalFrequencySearch(unittest.TestCase):
+    def test_bracket_and_zero(self):
+        import fcrit
+        pts = {f: {"asymmetry_deg": 2.0 - f} for f in (1.0, 1.5, 2.5, 3.0)}
+        self.assertEqual(fcrit.bracket(pts), (1.5, 2.5))
+        self.assertAlmostEqual(fcrit.zero_crossing(1.5, 0.5, 2.5, -0.5), 2.0)
+        self.assertIsNone(fcrit.bracket({1.0: {"asymmetry_deg": 1.0}, 2.0: {"asymmetry_deg": 0.5}}))
+
+
 if __name__ == "__main__":
     unittest.main()
