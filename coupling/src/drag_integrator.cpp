@@ -14,18 +14,20 @@ DragIntegration parse_integration(const std::string& name) {
 
 DragStep drag_step(const Vec3& u, const Vec3& v, double mass, double d, double dt, const Gas& g,
                    const DragLawParams& law, DragIntegration mode) {
+  // F = k w with k = 3 pi mu d (C_D Re / 24) (= 1/2 C_D rho A |w|), tau = m / k.
+  // Written without divisions on the explicit path: dt > tau/2  <=>  2 dt k > m.
   DragStep s;
   const Vec3 w = u - v;
   const double ws = norm(w);
   s.re = reynolds(ws, d, g);
-  // tau = m / (3 pi mu d C_D Re / 24), as relaxation_time(), with Re computed once
-  s.tau = mass / (3.0 * M_PI * g.mu * d * cd_times_re(s.re, law) / 24.0);
-  s.implicit = mode == DragIntegration::Implicit || (mode == DragIntegration::Auto && dt > 0.5 * s.tau);
+  const double k = 3.0 * M_PI / 24.0 * g.mu * d * cd_times_re(s.re, law);
+  s.tau = mass / k;
+  s.implicit = mode == DragIntegration::Implicit || (mode == DragIntegration::Auto && 2.0 * dt * k > mass);
   if (ws == 0.0) return s;
   if (s.implicit) {
-    s.force = (mass * (-std::expm1(-dt / s.tau)) / dt) * w;
+    s.force = (mass * (-std::expm1(-dt * k / mass)) / dt) * w;
   } else {
-    s.force = (mass / s.tau) * w;
+    s.force = k * w;
   }
   return s;
 }
