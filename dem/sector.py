@@ -329,7 +329,8 @@ def main(argv=None):
            "restitution_pp_type1": e_pp, "restitution_pw_type1": e_pw, "n_particles": len(parts)}
     print(f"sector: {p['bed']} bed, {len(parts)} discs, f = {p['f']} Hz, theta0 = {theta0} deg, "
           f"dt = {dt:.3g} s (t_c/{p['steps_per_contact']}), e_pp = {e_pp:.3f}, e_pw = {e_pw:.3f}; "
-          f"{n_settle} settle + {n_osc} oscillation steps")
+          f"{n_settle} settle + {n_osc} oscillation steps "
+          f"(~{len(parts) * (n_settle + n_osc) / 5e6 / 60 / p['nprocs']:.0f} min at 5 M particle-steps/s per core)")
     if a.dry_run:
         json.dump(rec, open(os.path.join(a.out, "sector.json"), "w"), indent=1)
         return 0
@@ -347,6 +348,12 @@ def main(argv=None):
     steps = n_settle + n_osc
     rec["particle_steps_per_s"] = len(parts) * steps / sum(loops) if loops else None
     json.dump(rec, open(os.path.join(a.out, "sector.json"), "w"), indent=1)
+    bad = [l for l in log.splitlines() if l.strip() and l.split()[0].isdigit() and
+           any(w.lower() in ("nan", "-nan", "inf", "-inf") for w in l.split())]
+    if bad:
+        print(f"sector: the run diverged (NaN/inf in the thermo output, first at step {bad[0].split()[0]}); "
+              f"lower the time step (steps_per_contact up); see {a.out}/log.liggghts", file=sys.stderr)
+        return 3
     if rc != 0 or "ERROR" in log:
         err = [l for l in log.splitlines() if "ERROR" in l][:3]
         print(f"sector: LIGGGHTS failed (exit {rc}): {' '.join(err)}; see {a.out}/log.liggghts", file=sys.stderr)

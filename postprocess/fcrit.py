@@ -103,15 +103,19 @@ def main(argv=None):
         return 2
     os.makedirs(a.out, exist_ok=True)
     t0 = time.time()
-    points = asymmetry_at(a.out, freqs, a.jobs, a.params, a.skip_cycles)
-    br = bracket(points)
-    for _ in range(a.rounds):
-        if br is None or br[0] == br[1]:
-            break
-        lo, hi = br
-        new = [lo + (hi - lo) * (k + 1) / (a.jobs + 1) for k in range(a.jobs)]
-        points.update(asymmetry_at(a.out, new, a.jobs, a.params, a.skip_cycles))
+    try:
+        points = asymmetry_at(a.out, freqs, a.jobs, a.params, a.skip_cycles)
         br = bracket(points)
+        for _ in range(a.rounds):
+            if br is None or br[0] == br[1]:
+                break
+            lo, hi = br
+            new = [lo + (hi - lo) * (k + 1) / (a.jobs + 1) for k in range(a.jobs)]
+            points.update(asymmetry_at(a.out, new, a.jobs, a.params, a.skip_cycles))
+            br = bracket(points)
+    except (RuntimeError, sector_diagnostics.SectorRunError) as e:
+        print(f"fcrit: {e}", file=sys.stderr)
+        return 3
     wall = time.time() - t0
     fs = sorted(points)
     with open(os.path.join(a.out, "fcrit_sweep.csv"), "w", newline="") as fh:

@@ -59,6 +59,20 @@ def mass_centre_angle(xc, yc):
     return math.atan2(xc, -yc)
 
 
+class SectorRunError(RuntimeError):
+    """The run lost particles or let them through the container's walls."""
+
+
+def escaped(fr, theta, R1, R2, psi):
+    """Number of discs whose centre lies outside the container (beyond a wall by more than
+    a radius): particles that tunnelled through a wall (too large a time step, too soft)."""
+    xr, yr = to_container(fr["x"], fr["y"], theta)
+    r, ph = np.hypot(xr, yr), np.arctan2(xr, -yr)
+    rad = fr["radius"]
+    out = (r > R2 + rad) | (r < R1 - rad) | (np.abs(ph) * r > psi / 2 * r + rad)
+    return int(out.sum())
+
+
 def fluctuation_energy(fr):
     m, vx, vy, w, r = fr["mass"], fr["vx"], fr["vy"], fr["omegaz"], fr["radius"]
     M = m.sum()
@@ -115,9 +129,14 @@ def analyse(run, out=None, skip_cycles=2, plots=True):
         n1, n2 = types[0]["n"], types[1]["n"]
         d0 = ((n1 * types[0]["d"] ** 3 + n2 * types[1]["d"] ** 3) / (n1 + n2)) ** (1 / 3)
     rows = []
+    n0 = len(frames[0][1]["x"]) if frames else 0
+    escaped_max = 0
     for step, fr in frames:
         t = step * dt
         th = container_angle(t, th0, f)
+        if len(fr["x"]) != n0:
+            raise SectorRunError(f"{run}: {n0 - len(fr['x'])} particles lost from the dump at step {step}")
+        escaped_max = max(escaped_max, escaped(fr, th, R1, R2, psi))
         m = fr["mass"]
         M = m.sum()
         xc, yc = np.dot(m, fr["x"]) / M, np.dot(m, fr["y"]) / M
@@ -160,7 +179,8 @@ def analyse(run, out=None, skip_cycles=2, plots=True):
                "asymmetry_sem_deg": math.degrees(float(np.std(used) / math.sqrt(max(1, len(used) - 1)))) if used else None,
                "swing_deg": math.degrees(float(np.mean(swings))) if swings else None,
                "mean_e_trans": float(np.mean([c["e_trans"] for c in per])) if per else None,
-               "particle_steps_per_s": rec.get("particle_steps_per_s"), "wall_s": rec.get("wall_s")}
+               "particle_steps_per_s": rec.get("particle_steps_per_s"), "wall_s": rec.get("wall_s"),
+               "escaped_max": escaped_max}
     if binary:
         c = [r["cycle"] for r in rows]
         first5 = [i for i, x in enumerate(c) if x <= 5]
@@ -170,6 +190,9 @@ def analyse(run, out=None, skip_cycles=2, plots=True):
             summary.update({f"lambda_{key}_first5": lam5, f"lambda_{key}_all": fit_decay(c, s)[1],
                             f"conc_{key}_start": s[0], f"conc_{key}_end": s[-1]})
     json.dump(summary, open(os.path.join(out, "summary.json"), "w"), indent=1)
+    if escaped_max:
+        raise SectorRunError(f"{run}: up to {escaped_max} particles outside the container's walls "
+                             "(tunnelled: lower the time step, steps_per_contact up)")
     if plots:
         make_plots(rows, per, frames, rec, out, summary)
     return summary
@@ -256,7 +279,11 @@ def main(argv=None):
     ap.add_argument("--out")
     ap.add_argument("--skip-cycles", type=int, default=2)
     a = ap.parse_args(argv)
-    s = analyse(a.run, a.out, a.skip_cycles)
+    try:
+        s = analyse(a.run, a.out, a.skip_cycles)
+    except SectorRunError as e:
+        print(f"sector diagnostics: FAILED: {e}", file=sys.stderr)
+        return 3
     print("sector diagnostics: " + ", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}"
                                               for k, v in s.items()))
     return 0

@@ -38,7 +38,11 @@ def main(argv=None):
         if codes[out] != 0:
             rows.append({"case": name, "status": f"FAILED (exit {codes[out]}), see {out}.log"})
             continue
-        s = sector_diagnostics.analyse(out, skip_cycles=a.skip_cycles, plots=False)
+        try:
+            s = sector_diagnostics.analyse(out, skip_cycles=a.skip_cycles, plots=False)
+        except sector_diagnostics.SectorRunError as e:
+            rows.append({"case": name, "status": f"FAILED: {e}"})
+            continue
         rec = json.load(open(os.path.join(out, "sector.json")))
         rows.append({"case": name, "status": "ok", "dt_s": rec["dt"], "wall_s": rec["wall_s"],
                      "asymmetry_deg": s["asymmetry_deg"], "mean_e_trans": s["mean_e_trans"],

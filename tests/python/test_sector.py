@@ -172,13 +172,15 @@ class HeapMeasures(unittest.TestCase):
     (stagnant, f_crit-like), and beds whose heap shifts by +-S about the container's
     symmetry line in phase / in antiphase with the motion (below / above f_crit)."""
 
-    def make_run(self, tmp, shift_deg):
+    def make_run(self, tmp, shift_deg, tunnelled=False):
         rec = run_sector(tmp, "--dry-run", "--force", "bed=unary", "f=2", "cycles=3", "n_scale=0.02")
         dt, f = rec["dt"], 2.0
         th0 = math.radians(rec["bed"]["theta0_deg"])
         rng = np.random.default_rng(1)
         n = 40
         r = rng.uniform(0.02, 0.029, n)
+        if tunnelled:
+            r[0] = rec["bed"]["R2"] + 1e-3    # one disc beyond the outer wall
         phi = rng.uniform(-0.3, 0.3, n)
         phi -= phi.mean()   # mass centre on the symmetry line at rest
         every = rec["dump_every"]
@@ -205,6 +207,12 @@ class HeapMeasures(unittest.TestCase):
                 s = self.make_run(tmp, shift)
             self.assertAlmostEqual(s["asymmetry_deg"], shift, delta=1e-3)   # dump phase rounding
             self.assertAlmostEqual(s["swing_deg"], abs(shift), delta=0.05)   # dump sampling of the extremes
+
+
+    def test_particle_through_a_wall_is_an_error(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            with self.assertRaisesRegex(sd.SectorRunError, "outside the container"):
+                self.make_run(tmp, 0.0, tunnelled=True)
 
 
 class CriticalFrequencySearch(unittest.TestCase):
