@@ -129,7 +129,10 @@ def main(argv=None):
     swing = [points[f]["swing_deg"] for f in fs]
     f_still = fs[min(range(len(fs)), key=lambda i: swing[i])]
     result = {"params": a.params, "freqs": fs, "asymmetry_deg": [points[f]["asymmetry_deg"] for f in fs],
-              "swing_deg": swing, "f_min_swing": f_still, "search_wall_s": wall}
+              "swing_deg": swing, "f_min_swing": f_still,
+              # this invocation's wall time (short when earlier runs were reused) and the
+              # runs' own LIGGGHTS wall times summed (core-seconds: the search's real cost)
+              "search_wall_s": wall, "runs_wall_s_sum": sum(points[f]["wall_s"] for f in fs)}
     if br is None:
         result.update(f_crit=None, note="no sign change of the asymmetry in the sweep: widen --freqs")
         print(f"fcrit: no sign change of A over {fs}; widen --freqs")
@@ -139,7 +142,7 @@ def main(argv=None):
         result.update(f_crit=fz, bracket=[lo, hi], uncertainty=0.5 * (hi - lo))
         print(f"fcrit: f_crit = {fz:.3f} Hz (bracket {lo:.3f}-{hi:.3f} Hz, +- {0.5 * (hi - lo):.3f}); "
               f"most stagnant heap (smallest swing, {min(swing):.3g} deg) at {f_still:.3f} Hz; "
-              f"{len(fs)} runs in {wall:.0f} s")
+              f"{len(fs)} runs in {wall:.0f} s ({result['runs_wall_s_sum']:.0f} core-s of LIGGGHTS)")
     json.dump(result, open(os.path.join(a.out, "fcrit.json"), "w"), indent=1)
     import matplotlib
     matplotlib.use("Agg")
