@@ -187,7 +187,8 @@ def analyse(run, out=None, skip_cycles=2, plots=True):
         for key in ("mean", "std"):
             s = [r["conc_" + key] for r in rows]
             lam5 = fit_decay([c[i] for i in first5], [s[i] for i in first5])[1] if len(first5) > 2 else None
-            summary.update({f"lambda_{key}_first5": lam5, f"lambda_{key}_all": fit_decay(c, s)[1],
+            s0_all, lam_all = fit_decay(c, s)
+            summary.update({f"lambda_{key}_first5": lam5, f"lambda_{key}_all": lam_all, f"fit0_{key}_all": s0_all,
                             f"conc_{key}_start": s[0], f"conc_{key}_end": s[-1]})
     json.dump(summary, open(os.path.join(out, "summary.json"), "w"), indent=1)
     if escaped_max:
@@ -228,7 +229,7 @@ def make_plots(rows, per, frames, rec, out, summary):
         for key, col in (("std", "C0"), ("mean", "C1")):
             lam = summary.get(f"lambda_{key}_all")
             if lam is not None:
-                s0 = rows[0]["conc_" + key]
+                s0 = summary[f"fit0_{key}_all"]
                 ax[1, 1].plot(c, s0 * np.exp(-lam * c), "--", color=col, lw=0.8,
                               label=f"fit (all cycles), lambda = {lam:.3f}/cycle")
         n_types = [t["n"] for t in bed["types"]]
