@@ -25,7 +25,10 @@ Definitions (SPEC.md section 5):
                      cycles: the mean (the thesis' sigma_2 bar; lambda_mean_*, to compare
                      with its lambda(3 Hz) ~ 0.09; it tends to 198/1518 = 0.13, not 0, when
                      mixed) and the standard deviation (the segregation intensity, which
-                     falls to the random-mixture level; lambda_std_*).
+                     falls to the random-mixture level; lambda_std_*). Also the excess
+                     of the mean over the well-mixed value c_inf = N2/(N1+N2),
+                     (mean - c_inf) = a exp(-lambda t f) (lambda_excess_*), which unlike
+                     the thesis' form has the right limit.
 
 Usage: sector_diagnostics.py RUN_DIR [--out DIR] [--skip-cycles 2]
 """
@@ -109,7 +112,9 @@ def mixing_cells(r, phi, is_large, R1, R2, psi, d0, alpha=ALPHA):
 def fit_decay(cycles, s):
     """Least squares of ln s = ln s0 - lambda * cycles. Returns (s0, lambda)."""
     cycles, s = np.asarray(cycles, float), np.asarray(s, float)
-    ok = s > 0
+    ok = s > 0                      # (points at or below zero have no logarithm: left out)
+    if ok.sum() < 2:
+        return None, None
     A = np.vstack([np.ones(ok.sum()), cycles[ok]]).T
     coef, *_ = np.linalg.lstsq(A, np.log(s[ok]), rcond=None)
     return float(math.exp(coef[0])), float(-coef[1])
@@ -190,6 +195,13 @@ def analyse(run, out=None, skip_cycles=2, plots=True):
             s0_all, lam_all = fit_decay(c, s)
             summary.update({f"lambda_{key}_first5": lam5, f"lambda_{key}_all": lam_all, f"fit0_{key}_all": s0_all,
                             f"conc_{key}_start": s[0], f"conc_{key}_end": s[-1]})
+        # the mean tends to the bed's large-particle fraction, not to 0: the decay of the
+        # excess over it, (mean - c_inf) = a exp(-lambda cycles), is the better-posed rate
+        c_inf = n2 / (n1 + n2)
+        excess = [r["conc_mean"] - c_inf for r in rows]
+        summary.update(c_inf=c_inf, lambda_excess_all=fit_decay(c, excess)[1],
+                       lambda_excess_first5=fit_decay([c[i] for i in first5], [excess[i] for i in first5])[1]
+                       if len(first5) > 2 else None)
     json.dump(summary, open(os.path.join(out, "summary.json"), "w"), indent=1)
     if escaped_max:
         raise SectorRunError(f"{run}: up to {escaped_max} particles outside the container's walls "

@@ -165,6 +165,11 @@ class Mixing(unittest.TestCase):
         self.assertAlmostEqual(s0, 0.4, places=9)
         noisy = s * (1 + 0.02 * np.sin(7 * c))
         self.assertAlmostEqual(sd.fit_decay(c, noisy)[1], 0.09, delta=0.005)
+        # the excess over the well-mixed fraction: mean = c_inf + a exp(-lambda cycles)
+        c_inf = 198 / 1518
+        mean = c_inf + 0.1 * np.exp(-0.2 * c)
+        self.assertAlmostEqual(sd.fit_decay(c, mean - c_inf)[1], 0.2, places=9)
+        self.assertEqual(sd.fit_decay(c, -np.ones_like(c)), (None, None))
 
 
 class HeapMeasures(unittest.TestCase):
