@@ -20,7 +20,7 @@ DragStep drag_step(const Vec3& u, const Vec3& v, double mass, double d, double d
   const Vec3 w = u - v;
   const double ws = norm(w);
   s.re = reynolds(ws, d, g);
-  const double k = 3.0 * M_PI / 24.0 * g.mu * d * cd_times_re(s.re, law);
+  const double k = drag_per_slip(s.re, d, g, law);
   s.tau = mass / k;
   s.implicit = mode == DragIntegration::Implicit || (mode == DragIntegration::Auto && 2.0 * dt * k > mass);
   if (ws == 0.0) return s;

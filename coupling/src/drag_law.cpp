@@ -32,10 +32,13 @@ Vec3 drag_force(const Vec3& u, const Vec3& v, double d, const Gas& g, const Drag
   return (0.5 * drag_coefficient(re, p) * g.rho * area * ws) * w;
 }
 
+double drag_per_slip(double re, double d, const Gas& g, const DragLawParams& p) {
+  return 3.0 * M_PI / 24.0 * g.mu * d * cd_times_re(re, p);
+}
+
 double relaxation_time(double mass, double d, double slip_speed, const Gas& g, const DragLawParams& p) {
   // 1/2 C_D rho A w = 3 pi mu d (C_D Re / 24)
-  const double re = reynolds(slip_speed, d, g);
-  return mass / (3.0 * M_PI * g.mu * d * cd_times_re(re, p) / 24.0);
+  return mass / drag_per_slip(reynolds(slip_speed, d, g), d, g, p);
 }
 
 DragLawKind parse_drag_law(const std::string& name) {

@@ -40,11 +40,6 @@ MeshFieldSampler::MeshFieldSampler(std::shared_ptr<const TetMesh> mesh, std::sha
   const double n = norm(zone_.axis);
   if (zone_.present && n == 0) throw std::invalid_argument("MRF axis must be non-zero");
   if (zone_.present) zone_.axis = (1.0 / n) * zone_.axis;
-  tet_data_.resize(mesh_->tets.size());
-  for (size_t t = 0; t < mesh_->tets.size(); ++t) {
-    for (int i = 0; i < 4; ++i) tet_data_[t].u[i] = field_->point_U[mesh_->tets[t][i]];
-    tet_data_[t].in_zone = !field_->cell_in_zone.empty() && field_->cell_in_zone[mesh_->tet_cell[t]];
-  }
 }
 
 Sample MeshFieldSampler::at(const Vec3& x, int& hint) const {
@@ -56,15 +51,8 @@ Sample MeshFieldSampler::at(const Vec3& x, int& hint) const {
     return s;
   }
   hint = t;
-  const TetData& d = tet_data_[t];
-  if (scheme_ == Interpolation::Linear) {
-    Vec3 u{0, 0, 0};
-    for (int i = 0; i < 4; ++i) u = u + b[i] * d.u[i];
-    s.U = u;
-  } else {
-    s.U = interpolate(scheme_, *mesh_, *field_, t, b, x);
-  }
-  s.in_zone = d.in_zone;
+  s.U = interpolate(scheme_, *mesh_, *field_, t, b, x);
+  s.in_zone = !field_->cell_in_zone.empty() && field_->cell_in_zone[mesh_->tet_cell[t]];
   return s;
 }
 
@@ -77,11 +65,13 @@ Sample MeshFieldSampler::sample(const Vec3& x, double t, SampleState& st) const 
     Sample s = at(x, st.lab_tet);
     if (!s.inside || !s.in_zone) return s;      // outside the rotating zone: the field as solved
   }
-  // rotor-frame position: undo the rotor's rotation since the field was frozen
+  // rotor-frame position: undo the rotor's rotation since the field was frozen; (c, sn)
+  // are the cosine and sine of the angle that turns the sampled velocity back
   const Vec3 rel = x - zone_.origin;
+  double c, sn;
+  rotor_angle(t, c, sn);
+  Vec3 xr = rotate_cs(rel, zone_.axis, c, -sn);
   if (frame_.mode == FrameMode::Sector) {
-    double a = zone_.omega * t + frame_.phase;
-    Vec3 xr = rotate(rel, zone_.axis, -a);
     // fold the rotor-frame angle into the first sector [0, 2 pi / n)
     const Vec3 e1 = std::abs(zone_.axis[0]) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
     const Vec3 ex = (1.0 / norm(cross(zone_.axis, e1))) * cross(cross(zone_.axis, e1), zone_.axis);
@@ -90,22 +80,15 @@ Sample MeshFieldSampler::sample(const Vec3& x, double t, SampleState& st) const 
     const double sector = 2 * M_PI / frame_.n_sectors;
     const double k = std::floor(phi / sector);
     xr = rotate(xr, zone_.axis, -k * sector);
-    a += k * sector;
-    Sample s = at(zone_.origin + xr, st.rotor_tet);
-    if (s.inside && s.in_zone) {
-      st.in_zone = true;
-      s.U = rotate(s.U, zone_.axis, a);
-      return s;
-    }
-  } else {
-    double c, sn;
-    rotor_angle(t, c, sn);
-    Sample s = at(zone_.origin + rotate_cs(rel, zone_.axis, c, -sn), st.rotor_tet);
-    if (s.inside && s.in_zone) {
-      st.in_zone = true;
-      s.U = rotate_cs(s.U, zone_.axis, c, sn);
-      return s;
-    }
+    const double a = zone_.omega * t + frame_.phase + k * sector;
+    c = std::cos(a);
+    sn = std::sin(a);
+  }
+  Sample s = at(zone_.origin + xr, st.rotor_tet);
+  if (s.inside && s.in_zone) {
+    st.in_zone = true;
+    s.U = rotate_cs(s.U, zone_.axis, c, sn);
+    return s;
   }
   st.in_zone = false;
   return at(x, st.lab_tet);   // left the zone (or the zone's boundary layer): lab frame

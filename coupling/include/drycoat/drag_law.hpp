@@ -43,6 +43,10 @@ double reynolds(double slip_speed, double d, const Gas& g);
 // Drag force on a sphere of diameter d moving with v in gas velocity u.
 Vec3 drag_force(const Vec3& u, const Vec3& v, double d, const Gas& g, const DragLawParams& p);
 
+// Drag per unit slip velocity at Reynolds number re: k = 3 pi mu d (C_D Re / 24)
+// (= 1/2 C_D rho_g A |u - v|), so that F = k (u - v) and tau = m / k.
+double drag_per_slip(double re, double d, const Gas& g, const DragLawParams& p);
+
 // Momentum relaxation time tau = m / (3 pi mu d (C_D Re / 24)) of a sphere of mass m at
 // the slip speed w: the drag is m (u - v) / tau. Stokes limit: rho_p d^2 / (18 mu).
 double relaxation_time(double mass, double d, double slip_speed, const Gas& g, const DragLawParams& p);

@@ -10,7 +10,6 @@
 #include <limits>
 #include <memory>
 #include <string>
-#include <vector>
 
 #include "drycoat/interpolation.hpp"
 #include "drycoat/locator.hpp"
@@ -90,14 +89,6 @@ class MeshFieldSampler : public VelocitySampler {
   // (Not thread-safe; LIGGGHTS runs one sampler per MPI rank.)
   void rotor_angle(double t, double& c, double& s) const;
   mutable double cached_t_ = std::numeric_limits<double>::quiet_NaN(), cached_c_ = 1, cached_s_ = 0;
-  // Per tet, what one sample needs next to the locator's record: the 4 vertex velocities
-  // (linear scheme) and the zone flag, contiguous, so a look-up touches a few adjacent cache
-  // lines instead of 6 scattered arrays (same arithmetic as interpolate(): same result).
-  struct TetData {
-    std::array<Vec3, 4> u;
-    bool in_zone;
-  };
-  std::vector<TetData> tet_data_;
   std::shared_ptr<const TetMesh> mesh_;
   std::shared_ptr<const MeshField> field_;
   MrfZone zone_;
