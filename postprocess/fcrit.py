@@ -113,7 +113,7 @@ def main(argv=None):
             new = [lo + (hi - lo) * (k + 1) / (a.jobs + 1) for k in range(a.jobs)]
             points.update(asymmetry_at(a.out, new, a.jobs, a.params, a.skip_cycles))
             br = bracket(points)
-    except (RuntimeError, sector_diagnostics.SectorRunError) as e:
+    except RuntimeError as e:   # a failed run, or sector_diagnostics.SectorRunError (a subclass)
         print(f"fcrit: {e}", file=sys.stderr)
         return 3
     wall = time.time() - t0

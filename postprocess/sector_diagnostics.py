@@ -66,13 +66,17 @@ class SectorRunError(RuntimeError):
     """The run lost particles or let them through the container's walls."""
 
 
-def escaped(fr, theta, R1, R2, psi):
-    """Number of discs whose centre lies outside the container (beyond a wall by more than
-    a radius): particles that tunnelled through a wall (too large a time step, too soft)."""
+def container_polar(fr, theta):
+    """Discs' centres in the container's polar coordinates (r, phi from its symmetry line)."""
     xr, yr = to_container(fr["x"], fr["y"], theta)
-    r, ph = np.hypot(xr, yr), np.arctan2(xr, -yr)
-    rad = fr["radius"]
-    out = (r > R2 + rad) | (r < R1 - rad) | (np.abs(ph) * r > psi / 2 * r + rad)
+    return np.hypot(xr, yr), np.arctan2(xr, -yr)
+
+
+def escaped(r, phi, rad, R1, R2, psi):
+    """Number of discs (container polar coordinates r, phi; radii rad) whose centre lies
+    beyond a wall by more than a radius: particles that tunnelled through a wall (too large
+    a time step, too soft)."""
+    out = (r > R2 + rad) | (r < R1 - rad) | (np.abs(phi) * r > psi / 2 * r + rad)
     return int(out.sum())
 
 
@@ -141,7 +145,8 @@ def analyse(run, out=None, skip_cycles=2, plots=True):
         th = container_angle(t, th0, f)
         if len(fr["x"]) != n0:
             raise SectorRunError(f"{run}: {n0 - len(fr['x'])} particles lost from the dump at step {step}")
-        escaped_max = max(escaped_max, escaped(fr, th, R1, R2, psi))
+        rr, ph = container_polar(fr, th)
+        escaped_max = max(escaped_max, escaped(rr, ph, fr["radius"], R1, R2, psi))
         m = fr["mass"]
         M = m.sum()
         xc, yc = np.dot(m, fr["x"]) / M, np.dot(m, fr["y"]) / M
@@ -150,8 +155,6 @@ def analyse(run, out=None, skip_cycles=2, plots=True):
         row = {"t": t, "cycle": t * f, "theta": th, "xc": xc, "yc": yc,
                "phi_rel": mass_centre_angle(xcc, ycc), "e_trans": trans, "e_rot": rot}
         if binary:
-            xr, yr = to_container(fr["x"], fr["y"], th)
-            rr, ph = np.hypot(xr, yr), np.arctan2(xr, -yr)
             mean, std, nc = mixing_cells(rr, ph, fr["type"] == 2, R1, R2, psi, d0)
             row.update(conc_mean=mean, conc_std=std, cells=nc)
         rows.append(row)
@@ -189,19 +192,18 @@ def analyse(run, out=None, skip_cycles=2, plots=True):
     if binary:
         c = [r["cycle"] for r in rows]
         first5 = [i for i, x in enumerate(c) if x <= 5]
-        for key in ("mean", "std"):
-            s = [r["conc_" + key] for r in rows]
-            lam5 = fit_decay([c[i] for i in first5], [s[i] for i in first5])[1] if len(first5) > 2 else None
-            s0_all, lam_all = fit_decay(c, s)
-            summary.update({f"lambda_{key}_first5": lam5, f"lambda_{key}_all": lam_all, f"fit0_{key}_all": s0_all,
-                            f"conc_{key}_start": s[0], f"conc_{key}_end": s[-1]})
         # the mean tends to the bed's large-particle fraction, not to 0: the decay of the
         # excess over it, (mean - c_inf) = a exp(-lambda cycles), is the better-posed rate
         c_inf = n2 / (n1 + n2)
-        excess = [r["conc_mean"] - c_inf for r in rows]
-        summary.update(c_inf=c_inf, lambda_excess_all=fit_decay(c, excess)[1],
-                       lambda_excess_first5=fit_decay([c[i] for i in first5], [excess[i] for i in first5])[1]
-                       if len(first5) > 2 else None)
+        series = {"mean": [r["conc_mean"] for r in rows], "std": [r["conc_std"] for r in rows]}
+        series["excess"] = [m - c_inf for m in series["mean"]]
+        for key, s in series.items():
+            lam5 = fit_decay([c[i] for i in first5], [s[i] for i in first5])[1] if len(first5) > 2 else None
+            s0_all, lam_all = fit_decay(c, s)
+            summary.update({f"lambda_{key}_first5": lam5, f"lambda_{key}_all": lam_all, f"fit0_{key}_all": s0_all})
+            if key != "excess":
+                summary.update({f"conc_{key}_start": s[0], f"conc_{key}_end": s[-1]})
+        summary["c_inf"] = c_inf
     json.dump(summary, open(os.path.join(out, "summary.json"), "w"), indent=1)
     if escaped_max:
         raise SectorRunError(f"{run}: up to {escaped_max} particles outside the container's walls "
