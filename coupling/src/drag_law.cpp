@@ -18,7 +18,11 @@ double cd_times_re(double re, const DragLawParams& p) {
   }
   if (re < p.re_stokes) return 24.0;
   if (re < p.re_newton) return p.c_intermediate * std::pow(re, 1.0 - p.exp_intermediate);
-  return p.cd_newton * re;
+  return newton_cd(p) * re;
+}
+
+double newton_cd(const DragLawParams& p) {
+  return std::isnan(p.cd_newton) ? p.c_intermediate * std::pow(p.re_newton, -p.exp_intermediate) : p.cd_newton;
 }
 
 double reynolds(double slip_speed, double d, const Gas& g) { return g.rho * slip_speed * d / g.mu; }
@@ -50,7 +54,8 @@ DragLawKind parse_drag_law(const std::string& name) {
 void validate(const DragLawParams& p) {
   if (!(p.re_stokes > 0 && p.re_stokes < p.re_newton))
     throw std::invalid_argument("re_stokes must be > 0 and below re_newton");
-  if (!(p.cd_newton > 0 && p.cd_newton < 10)) throw std::invalid_argument("cd_newton must lie in (0, 10)");
+  if (!std::isnan(p.cd_newton) && !(p.cd_newton > 0 && p.cd_newton < 10))
+    throw std::invalid_argument("cd_newton must lie in (0, 10)");
   if (!(p.c_intermediate > 0)) throw std::invalid_argument("c_intermediate must be > 0");
   if (!(p.exp_intermediate > 0 && p.exp_intermediate < 1))
     throw std::invalid_argument("exp_intermediate must lie in (0, 1)");

@@ -4,7 +4,7 @@
 // With w = u - v (1D, u constant) and m dw/dt = -1/2 C_D rho A w^2:
 //   Stokes (C_D = 24/Re):        w = w0 exp(-t/tau_s),   tau_s = rho_p d^2 / (18 mu)
 //   intermediate (18.5/Re^0.6):  dw/dt = -c w^1.4  ->  w = (w0^-0.4 + 0.4 c t)^-2.5
-//   Newton (C_D = 0.44):         dw/dt = -k w^2    ->  w = w0 / (1 + k w0 t)
+//   Newton (C_D = newton_cd, 0.4444): dw/dt = -k w^2  ->  w = w0 / (1 + k w0 t)
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -70,7 +70,7 @@ TEST(DragIntegrator, NewtonRegimeMatchesHyperbola) {
   DragLawParams law;
   Particle p{1e-3, 5000};
   const double w0 = 50.0;    // Re 3333 -> stays above 500 for the run
-  const double k = 0.5 * 0.44 * g.rho * M_PI * p.d * p.d / 4 / p.mass();
+  const double k = 0.5 * newton_cd(DragLawParams{}) * g.rho * M_PI * p.d * p.d / 4 / p.mass();
   const double t = 0.05;
   const double exact = w0 / (1 + k * w0 * t);
   ASSERT_GT(reynolds(exact, p.d, g), 500.0);

@@ -1,4 +1,4 @@
-// Drag law: tabulated C_D (SPEC.md section 3) including the regime boundaries.
+// Drag law: tabulated C_D (thesis section 5.2, PHYSICS.md section 3) including the regime boundaries.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -13,24 +13,27 @@ TEST(DragLaw, PiecewiseTable) {
   const Row rows[] = {
       {0.01, 2400.0}, {1.0, 24.0}, {1.999, 24.0 / 1.999},
       {2.0, 18.5 / std::pow(2.0, 0.6)}, {10.0, 18.5 / std::pow(10.0, 0.6)}, {100.0, 18.5 / std::pow(100.0, 0.6)},
-      {499.0, 18.5 / std::pow(499.0, 0.6)}, {500.0, 0.44}, {1e5, 0.44}};
-  for (const auto& r : rows) EXPECT_NEAR(drag_coefficient(r.re, p), r.cd, 1e-12 * r.cd) << "Re=" << r.re;
+      {499.0, 18.5 / std::pow(499.0, 0.6)}, {500.0, 18.5 / std::pow(500.0, 0.6)}, {1e5, 0.444416}};
+  for (const auto& r : rows) EXPECT_NEAR(drag_coefficient(r.re, p), r.cd, 2e-6 * r.cd) << "Re=" << r.re;
 }
 
-TEST(DragLaw, NewtonConstantKeepsContinuityAt500) {
+TEST(DragLaw, DefaultNewtonConstantIsContinuousAt500) {
   DragLawParams p;
-  const double below = drag_coefficient(500.0 * (1 - 1e-12), p), above = drag_coefficient(500.0, p);
-  EXPECT_NEAR(below, 0.4444, 1e-4);            // 18.5 / 500^0.6 = 0.44442
-  EXPECT_LT(std::abs(below - above) / above, 0.012);
+  const double below = drag_coefficient(500.0 * (1 - 1e-14), p), above = drag_coefficient(500.0, p);
+  EXPECT_NEAR(below, 0.444416, 1e-6);          // 18.5 / 500^0.6
+  EXPECT_LT(std::abs(below - above) / above, 1e-12);
+  p.cd_newton = 0.44;                          // a rounded constant leaves a 1 % step
+  EXPECT_NEAR(std::abs(below - drag_coefficient(500.0, p)) / below, 0.0100, 2e-4);
   p.cd_newton = 0.4;                           // the thesis's printed value: a 10 % jump
   EXPECT_GT(std::abs(below - drag_coefficient(500.0, p)) / 0.4, 0.1);
 }
 
-TEST(DragLaw, StokesBoundaryJump) {
-  // 24/Re at Re=2 is 12, 18.5/2^0.6 = 12.2: the law is (nearly) continuous there too
+TEST(DragLaw, StokesBoundaryJumpIsTheThesis) {
+  // 24/Re at Re=2 is 12, 18.5/2^0.6 = 12.2: the thesis' law steps up by 1.7 % there
   DragLawParams p;
   EXPECT_NEAR(drag_coefficient(2.0 - 1e-12, p), 12.0, 1e-9);
   EXPECT_NEAR(drag_coefficient(2.0, p), 12.2054, 1e-4);
+  EXPECT_NEAR(drag_coefficient(2.0, p) / drag_coefficient(2.0 - 1e-12, p) - 1, 0.0171, 1e-4);
 }
 
 TEST(DragLaw, SchillerNaumann) {

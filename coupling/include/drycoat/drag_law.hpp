@@ -1,4 +1,5 @@
-// drycoat: drag on a sphere in a gas stream (one-way coupling), SPEC.md section 3.
+// drycoat: drag on a sphere in a gas stream (one-way coupling); thesis section 5.2,
+// PHYSICS.md section 3.
 //
 //   F = 1/2 C_D rho_g (pi d^2 / 4) |u - v| (u - v),   Re = rho_g |u - v| d / mu_g
 //
@@ -6,10 +7,14 @@
 // overstate the drag 4x). Two laws:
 //   piecewise (thesis 5.2):  C_D = 24/Re (Re < re_stokes = 2),
 //                            C_D = 18.5/Re^0.6 (2 <= Re < re_newton = 500),
-//                            C_D = cd_newton (Re >= 500), default 0.44: the thesis writes
-//                            0.4, but 18.5/500^0.6 = 0.445, so 0.44 keeps C_D continuous.
+//                            C_D = cd_newton (Re >= 500). The thesis writes 0.4 there; the
+//                            default (cd_newton not set, NaN) is the continuous value
+//                            18.5 / 500^0.6 = 0.44442, so C_D has no jump at Re = 500. The
+//                            law itself jumps by 1.7 % at Re = 2 (24/2 = 12.0 below,
+//                            18.5/2^0.6 = 12.2 above): that step is the thesis', kept.
 //   Schiller & Naumann (1933): C_D = 24/Re (1 + 0.15 Re^0.687) (Re < 1000), 0.44 above.
 #pragma once
+#include <limits>
 #include <string>
 
 #include "drycoat/vec3.hpp"
@@ -24,8 +29,12 @@ struct DragLawParams {
   double re_newton = 500.0;    // start of the Newton regime
   double c_intermediate = 18.5;
   double exp_intermediate = 0.6;
-  double cd_newton = 0.44;
+  // NaN: continuous with the intermediate law, c_intermediate re_newton^-exp_intermediate
+  double cd_newton = std::numeric_limits<double>::quiet_NaN();
 };
+
+// The Newton-regime constant in use: cd_newton if set, else the continuous value.
+double newton_cd(const DragLawParams& p);
 
 // Drag coefficient C_D(Re); Re > 0.
 double drag_coefficient(double re, const DragLawParams& p);
