@@ -61,9 +61,12 @@ Sample MeshFieldSampler::sample(const Vec3& x, double t, SampleState& st) const 
   // The zone is a body of revolution about the axis, so "in the zone" is the same in both
   // frames (up to the cell layer on its boundary). Try the frame the particle was in last
   // time first: one locate per particle and step unless it crossed the zone boundary.
+  // A lab position in no cell is not "outside" yet: inside the zone the CFD blades are
+  // frozen at their t = 0 place while the DEM blades have turned on, so the lab position
+  // may lie in a frozen blade while the particle is in air; the rotor frame decides.
   if (!st.in_zone) {
     Sample s = at(x, st.lab_tet);
-    if (!s.inside || !s.in_zone) return s;      // outside the rotating zone: the field as solved
+    if (s.inside && !s.in_zone) return s;      // in the stator: the field as solved
   }
   // rotor-frame position: undo the rotor's rotation since the field was frozen; (c, sn)
   // are the cosine and sine of the angle that turns the sampled velocity back
@@ -91,7 +94,12 @@ Sample MeshFieldSampler::sample(const Vec3& x, double t, SampleState& st) const 
     return s;
   }
   st.in_zone = false;
-  return at(x, st.lab_tet);   // left the zone (or the zone's boundary layer): lab frame
+  if (s.inside) return at(x, st.lab_tet);   // left the zone (or its boundary layer): the lab field
+  // the rotor-frame position is in no cell: inside a (rotating) blade or out of the mesh.
+  // There is no air there; the lab-frame value would be the frozen field of another place.
+  s.inside = false;
+  s.U = Vec3{0, 0, 0};
+  return s;
 }
 
 void MeshFieldSampler::rotor_angle(double t, double& c, double& s) const {

@@ -97,6 +97,65 @@ TEST(Frame, RotatingFieldSampledConsistentlyAtAllTimes) {
   EXPECT_NEAR(norm(rotate(s1.U, ez, -1.0) - rotate(s2.U, ez, -2.5)), 0.0, 1e-9);
 }
 
+// A box mesh with a "blade" cut out: the tets whose centroid lies in the slab
+// x > 0.2, |y| < 0.1 (a blade along +x at t = 0), as gmsh leaves the CFD rotor.
+std::shared_ptr<TetMesh> mesh_with_blade_hole() {
+  TetMesh full = make_box_mesh({-1, -1, 0}, {1, 1, 0.2}, 40, 40, 2);
+  auto m = std::make_shared<TetMesh>();
+  m->points = full.points;
+  m->n_cells = full.n_cells;
+  for (size_t t = 0; t < full.tets.size(); ++t) {
+    Vec3 c{0, 0, 0};
+    for (int k = 0; k < 4; ++k) c = c + 0.25 * full.points[full.tets[t][k]];
+    if (c[0] > 0.2 && std::abs(c[1]) < 0.1) continue;
+    m->tets.push_back(full.tets[t]);
+    m->tet_cell.push_back(full.tet_cell[t]);
+  }
+  return m;
+}
+
+TEST(Frame, ParticleOverAFrozenBladeHoleGetsTheRotorFrameField) {
+  // At a = 90 deg the DEM blade points along +y. A particle at (0.6, 0, 0.1) is in air
+  // (the blade has turned away) although the CFD mesh has its frozen blade there: it must
+  // get the rotated field of its rotor-frame place (0, -0.6, 0.1), from a fresh cache and
+  // from one that says it was outside the zone last step.
+  auto m = mesh_with_blade_hole();
+  MrfZone z;
+  z.present = true;
+  z.omega = 100;
+  MeshFieldSampler smp(m, sample_field(*m, swirl_field, true), z, Interpolation::Linear, FrameOptions{});
+  const double t = M_PI / 2 / z.omega;
+  const Vec3 ez{0, 0, 1}, x{0.6, 0.0, 0.1};
+  const Vec3 expect = rotate(swirl_field({0.0, -0.6, 0.1}), ez, M_PI / 2);
+  for (bool cached_in_zone : {false, true}) {
+    SampleState st;
+    st.in_zone = cached_in_zone;
+    const Sample s = smp.sample(x, t, st);
+    ASSERT_TRUE(s.inside) << "cache in_zone=" << cached_in_zone;
+    EXPECT_NEAR(norm(s.U - expect), 0.0, 0.02) << "cache in_zone=" << cached_in_zone;
+    EXPECT_TRUE(st.in_zone);
+  }
+}
+
+TEST(Frame, ParticleInsideTheTurningBladeIsOutsideTheField) {
+  // At a = 90 deg the point (0, 0.6, 0.1) is inside the DEM blade; its rotor-frame place
+  // (0.6, 0, 0.1) is the CFD blade's hole. No air there: reported outside, zero velocity,
+  // not the frozen lab-frame value of (0, 0.6, 0.1).
+  auto m = mesh_with_blade_hole();
+  MrfZone z;
+  z.present = true;
+  z.omega = 100;
+  MeshFieldSampler smp(m, sample_field(*m, swirl_field, true), z, Interpolation::Linear, FrameOptions{});
+  const double t = M_PI / 2 / z.omega;
+  for (bool cached_in_zone : {false, true}) {
+    SampleState st;
+    st.in_zone = cached_in_zone;
+    const Sample s = smp.sample({0.0, 0.6, 0.1}, t, st);
+    EXPECT_FALSE(s.inside) << "cache in_zone=" << cached_in_zone;
+    EXPECT_EQ(norm(s.U), 0.0);
+  }
+}
+
 TEST(Frame, StationaryIgnoresRotation) {
   auto m = std::make_shared<TetMesh>(make_box_mesh({-1, -1, 0}, {1, 1, 0.2}, 10, 10, 1));
   MrfZone z;
@@ -166,4 +225,15 @@ TEST(OpenFoamParsers, CellZonesAsciiAndBinary) {
   bin += ");\n}\n)\n";
   EXPECT_EQ(parse_cell_zone(bin, "rotor_zone"), (std::vector<int>{4, 40, 400}));
   EXPECT_THROW(parse_cell_zone(ascii, "nozone"), std::runtime_error);
+}
+
+TEST(OpenFoamParsers, TransportPropertiesGiveRhoAndMu) {
+  Gas g;
+  ASSERT_TRUE(parse_transport_properties("FoamFile { object transportProperties; }\n// air\ntransportModel  Newtonian;\n"
+                                         "nu              1.5e-05;\nrho             1.2;\n", &g));
+  EXPECT_DOUBLE_EQ(g.rho, 1.2);
+  EXPECT_NEAR(g.mu, 1.8e-5, 1e-18);
+  ASSERT_TRUE(parse_transport_properties("nu [0 2 -1 0 0 0 0] 1e-6;\nrho [1 -3 0 0 0 0 0] 1000;\n", &g));
+  EXPECT_NEAR(g.mu, 1e-3, 1e-15);
+  EXPECT_FALSE(parse_transport_properties("transportModel Newtonian;\nnu 1.5e-05;\n", &g));
 }
