@@ -56,6 +56,8 @@ FixAirDrag::FixAirDrag(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) 
   }
   drycoat::Interpolation interp = drycoat::Interpolation::Linear;
   drycoat::FrameOptions frame;
+  bool rho_given = false, mu_given = false;
+  std::string gas_note;
   try {
     while (iarg < narg) {
       const std::string k = arg[iarg];
@@ -67,8 +69,8 @@ FixAirDrag::FixAirDrag(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) 
       else if (k == "phase") frame.phase = number(error, "phase", v) * M_PI / 180.0;
       else if (k == "law") law_.kind = drycoat::parse_drag_law(v);
       else if (k == "cd_newton") law_.cd_newton = number(error, "cd_newton", v);
-      else if (k == "rho_g") gas_.rho = number(error, "rho_g", v);
-      else if (k == "mu_g") gas_.mu = number(error, "mu_g", v);
+      else if (k == "rho_g") gas_.rho = number(error, "rho_g", v), rho_given = true;
+      else if (k == "mu_g") gas_.mu = number(error, "mu_g", v), mu_given = true;
       else if (k == "integration") integration_ = drycoat::parse_integration(v);
       else if (k == "time_offset") time_offset_ = number(error, "time_offset", v);
       else if (k == "outside") {
@@ -78,8 +80,8 @@ FixAirDrag::FixAirDrag(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) 
       } else error->all(FLERR, ("fix air/drag: unknown keyword '" + k + "'. Usage: " + usage).c_str());
       iarg += 2;
     }
-    drycoat::validate(gas_);
     drycoat::validate(law_);
+    gas_note = rho_given || mu_given ? "given" : "air at 20 C, defaults";
     if (frame.n_sectors < 1 || frame.n_sectors > 360)
       throw std::invalid_argument("sectors must lie in [1, 360]");
     if (source == "uniform") {
@@ -88,15 +90,29 @@ FixAirDrag::FixAirDrag(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) 
       sampler_ = std::make_unique<drycoat::SolidBodyRotation>(rot_omega, drycoat::Vec3{rx, ry, 0});
     } else {
       auto f = drycoat::read_openfoam_case(source);
+      // the air stage owns rho and mu: taken from the case unless given here (a given
+      // value overrides and says so; a case without them is refused unless both are given)
+      if (!f.has_gas && !(rho_given && mu_given))
+        throw std::runtime_error("field " + source + ": constant/transportProperties has no rho (and nu); "
+                                 "give rho_g and mu_g, or use an air field written by drycoat's air stage");
+      if (f.has_gas) {
+        gas_note = "from the case";
+        if (rho_given || mu_given) gas_note = "given, overriding the case's rho " + std::to_string(f.gas.rho) +
+                                              ", mu " + std::to_string(f.gas.mu);
+        if (!rho_given) gas_.rho = f.gas.rho;
+        if (!mu_given) gas_.mu = f.gas.mu;
+      }
       sampler_ = std::make_unique<drycoat::MeshFieldSampler>(f.mesh, f.field, f.zone, interp, frame);
     }
+    drycoat::validate(gas_);
   } catch (const std::exception &e) {
     error->all(FLERR, (std::string("fix air/drag: ") + e.what()).c_str());
   }
   if (comm->me == 0) {
     const std::string msg = "fix air/drag: " + sampler_->describe() + ", law " +
                             (law_.kind == drycoat::DragLawKind::Piecewise ? "piecewise" : "schiller-naumann") +
-                            ", rho_g " + std::to_string(gas_.rho) + ", mu_g " + std::to_string(gas_.mu) + "\n";
+                            ", rho_g " + std::to_string(gas_.rho) + ", mu_g " + std::to_string(gas_.mu) + " (" +
+                            gas_note + ")\n";
     if (screen) fputs(msg.c_str(), screen);
     if (logfile) fputs(msg.c_str(), logfile);
   }

@@ -108,6 +108,22 @@ MrfZone parse_mrf_properties(const std::string& text, std::string* zone_name) {
   return z;
 }
 
+bool parse_transport_properties(const std::string& text, Gas* gas) {
+  const std::string t = strip_comments(text);
+  std::string v_rho, v_nu;
+  if (!entry(t, "rho", v_rho) || !entry(t, "nu", v_nu)) return false;
+  // the value is the last word: "1.2" or "[1 -3 0 0 0 0 0] 1.2" (with dimensions)
+  auto last_number = [](const std::string& v, const char* what) {
+    std::istringstream in(v.substr(v.find_last_of(" ]\t") == std::string::npos ? 0 : v.find_last_of(" ]\t") + 1));
+    double x;
+    if (!(in >> x)) throw std::runtime_error(std::string("transportProperties: cannot read ") + what + " '" + v + "'");
+    return x;
+  };
+  gas->rho = last_number(v_rho, "rho");
+  gas->mu = gas->rho * last_number(v_nu, "nu");
+  return true;
+}
+
 std::vector<int> parse_cell_zone(const std::string& bytes, const std::string& name) {
   const bool binary = bytes.find("format      binary") != std::string::npos ||
                       bytes.find("format binary") != std::string::npos;
@@ -234,6 +250,8 @@ OpenFoamField read_openfoam_case(const std::string& case_dir, double time) {
   }
   m.n_cells = static_cast<int>(nc);
 
+  const std::string tp = case_dir + "/constant/transportProperties";
+  if (exists(tp)) out.has_gas = parse_transport_properties(slurp(tp), &out.gas);
   const std::string mrf = case_dir + "/constant/MRFProperties";
   if (exists(mrf)) {
     out.zone = parse_mrf_properties(slurp(mrf), &out.zone_name);
