@@ -5,9 +5,9 @@ The same model gives the CFD mesh (Gmsh MSH 2.2, read by gmshToFoam) and the DEM
 (STL of the rotor and of the chamber + pipe, written with meshio), so field and walls
 cannot disagree.
 
-Geometry (SPEC.md section 1; exact dimensions are not published, these are the
-project's defaults, every one a parameter, all lengths in metres and multiplied by
-`scale`):
+Geometry (thesis ch. 1 and 4; PHYSICS.md section 1: the exact dimensions are not published,
+these are the project's defaults, every one a parameter, all lengths in metres and
+multiplied by `scale`):
 
   * chamber: cylinder of radius `casing_radius` (0.100), axis z, from z = 0 (back
     cover) to z = `chamber_depth` (0.040, front cover); gravity is -y.
@@ -33,66 +33,60 @@ import math
 import os
 import sys
 
-# ----------------------------------------------------------------------------------
-# Parameters: one home, one set of checks.
-# ----------------------------------------------------------------------------------
-DEFAULTS = {
-    "scale": 1.0,
-    "casing_radius": 0.100,
-    "chamber_depth": 0.040,
-    "blade_tip_radius": 0.095,
-    "hub_radius": 0.030,
-    "n_blades": 6,
-    "blade_thickness": 0.004,
-    "blade_axial_gap": 0.003,
-    "blade_start_angle_deg": 0.0,
-    "hub_front_gap": 0.012,
-    "pipe_diameter": 0.030,
-    "outlet_length": 0.050,
-    "pipe_front_offset": 0.060,
-    "zone_radius": 0.0965,
-    "zone_front_gap": 0.0015,
-    "zone_recess_radius": 0.022,
-    "mesh": "coarse",
-}
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "postprocess"))
+from params import Param, ParamError, ParamSet  # noqa: E402
 
-# Mesh size levels: background cell size and the finer size near the rotor, as
-# fractions of the casing radius (so they scale with the geometry).
+# ----------------------------------------------------------------------------------
+# Parameters: one home, one set of checks. Lengths in metres, multiplied by `scale`.
+# ----------------------------------------------------------------------------------
+L = (1e-4, 10.0)     # accepted range of a length (m) before scaling
+PARAMS = ParamSet("mesh", [
+    Param("scale", 1.0, "-", "multiplies every length (scale study at constant tip speed)", (0.01, 100.0)),
+    Param("casing_radius", 0.100, "m", "inner radius of the chamber's casing", L),
+    Param("chamber_depth", 0.040, "m", "axial depth of the chamber (back to front cover)", L),
+    Param("blade_tip_radius", 0.095, "m", "radius of the blade tips", L),
+    Param("hub_radius", 0.030, "m", "radius of the rotor hub", L),
+    Param("n_blades", 6, "-", "number of radial blades", (1, 24)),
+    Param("blade_thickness", 0.004, "m", "thickness of a flat blade", L),
+    Param("blade_axial_gap", 0.003, "m", "gap between the blades and each cover", L),
+    Param("blade_start_angle_deg", 0.0, "deg", "angle of blade 0 about +z at t = 0", (-360.0, 360.0)),
+    Param("hub_front_gap", 0.012, "m", "gap between the hub's front face and the front cover", L),
+    Param("pipe_diameter", 0.030, "m", "inner diameter of the recirculation pipe", L),
+    Param("outlet_length", 0.050, "m", "length of the tangential outlet leg outside the casing", L),
+    Param("pipe_front_offset", 0.060, "m", "distance of the pipe's return leg in front of the front cover", L),
+    Param("zone_radius", 0.0965, "m", "radius of the MRF rotor zone (between tip and casing)", L),
+    Param("zone_front_gap", 0.0015, "m", "gap between the MRF zone and the front cover", L),
+    Param("zone_recess_radius", 0.022, "m", "radius of the zone's recess in front of the hub (pipe exit)", L),
+    Param("mesh", "coarse", "-", "mesh level (cell sizes relative to the casing radius)",
+          choices=("coarse", "medium", "fine")),
+])
+DEFAULTS = PARAMS.defaults()
+
+# Mesh size levels, as fractions of the casing radius (so they scale with the geometry):
+# background size, size in and around the rotor zone; and cells across the pipe's
+# diameter (a size field along the pipe: its flow is only mesh converged with enough
+# cells across; PHYSICS.md section 6).
 MESH_LEVELS = {
-    "coarse": {"size": 0.100, "rotor_size": 0.056},
-    "medium": {"size": 0.050, "rotor_size": 0.028},
-    "fine": {"size": 0.038, "rotor_size": 0.021},
+    "coarse": {"size": 0.100, "rotor_size": 0.056, "pipe_cells": 6},
+    "medium": {"size": 0.050, "rotor_size": 0.028, "pipe_cells": 9},
+    "fine": {"size": 0.038, "rotor_size": 0.021, "pipe_cells": 12},
 }
 
 LENGTHS = [k for k in DEFAULTS if k not in ("scale", "n_blades", "blade_start_angle_deg", "mesh")]
 
 
-class GeometryError(ValueError):
+class GeometryError(ParamError):
     """Invalid geometry parameter; the message names the parameter and its accepted range."""
 
 
 def parse_params(pairs):
-    """key=value strings -> full parameter dict (unscaled), with type conversion."""
-    p = dict(DEFAULTS)
-    for item in pairs:
-        if "=" not in item:
-            raise GeometryError(f"'{item}': expected key=value")
-        k, v = item.split("=", 1)
-        if k not in DEFAULTS:
-            raise GeometryError(f"unknown geometry parameter '{k}'; known: {', '.join(sorted(DEFAULTS))}")
-        if k == "mesh":
-            p[k] = v
-        elif k == "n_blades":
-            try:
-                p[k] = int(v)
-            except ValueError:
-                raise GeometryError(f"n_blades={v}: must be an integer in [1, 24]")
-        else:
-            try:
-                p[k] = float(v)
-            except ValueError:
-                raise GeometryError(f"{k}={v}: must be a number")
-    return p
+    """key=value strings -> full typed parameter dict (unscaled)."""
+    try:
+        return PARAMS.parse(pairs)
+    except GeometryError:
+        raise
+    except ParamError as e:
+        raise GeometryError(str(e))
 
 
 def validate(p):
@@ -101,11 +95,11 @@ def validate(p):
         if not cond:
             raise GeometryError(msg)
 
-    need(p["mesh"] in MESH_LEVELS, f"mesh={p['mesh']}: accepted values are {', '.join(MESH_LEVELS)}")
-    need(0.01 <= p["scale"] <= 100, f"scale={p['scale']}: accepted range is [0.01, 100]")
-    for k in LENGTHS:
-        need(p[k] > 0 and math.isfinite(p[k]), f"{k}={p[k]}: must be a positive length (m)")
-    need(1 <= p["n_blades"] <= 24, f"n_blades={p['n_blades']}: accepted range is [1, 24]")
+    for prm in PARAMS:
+        try:
+            prm.check(p[prm.name])
+        except ParamError as e:
+            raise GeometryError(str(e))
     Rc, Rt, Rh, D = p["casing_radius"], p["blade_tip_radius"], p["hub_radius"], p["chamber_depth"]
     need(Rt < Rc, f"blade_tip_radius={Rt}: must be smaller than casing_radius={Rc}")
     need(Rh < Rt, f"hub_radius={Rh}: must be smaller than blade_tip_radius={Rt}")
@@ -131,6 +125,33 @@ def validate(p):
     need(p["outlet_length"] > rp, f"outlet_length={p['outlet_length']}: must exceed the pipe radius {rp}")
     need(p["pipe_front_offset"] > 2 * rp, f"pipe_front_offset={p['pipe_front_offset']}: must exceed the pipe diameter")
     return p
+
+
+def check(p):
+    """Every check of the geometry that needs no meshing: the parameters, and every named
+    place later stages use (probes, pressure reference, DEM start zones) in the fluid."""
+    validate(p)
+    s = scaled(p)
+    reg = regions(p)
+    named = [("pressure reference point (pRefPoint)", reg["pref_point"])]
+    named += [(f"probe {n}", x) for n, x in reg["probes"].items()]
+    for zname, z in reg["dem_start"].items():
+        for corner in start_zone_samples(z):
+            named.append((f"DEM start zone {zname}", corner))
+    for what, x in named:
+        if not in_fluid(p, x):
+            raise GeometryError(f"{what} at ({x[0]:.4g}, {x[1]:.4g}, {x[2]:.4g}) m lies inside the rotor or "
+                                f"outside the chamber for this geometry (n_blades={p['n_blades']}, "
+                                f"scale={p['scale']}, blade_thickness={s['blade_thickness']:.4g} m)")
+    return p
+
+
+def geometry_id(p):
+    """A short fingerprint of the shape (every geometry parameter but the mesh level):
+    an air field and DEM walls with the same id come from the same device."""
+    import hashlib
+    shape = {k: p[k] for k in DEFAULTS if k != "mesh"}
+    return hashlib.sha1(json.dumps(shape, sort_keys=True).encode()).hexdigest()[:12]
 
 
 def scaled(p):
@@ -198,6 +219,122 @@ def pipe_length_outside(s):
     L += math.dist(pts[1], pts[2]) + math.dist(pts[2], pts[3])
     L += pts[3][2] - s["chamber_depth"]
     return L
+
+
+# ----------------------------------------------------------------------------------
+# Named places: everything later stages need, from the parameters, scaled. Written to
+# geometry.json["regions"]; nothing downstream hard-codes a coordinate.
+# ----------------------------------------------------------------------------------
+def blade_angles(p):
+    a0 = math.radians(p["blade_start_angle_deg"])
+    return [a0 + 2 * math.pi * k / p["n_blades"] for k in range(p["n_blades"])]
+
+
+def in_rotor(p, x):
+    """True if x (m, scaled) lies inside the rotor solid (hub or a blade) at t = 0."""
+    s = scaled(p)
+    r = math.hypot(x[0], x[1])
+    g, D = s["blade_axial_gap"], s["chamber_depth"]
+    z_hub = D - s["hub_front_gap"]
+    if r < s["hub_radius"] and g < x[2] < z_hub:
+        return True
+    if not g < x[2] < D - g:
+        return False
+    r0 = s["hub_radius"] - 0.5 * s["blade_thickness"]
+    for a in blade_angles(p):
+        u = x[0] * math.cos(a) + x[1] * math.sin(a)        # along the blade
+        v = -x[0] * math.sin(a) + x[1] * math.cos(a)       # across it
+        if r0 < u < s["blade_tip_radius"] and abs(v) < 0.5 * s["blade_thickness"]:
+            return True
+    return False
+
+
+def in_pipe(p, x):
+    """True if x lies inside the recirculation pipe (segments and elbow spheres)."""
+    s = scaled(p)
+    rp = s["pipe_diameter"] / 2
+    pts = pipe_centreline(s)
+    for a, b in zip(pts[:-1], pts[1:]):
+        ab = [bi - ai for ai, bi in zip(a, b)]
+        L2 = sum(c * c for c in ab)
+        t = sum((xi - ai) * c for xi, ai, c in zip(x, a, ab)) / L2
+        if 0 <= t <= 1 and math.dist(x, [ai + t * c for ai, c in zip(a, ab)]) < rp:
+            return True
+    return any(math.dist(x, q) < rp for q in pts[1:-1])
+
+
+def in_fluid(p, x):
+    """True if x is in the air: in the chamber or the pipe, not in the rotor (t = 0)."""
+    s = scaled(p)
+    in_chamber = math.hypot(x[0], x[1]) < s["casing_radius"] and 0 < x[2] < s["chamber_depth"]
+    return (in_chamber or in_pipe(p, x)) and not in_rotor(p, x)
+
+
+def start_zone_samples(z, n=3):
+    """Points spread over an annular start zone (corners and midpoints, at n angles)."""
+    out = []
+    for k in range(n):
+        a = 2 * math.pi * (k + 0.37) / n
+        for r in (z["r_min"] + 1e-9, 0.5 * (z["r_min"] + z["r_max"]), z["r_max"] - 1e-9):
+            for zz in (z["z_min"], 0.5 * (z["z_min"] + z["z_max"]), z["z_max"]):
+                out.append((r * math.cos(a), r * math.sin(a), zz))
+    return out
+
+
+def regions(p):
+    """Every named place of the device (scaled, m). Keys:
+      dem_box        LIGGGHTS simulation box [xlo, xhi, ylo, yhi, zlo, zhi] holding chamber and pipe
+      dem_start      annular zones {r_min, r_max, z_min, z_max} where particles start:
+                     hub (in front of the hub, where the pipe's jet enters) and front_gap
+                     (between the blades' front edges and the front cover; rotor-free)
+      radial_zones   {inner, middle, blade}: [r_lo, r_hi]; thirds of the blade span from
+                     the hub (the thesis separates them by the air-velocity profile)
+      pipe_inlet     where the pipe leaves the casing (point, flow direction, radius)
+      pipe_exit      where it enters the front cover's centre (point, flow direction, radius)
+      probes         named probe points: pipe_mid (pitot, middle of the return leg),
+                     chamber_centre (in front of the hub), blade_region_k (mid-depth, 3/4 of the
+                     blade span, midway between blades k and k+1)
+      pref_point     pressure reference of the closed loop: midway between blades 0 and 1
+      radial_cuts    line samples: radial_mid_depth (between blades) and radial_front
+      rotor          axis and origin of rotation (+z through the origin)"""
+    s = scaled(p)
+    Rc, Rt, Rh, D = s["casing_radius"], s["blade_tip_radius"], s["hub_radius"], s["chamber_depth"]
+    g, hg = s["blade_axial_gap"], s["hub_front_gap"]
+    rp = s["pipe_diameter"] / 2
+    pts = pipe_centreline(s)
+    margin = 0.05 * Rc
+    box = [pts[1][0] - rp - margin, Rc + margin, -Rc - margin, Rc + margin, -margin,
+           pts[2][2] + rp + margin]
+    z_hub = D - hg
+    span = Rt - Rh
+    start = {"hub": {"r_min": 0.0, "r_max": s["zone_recess_radius"], "z_min": z_hub + hg / 6, "z_max": D - hg / 3},
+             "front_gap": {"r_min": Rh + 0.15 * span, "r_max": Rt - 0.077 * span,
+                           "z_min": D - g + g / 15, "z_max": D - g / 15}}
+    radial = {"inner": [0.0, Rh + span / 3], "middle": [Rh + span / 3, Rh + 2 * span / 3],
+              "blade": [Rh + 2 * span / 3, Rc]}
+    yc = pts[0][1]
+    inlet = {"point": [-math.sqrt(Rc * Rc - yc * yc), yc, pts[0][2]], "direction": [-1.0, 0.0, 0.0], "radius": rp}
+    exit_ = {"point": [0.0, 0.0, D], "direction": [0.0, 0.0, -1.0], "radius": rp}
+    a, b = pts[2], pts[3]
+    mids = blade_angles(p)
+    half = math.pi / p["n_blades"]
+    probes = {"pipe_mid": [0.5 * (x + y) for x, y in zip(a, b)], "chamber_centre": [0.0, 0.0, D - 0.25 * hg]}
+    r_probe = Rh + 0.75 * span
+    for k, th in enumerate(mids):
+        probes[f"blade_region_{k}"] = [r_probe * math.cos(th + half), r_probe * math.sin(th + half), 0.5 * D]
+    r_ref = 0.5 * (Rh + Rt)
+    pref = [r_ref * math.cos(mids[0] + half), r_ref * math.sin(mids[0] + half), 0.5 * D]
+    th = mids[0] + half
+    c, si = math.cos(th), math.sin(th)
+    e = 0.002 * Rc
+    cuts = {"radial_mid_depth": [[(Rh + e) * c, (Rh + e) * si, 0.5 * D], [(Rc - e) * c, (Rc - e) * si, 0.5 * D]],
+            "radial_front": [[e * c, e * si, D - 0.25 * hg], [(Rc - e) * c, (Rc - e) * si, D - 0.25 * hg]]}
+    d = [y - x for x, y in zip(a, b)]
+    n = math.sqrt(sum(v * v for v in d))
+    return {"dem_box": box, "dem_start": start, "radial_zones": radial, "pipe_inlet": inlet, "pipe_exit": exit_,
+            "pipe_mid_direction": [v / n for v in d], "probes": probes, "pref_point": pref, "radial_cuts": cuts,
+            "rotor": {"axis": [0.0, 0.0, 1.0], "origin": [0.0, 0.0, 0.0]},
+            "tip_radius": Rt, "hub_radius": Rh, "casing_radius": Rc, "chamber_depth": D}
 
 
 # ----------------------------------------------------------------------------------
@@ -301,14 +438,56 @@ def build(p, with_pipe=True, mesh=True, verbose=False):
         for k, v in (("XMin", -Rc), ("XMax", Rc), ("YMin", -Rc), ("YMax", Rc), ("ZMin", 0), ("ZMax", D)):
             f.setNumber(fb, k, v)
         f.setNumber(fb, "Thickness", 0.3 * Rc)
-        f.setAsBackgroundMesh(fb)
+        fields = [fb]
+        if with_pipe:
+            # pipe_cells cells across the pipe's diameter: a cylinder field per straight
+            # leg and a ball per elbow, combined with the rotor box by their minimum
+            hp = s["pipe_diameter"] / lvl["pipe_cells"]
+            pts = pipe_centreline(s)
+            for a, b in zip(pts[:-1], pts[1:]):
+                fc = f.add("Cylinder")
+                for k, i in (("X", 0), ("Y", 1), ("Z", 2)):
+                    f.setNumber(fc, k + "Center", 0.5 * (a[i] + b[i]))
+                    f.setNumber(fc, k + "Axis", 0.5 * (b[i] - a[i]))
+                f.setNumber(fc, "Radius", 1.1 * rp)
+                f.setNumber(fc, "VIn", hp)
+                f.setNumber(fc, "VOut", h)
+                fields.append(fc)
+            for q in pts[1:-1]:
+                fball = f.add("Ball")
+                for k, i in (("X", 0), ("Y", 1), ("Z", 2)):
+                    f.setNumber(fball, k + "Center", q[i])
+                f.setNumber(fball, "Radius", 1.1 * rp)
+                f.setNumber(fball, "VIn", hp)
+                f.setNumber(fball, "VOut", h)
+                fields.append(fball)
+            gmsh.option.setNumber("Mesh.MeshSizeMin", min(0.2 * hr, 0.5 * hp))
+        fmin = f.add("Min")
+        f.setNumbers(fmin, "FieldsList", fields)
+        f.setAsBackgroundMesh(fmin)
         gmsh.option.setNumber("Mesh.MeshSizeExtendFromBoundary", 0)
         gmsh.option.setNumber("Mesh.Algorithm3D", 1)   # Delaunay
         gmsh.option.setNumber("Mesh.Optimize", 1)
         gmsh.model.mesh.generate(3)
         _, elem_tags, _ = gmsh.model.mesh.getElements(3)
         info["cells"] = int(sum(len(t) for t in elem_tags))
+        # the named places must lie in a cell of the mesh itself (not only pass the
+        # analytic check): OpenFOAM skips a probe inside a blade without a word
+        reg = regions(p)
+        named = dict(reg["probes"], pref_point=reg["pref_point"])
+        if not with_pipe:
+            named.pop("pipe_mid")
+        info["outside_fluid"] = [n for n, x in named.items() if not _in_mesh(x)]
     return info
+
+
+def _in_mesh(x):
+    import gmsh
+    try:
+        gmsh.model.mesh.getElementByCoordinates(x[0], x[1], x[2], 3)
+        return True
+    except Exception:          # gmsh raises when no element contains the point
+        return False
 
 
 def _has_name_kw():
@@ -359,7 +538,7 @@ def main(argv=None):
     ap.add_argument("params", nargs="*", help="key=value")
     a = ap.parse_args(argv)
     try:
-        p = validate(parse_params(a.params))
+        p = check(parse_params(a.params))
     except GeometryError as e:
         print(f"hybridizer: invalid geometry: {e}", file=sys.stderr)
         return 2
@@ -378,11 +557,15 @@ def main(argv=None):
         n_ch = write_stl(os.path.join(a.out, "chamber.stl"), ["chamber_walls", "pipe_walls"])
     finally:
         gmsh.finalize()
+    if info["outside_fluid"]:
+        print(f"hybridizer: named places outside the fluid of the model: {', '.join(info['outside_fluid'])}",
+              file=sys.stderr)
+        return 3
     s = scaled(p)
-    record = {"params": p, "scaled": {k: s[k] for k in LENGTHS}, "cells": info["cells"],
-              "volumes_m3": info["volumes"], "analytic_m3": analytic_volumes(p),
-              "surfaces": info["surfaces"], "stl_triangles": {"rotor": n_rot, "chamber": n_ch},
-              "rotor_axis": [0, 0, 1], "rotor_origin": [0, 0, 0]}
+    record = {"params": p, "geometry_id": geometry_id(p), "scaled": {k: s[k] for k in LENGTHS},
+              "cells": info["cells"], "mesh_level": MESH_LEVELS[p["mesh"]], "volumes_m3": info["volumes"],
+              "analytic_m3": analytic_volumes(p), "surfaces": info["surfaces"],
+              "stl_triangles": {"rotor": n_rot, "chamber": n_ch}, "regions": regions(p)}
     with open(os.path.join(a.out, "geometry.json"), "w") as f:
         json.dump(record, f, indent=1)
     print(f"hybridizer: {info['cells']} tetrahedra, fluid volume {info['volumes']['fluid']:.4e} m3, "

@@ -41,6 +41,68 @@ class Validation(unittest.TestCase):
             self.assertEqual(os.listdir(d), [])
 
 
+class Regions(unittest.TestCase):
+    """The named places of the geometry record follow the geometry: at scale 0.2, 1 and 5
+    and with 4, 6 and 12 blades they lie where they belong (checked against the model's
+    own shape, not against the formulas that place them)."""
+    VARIANTS = (["scale=0.2"], [], ["scale=5"], ["n_blades=4"], ["n_blades=12"], ["n_blades=12", "scale=0.2"],
+                ["blade_start_angle_deg=17"])
+
+    def test_named_places_in_the_air_and_zones_rotor_free(self):
+        import math
+        for pairs in self.VARIANTS:
+            p = hybridizer.check(hybridizer.parse_params(pairs))
+            s = hybridizer.scaled(p)
+            reg = hybridizer.regions(p)
+            for name, x in list(reg["probes"].items()) + [("pref_point", reg["pref_point"])]:
+                self.assertTrue(hybridizer.in_fluid(p, x), f"{pairs}: {name} at {x} is not in the air")
+            # the reference point and the blade-region probes sit midway between two blades
+            for name, x in [("pref_point", reg["pref_point"])] + [
+                    (n, x) for n, x in reg["probes"].items() if n.startswith("blade_region")]:
+                ang = math.atan2(x[1], x[0])
+                gaps = [abs((ang - a + math.pi) % (2 * math.pi) - math.pi) for a in hybridizer.blade_angles(p)]
+                self.assertAlmostEqual(min(gaps), math.pi / p["n_blades"], places=9, msg=f"{pairs} {name}")
+            self.assertAlmostEqual(math.hypot(*reg["pref_point"][:2]), 0.5 * (s["hub_radius"] + s["blade_tip_radius"]))
+            # start zones: inside the chamber, no point in the rotor (dense sampling)
+            for zname, z in reg["dem_start"].items():
+                for x in hybridizer.start_zone_samples(z, n=48):
+                    self.assertTrue(hybridizer.in_fluid(p, x), f"{pairs}: start zone {zname} point {x}")
+            # radial zones: contiguous from the axis to the casing, boundaries inside the blade span
+            rz = reg["radial_zones"]
+            self.assertEqual(rz["inner"][1], rz["middle"][0])
+            self.assertEqual(rz["middle"][1], rz["blade"][0])
+            self.assertAlmostEqual(rz["blade"][1], s["casing_radius"])
+            self.assertTrue(s["hub_radius"] < rz["inner"][1] < rz["middle"][1] < s["blade_tip_radius"])
+            # pipe ends: on the casing and on the front cover's centre
+            self.assertAlmostEqual(math.hypot(*reg["pipe_inlet"]["point"][:2]), s["casing_radius"])
+            self.assertEqual(reg["pipe_exit"]["point"], [0.0, 0.0, s["chamber_depth"]])
+
+    def test_a_reference_point_in_a_blade_is_refused_before_meshing(self):
+        # thick blades at 12: the old fixed 30-degree reference point would lie in blade 1
+        p = hybridizer.validate(hybridizer.parse_params(["n_blades=12"]))
+        import math
+        r = 0.5 * (0.03 + 0.095)
+        old = (r * math.cos(math.pi / 6), r * math.sin(math.pi / 6), 0.02)
+        self.assertFalse(hybridizer.in_fluid(p, old))
+        self.assertTrue(hybridizer.in_fluid(p, hybridizer.regions(p)["pref_point"]))
+
+    def test_model_bounding_box_inside_the_dem_box(self):
+        import gmsh
+        for pairs in (["scale=0.2"], ["scale=5"]):
+            p = hybridizer.check(hybridizer.parse_params(pairs))
+            gmsh.initialize()
+            gmsh.option.setNumber("General.Verbosity", 1)
+            try:
+                hybridizer.build(p, mesh=False)
+                bb = gmsh.model.getBoundingBox(-1, -1)
+            finally:
+                gmsh.finalize()
+            box = hybridizer.regions(p)["dem_box"]
+            for i in range(3):
+                self.assertLess(box[2 * i], bb[i], f"{pairs} axis {i}")
+                self.assertGreater(box[2 * i + 1], bb[i + 3], f"{pairs} axis {i}")
+
+
 class Model(unittest.TestCase):
     def build(self, pairs, with_pipe=True):
         import gmsh
@@ -77,14 +139,35 @@ class Model(unittest.TestCase):
 
 
 class Export(unittest.TestCase):
+    def test_named_places_in_cells_of_the_mesh_at_12_blades_and_scale_5(self):
+        # the mesher's own check: every probe and the reference point in a cell of the mesh
+        with tempfile.TemporaryDirectory() as d:
+            r = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "meshes/hybridizer.py"), "--out", d,
+                                "mesh=coarse", "n_blades=12", "scale=5"], capture_output=True, text=True)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            g = json.load(open(os.path.join(d, "geometry.json")))
+            self.assertEqual(len([n for n in g["regions"]["probes"] if n.startswith("blade_region")]), 12)
+            self.assertAlmostEqual(g["regions"]["casing_radius"], 0.5)
+
     def test_mesh_and_stl(self):
         import meshio
+        import numpy as np
         with tempfile.TemporaryDirectory() as d:
             r = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "meshes/hybridizer.py"), "--out", d,
                                 "mesh=coarse"], capture_output=True, text=True)
             self.assertEqual(r.returncode, 0, r.stderr)
             g = json.load(open(os.path.join(d, "geometry.json")))
             self.assertGreater(g["cells"], 20000)
+            # cells across the pipe: the pipe walls' triangles (return leg, z > depth) have
+            # edges of about diameter / pipe_cells
+            ch = meshio.read(os.path.join(d, "chamber.stl"))
+            tri = ch.cells_dict["triangle"]
+            c = ch.points[tri].mean(axis=1)
+            sel = tri[c[:, 2] > 0.045]
+            edge = np.linalg.norm(ch.points[sel[:, 0]] - ch.points[sel[:, 1]], axis=1).mean()
+            across = 0.030 / edge
+            print(f"\ncoarse mesh: {g['cells']} tets, {across:.1f} cells across the pipe")
+            self.assertGreater(across, 0.8 * hybridizer.MESH_LEVELS["coarse"]["pipe_cells"])
             rotor = meshio.read(os.path.join(d, "rotor.stl"))
             pts = rotor.points
             r_xy = (pts[:, 0] ** 2 + pts[:, 1] ** 2) ** 0.5
