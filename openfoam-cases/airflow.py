@@ -5,13 +5,14 @@ Steps (each writes log.<app> in the case folder):
   gmshToFoam -> patch types (foamDictionary) -> checkMesh -> decomposePar ->
   simpleFoam (mpirun when nprocs > 1) -> reconstructPar -> foamToVTK + case.foam
 then the convergence check: the SIMPLE residual targets (residualControl) must be
-reached, or, failing that, the initial residuals must have fallen by 3 decades and the
-probe speeds must be steady (relative change over the last 20 % of the iterations
-below `probe_tol`). A NaN, a floating-point exception or a residual blow-up is
+reached with the probe speeds steady (largest change of a probe speed over the last
+20 % of the iterations, relative to the fastest probe, below `probe_tol`), or, failing that, every initial residual must have
+fallen by 2.5 decades with the probes steady to a fifth of `probe_tol`. A NaN, a floating-point exception or a residual blow-up is
 reported as divergence. The verdict goes to convergence.json; a run that diverged or
 did not converge exits with status 3.
 
-Usage: airflow.py --mesh MESH_DIR --case CASE_DIR [rpm=5000 nprocs=2 max_iter=1500 ...]
+Usage: airflow.py --mesh MESH_DIR --case CASE_DIR [rpm=5000 nprocs=2 max_iter=2000 ...]
+The case gets drycoat-case.json: the geometry id and the air parameters it was made with.
 """
 import argparse
 import json
@@ -26,76 +27,65 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import foamrun  # noqa: E402
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "postprocess"))
-import keyvalue  # noqa: E402
+from params import Param, ParamError, ParamSet  # noqa: E402
 
 TEMPLATE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "hybridizer-mrf")
+CORES = os.cpu_count() or 1
 
-DEFAULTS = {"rpm": 5000.0, "nprocs": 2, "max_iter": 2000, "tol_p": 2e-3, "tol_U": 2e-4,
-            "probe_tol": 0.01, "nu": 1.5e-5, "rho": 1.2}
-RANGES = {"rpm": (100.0, 30000.0), "nprocs": (1, 64), "max_iter": (10, 100000),
-          "tol_p": (1e-12, 1e-1), "tol_U": (1e-12, 1e-1), "probe_tol": (1e-6, 0.5),
-          "nu": (1e-7, 1e-3), "rho": (0.01, 100.0)}
-
-
-ParamError = keyvalue.ParamError
+# The air stage owns rpm, air density and viscosity: it writes them into the case
+# (MRFProperties omega, transportProperties nu and rho), where the drag fix and the DEM
+# rotor read them; nothing downstream takes them as parameters of its own.
+PARAMS = ParamSet("cfd", [
+    Param("rpm", 5000.0, "rpm", "rotor speed (positive: rotation about +z)", (100.0, 30000.0)),
+    Param("nprocs", min(2, CORES), "-", "MPI ranks of the CFD solver (at most the cores)", (1, CORES)),
+    Param("max_iter", 2000, "-", "SIMPLE iteration limit", (10, 100000)),
+    Param("tol_p", 2e-3, "-", "initial-residual target of p (residualControl)", (1e-12, 1e-1)),
+    Param("tol_U", 2e-4, "-", "initial-residual target of U, k and epsilon", (1e-12, 1e-1)),
+    Param("probe_tol", 0.01, "-", "allowed relative probe drift over the last 20 % of iterations", (1e-6, 0.5)),
+    Param("nu_air", 1.5e-5, "m2/s", "kinematic viscosity of the air (20 C)", (1e-7, 1e-3)),
+    Param("rho_air", 1.2, "kg/m3", "density of the air (20 C); for the drag and pressures in Pa", (0.01, 100.0)),
+])
+DEFAULTS = PARAMS.defaults()
 
 
 def parse_params(pairs):
-    return keyvalue.parse_key_values(pairs, DEFAULTS, RANGES, None, what="air-field parameter")
+    return PARAMS.parse(pairs)
+
+
+def check(p):
+    """Checks of the air stage that need no computed result (ranges are the parameters')."""
+    return p
 
 
 def omega(rpm):
     return 2 * math.pi * rpm / 60.0
 
 
+def tip_speed(p, geo_scaled):
+    """Blade tip speed (m/s) at rpm for the scaled geometry."""
+    return omega(p["rpm"]) * geo_scaled["blade_tip_radius"]
+
+
 # ----------------------------------------------------------------------------------
-# probe and line positions, from the geometry record of meshes/hybridizer.py
+# probe and line positions: the named places of the geometry record (meshes/hybridizer.py)
 # ----------------------------------------------------------------------------------
 def probe_points(geo):
-    """Named probe points (m). The pitot positions: the middle of the pipe's return leg
-    and the chamber centre in front of the hub, where the pipe's jet enters; plus six
-    points in the blade region, midway between blades at mid depth."""
-    s = geo["scaled"]
-    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "meshes"))
-    import hybridizer
-    pts = hybridizer.pipe_centreline(s)
-    a, b = pts[2], pts[3]
-    out = [("pipe_mid", tuple(0.5 * (x + y) for x, y in zip(a, b)))]
-    D, Rh, Rt = s["chamber_depth"], s["hub_radius"], s["blade_tip_radius"]
-    out.append(("chamber_centre", (0.0, 0.0, D - 0.25 * s["hub_front_gap"])))
-    n = geo["params"]["n_blades"]
-    r = Rh + 0.75 * (Rt - Rh)
-    a0 = math.radians(geo["params"]["blade_start_angle_deg"])
-    for k in range(n):
-        th = a0 + (k + 0.5) * 2 * math.pi / n
-        out.append((f"blade_region_{k}", (r * math.cos(th), r * math.sin(th), 0.5 * D)))
-    return out
+    """[(name, (x, y, z))] of the geometry record's probes: the pitot positions (the middle
+    of the pipe's return leg; the chamber centre in front of the hub, where the pipe's jet
+    enters) and one point in the blade region between each pair of blades."""
+    return [(n, tuple(x)) for n, x in geo["regions"]["probes"].items()]
 
 
 def pipe_direction(geo):
     """Unit vector of the expected flow direction at pipe_mid (towards the axis)."""
-    sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "meshes"))
-    import hybridizer
-    pts = hybridizer.pipe_centreline(geo["scaled"])
-    d = [y - x for x, y in zip(pts[2], pts[3])]
-    n = math.sqrt(sum(c * c for c in d))
-    return [c / n for c in d]
+    return geo["regions"]["pipe_mid_direction"]
 
 
 def line_sets(geo):
-    s = geo["scaled"]
-    D, Rh, Rc = s["chamber_depth"], s["hub_radius"], s["casing_radius"]
-    n = geo["params"]["n_blades"]
-    th = math.radians(geo["params"]["blade_start_angle_deg"]) + math.pi / n
-    c, si = math.cos(th), math.sin(th)
-    e = 0.002 * Rc
-    lines = [("radial_mid_depth", (Rh + e) * c, (Rh + e) * si, 0.5 * D, (Rc - e) * c, (Rc - e) * si, 0.5 * D),
-             ("radial_front", e * c, e * si, D - 0.25 * s["hub_front_gap"],
-              (Rc - e) * c, (Rc - e) * si, D - 0.25 * s["hub_front_gap"])]
     txt = []
-    for name, x0, y0, z0, x1, y1, z1 in lines:
-        txt.append(f"            {name} {{ type uniform; axis distance; start ({x0:.6g} {y0:.6g} {z0:.6g}); "
-                   f"end ({x1:.6g} {y1:.6g} {z1:.6g}); nPoints 100; }}")
+    for name, (a, b) in geo["regions"]["radial_cuts"].items():
+        txt.append(f"            {name} {{ type uniform; axis distance; start ({a[0]:.6g} {a[1]:.6g} {a[2]:.6g}); "
+                   f"end ({b[0]:.6g} {b[1]:.6g} {b[2]:.6g}); nPoints 100; }}")
     return "\n".join(txt)
 
 
@@ -103,11 +93,9 @@ def fill_template(case, p, geo):
     k0 = 1.5 * (0.05 * omega(p["rpm"]) * geo["scaled"]["blade_tip_radius"]) ** 2  # 5 % intensity at tip speed
     L = 0.1 * geo["scaled"]["chamber_depth"]
     eps0 = 0.09 ** 0.75 * k0 ** 1.5 / L
-    s = geo["scaled"]
-    pref = (0.5 * (s["hub_radius"] + s["blade_tip_radius"]) * math.cos(math.pi / 6),
-            0.5 * (s["hub_radius"] + s["blade_tip_radius"]) * math.sin(math.pi / 6), 0.5 * s["chamber_depth"])
+    pref = geo["regions"]["pref_point"]
     tokens = {
-        "K_INIT": f"{k0:.6g}", "EPSILON_INIT": f"{eps0:.6g}", "NU": f"{p['nu']:.6g}",
+        "K_INIT": f"{k0:.6g}", "EPSILON_INIT": f"{eps0:.6g}", "NU": f"{p['nu_air']:.9g}", "RHO": f"{p['rho_air']:.9g}",
         "OMEGA": f"{omega(p['rpm']):.8g}", "RPM": f"{p['rpm']:g}", "NPROCS": str(p["nprocs"]),
         "MAX_ITER": str(p["max_iter"]), "TOL_P": f"{p['tol_p']:g}", "TOL_U": f"{p['tol_U']:g}",
         "PREF_POINT": "(%.6g %.6g %.6g)" % pref,
@@ -126,6 +114,45 @@ def fill_template(case, p, geo):
             os.makedirs(os.path.dirname(dst), exist_ok=True)
             with open(dst, "w") as f:
                 f.write(txt)
+
+
+CASE_RECORD = "drycoat-case.json"
+
+
+def write_case_record(case, p, geo, mesh_dir):
+    """What the case was made from: the geometry (its id and parameters) and the air
+    parameters. The DEM stages compare it with the walls they are given."""
+    rec = {"geometry_id": geo["geometry_id"], "geometry": geo["params"], "air": p, "mesh_dir": os.path.abspath(mesh_dir),
+           "omega_rad_per_s": omega(p["rpm"]), "tip_speed_m_per_s": tip_speed(p, geo["scaled"])}
+    with open(os.path.join(case, CASE_RECORD), "w") as f:
+        json.dump(rec, f, indent=1)
+
+
+def read_foam_entry(path, key):
+    """Value text of a top-level `key value;` entry of an OpenFOAM dictionary."""
+    text = re.sub(r"//.*", "", open(path).read())
+    m = re.search(r"(?m)^\s*" + re.escape(key) + r"\s+([^;]+);", text)
+    if not m:
+        raise foamrun.FoamError(f"{path}: no entry '{key}'")
+    return m.group(1).strip()
+
+
+def case_air(case):
+    """The quantities the air stage owns, read back from the case's own files:
+    omega (rad/s, MRFProperties; rotation about +z), nu (m2/s) and rho (kg/m3,
+    transportProperties). Raises FoamError naming the file if one is missing."""
+    mrf = os.path.join(case, "constant", "MRFProperties")
+    tp = os.path.join(case, "constant", "transportProperties")
+    for f in (mrf, tp):
+        if not os.path.exists(f):
+            raise foamrun.FoamError(f"{f} is missing: {case} is not an air field written by drycoat")
+    axis = [float(v) for v in read_foam_entry(mrf, "axis").strip("()").split()]
+    w = float(read_foam_entry(mrf, "omega").split()[-1])
+    n = math.sqrt(sum(a * a for a in axis))
+    w_z = w * axis[2] / n          # the signed rate about +z
+    nu = float(read_foam_entry(tp, "nu").split()[-1])
+    rho = float(read_foam_entry(tp, "rho").split()[-1])
+    return {"omega": w_z, "rpm": w_z * 60 / (2 * math.pi), "nu": nu, "rho": rho, "mu": rho * nu}
 
 
 def set_wall_patches(case):
@@ -267,6 +294,7 @@ def main(argv=None):
     case = os.path.abspath(a.case)
     t0 = time.time()
     fill_template(case, p, geo)
+    write_case_record(case, p, geo, a.mesh)
     shutil.copy(os.path.join(a.mesh, "hybridizer.msh"), case)
     foamrun.run_app(case, ["gmshToFoam", "hybridizer.msh"])
     os.remove(os.path.join(case, "hybridizer.msh"))
