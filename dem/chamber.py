@@ -1,40 +1,60 @@
 #!/usr/bin/python3
 """Particles in the hybridizer chamber: LIGGGHTS (drycoat-liggghts) with the rotor STL
-turning at the air field's rpm and fix air/drag sampling the converged OpenFOAM case
-(one-way coupling). The walls are the STL files of the same Gmsh model as the CFD mesh.
+turning at the air field's rotor speed and fix air/drag sampling the converged OpenFOAM
+case (one-way coupling). The walls are the STL files of the same Gmsh model as the CFD
+mesh; the input script `in.chamber` is written here, from one place (no template).
 
-Usage: chamber.py --mesh MESH_DIR --case CFD_CASE --out DIR [n=200 d=75e-6 rho=2500
-       t_end=0.01 dt=1e-7 seed=1 drag=1 interpolation=linear frame=mrf dem_nprocs=1]
-Writes dump.chamber (id x y z vx vy vz), log.liggghts and chamber.json.
+One owner per quantity (PHYSICS.md section 2): the rotor speed and sense come from the
+case's constant/MRFProperties, the air's density and viscosity from its
+transportProperties (read there by fix air/drag); the simulation box, the start zones
+and the radial zones from the geometry record of the mesh folder. A field made on
+another geometry than the walls is refused, naming both.
+
+Usage: chamber.py --mesh MESH_DIR --case CFD_CASE --out DIR [n=200 d_p=75e-6 rho_p=2500 ...]
+Writes in.chamber, atoms.in, dump.chamber (id x y z vx vy vz), log.liggghts, chamber.json.
 """
 import argparse
 import json
 import math
 import os
 import re
-import subprocess
 import sys
-import time
-
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "postprocess"))
-import keyvalue  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path[:0] = [os.path.join(ROOT, "postprocess"), os.path.join(ROOT, "openfoam-cases"), os.path.join(ROOT, "meshes")]
+from params import Param, ParamError, ParamSet  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import liggghts_run  # noqa: E402
+
 DRIVER = os.path.join(os.environ.get("DRYCOAT_BUILD", os.path.join(ROOT, "build")), "coupling", "liggghts",
                       "drycoat-liggghts")
-DEFAULTS = {"n": 200, "d": 75e-6, "rho": 2500.0, "t_end": 0.01, "dt": 1e-7, "seed": 1, "drag": 1,
-            "interpolation": "linear", "frame": "mrf", "dem_nprocs": 1, "dumps": 20, "start": "hub"}
-RANGES = {"n": (1, 10 ** 6), "d": (1e-6, 5e-3), "rho": (10.0, 30000.0), "t_end": (1e-6, 100.0),
-          "dt": (1e-9, 1e-3), "seed": (0, 2 ** 31 - 1), "drag": (0, 1), "dem_nprocs": (1, 64), "dumps": (1, 10000)}
-CHOICES = {"interpolation": ("nearest", "cell", "linear"), "frame": ("mrf", "stationary", "sector"),
-           "start": ("hub", "front_gap")}
-# start regions (unscaled, m): in front of the hub, where the pipe's jet comes in; or the
-# annular gap between the blades' front edges and the front cover, where the air swirls
-START_REGIONS = {"hub": {"r_min": 0.0, "r_max": 0.022, "z_min": 0.030, "z_max": 0.036},
-                 "front_gap": {"r_min": 0.040, "r_max": 0.090, "z_min": 0.0372, "z_max": 0.0398}}
+CORES = os.cpu_count() or 1
+
+PARAMS = ParamSet("dem", [
+    Param("n", 200, "-", "number of particles", (1, 10 ** 6)),
+    Param("d_p", 75e-6, "m", "particle diameter", (1e-6, 5e-3)),
+    Param("rho_p", 2500.0, "kg/m3", "particle density", (10.0, 30000.0)),
+    Param("t_end", 0.01, "s", "simulated time", (1e-6, 100.0)),
+    Param("dt", 1e-7, "s", "DEM time step (at most a tenth of the tip-speed contact time)", (1e-9, 1e-3)),
+    Param("seed", 1, "-", "random seed of the start positions", (0, 2 ** 31 - 1)),
+    Param("drag", 1, "-", "1: air drag from the field (fix air/drag); 0: no drag fix, no air", (0, 1)),
+    Param("interpolation", "linear", "-", "how the field is sampled at a particle",
+          choices=("nearest", "cell", "linear")),
+    Param("frame", "mrf", "-", "how the frozen MRF field turns with the rotor",
+          choices=("mrf", "stationary", "sector")),
+    Param("dem_nprocs", 1, "-", "MPI ranks of LIGGGHTS (at most the cores)", (1, CORES)),
+    Param("dumps", 20, "-", "number of particle dumps over the run", (1, 10000)),
+    Param("start", "hub", "-", "start zone of the geometry record (regions.dem_start)", choices=("hub", "front_gap")),
+])
+DEFAULTS = PARAMS.defaults()
+
+# Contact model and material (Hertz; PHYSICS.md section 4). One place: the input script is
+# written from these, and the time-step guard uses them.
+YOUNG, POISSON, RESTITUTION, FRICTION = 5.0e6, 0.3, 0.85, 0.4
 
 
-YOUNG, POISSON = 5.0e6, 0.3        # the material of dem/in.chamber_air
+def parse_params(pairs):
+    return PARAMS.parse(pairs)
 
 
 def hertz_contact_time(d, rho, v):
@@ -46,20 +66,62 @@ def hertz_contact_time(d, rho, v):
     return 2.87 * (m * m / (0.5 * d * estar ** 2 * v)) ** 0.2
 
 
-def write_start_positions(path, n, d, seed, scale=1.0, region="hub"):
-    """n particle centres in a start region (r_min < r < r_max, z_min < z < z_max, scaled),
+def check_time_step(p, tip_speed):
+    """The DEM step must resolve a particle's impact with a blade tip: dt <= t_c / 10."""
+    tc = hertz_contact_time(p["d_p"], p["rho_p"], tip_speed)
+    if p["dt"] > tc / 10:
+        raise ParamError(f"dt={p['dt']:.3g}: too long; a particle hit by a blade tip at {tip_speed:.1f} m/s is in "
+                         f"contact for t_c = {tc:.3g} s; accepted dt <= t_c/10 = {tc / 10:.3g} s "
+                         "(longer steps let particles tunnel through the walls)")
+    return tc
+
+
+def zone_capacity(zone, d):
+    """How many particles fit in a start zone at the spacing 2 d (a sphere of diameter 2 d
+    each, random close packing 0.64 of the zone's volume shrunk by d at every face)."""
+    r0, r1 = zone["r_min"] + d, zone["r_max"] - d
+    h = zone["z_max"] - zone["z_min"] - 2 * d
+    if r1 <= r0 or h <= 0:
+        return 0
+    return int(0.64 * math.pi * (r1 * r1 - r0 * r0) * h / (math.pi * (2 * d) ** 3 / 6))
+
+
+def check_start_zone(p, regions):
+    zone = regions["dem_start"][p["start"]]
+    cap = zone_capacity(zone, p["d_p"])
+    # random sequential placement reaches about half of close packing: allow 40 % of it
+    if p["n"] > 0.4 * cap:
+        raise ParamError(f"n={p['n']}: {p['n']} particles of d_p={p['d_p']:.3g} m do not fit the start zone "
+                         f"'{p['start']}' (room for about {int(0.4 * cap)} at the spacing 2 d_p); "
+                         "lower n or d_p, or choose another start zone")
+
+
+def check(p):
+    """Every check of the DEM stage that needs no computed field: the start zone's room and
+    the time step at the tip speed of the rpm and geometry asked for (the field's own rpm is
+    checked again when the stage starts)."""
+    import hybridizer
+    import airflow
+    geo = hybridizer.validate({**hybridizer.DEFAULTS, **{k: p[k] for k in hybridizer.DEFAULTS if k in p}})
+    air = {**airflow.DEFAULTS, **{k: p[k] for k in airflow.DEFAULTS if k in p}}
+    check_start_zone(p, hybridizer.regions(geo))
+    check_time_step(p, airflow.tip_speed(air, hybridizer.scaled(geo)))
+    return p
+
+
+def write_start_positions(path, n, d, seed, zone):
+    """n particle centres in an annular start zone (r_min < r < r_max, z_min < z < z_max),
     at least 2 d apart, as LIGGGHTS create_atoms lines. Deterministic for a seed."""
     import random
     rng = random.Random(seed)
-    reg = START_REGIONS[region]
-    R, R0 = reg["r_max"] * scale, reg["r_min"] * scale
-    z0, z1 = reg["z_min"] * scale, reg["z_max"] * scale
+    R, R0 = zone["r_max"], zone["r_min"]
+    z0, z1 = zone["z_min"], zone["z_max"]
     pts, tries, cells = [], 0, {}
     h = 2 * d                      # hash cells of the minimum spacing: neighbours are in 27 cells
     while len(pts) < n:
         tries += 1
         if tries > 1000 * n:
-            raise ParamError(f"n={n}: that many particles of d={d} do not fit the start region")
+            raise ParamError(f"n={n}: that many particles of d={d} do not fit the start zone")
         x, y, z = rng.uniform(-R, R), rng.uniform(-R, R), rng.uniform(z0 + d, z1 - d)
         if not (R0 + d) ** 2 < x * x + y * y < (R - d) ** 2:
             continue
@@ -74,11 +136,91 @@ def write_start_positions(path, n, d, seed, scale=1.0, region="hub"):
             f.write(f"create_atoms 1 single {x:.12g} {y:.12g} {z:.12g} units box\n")
 
 
-ParamError = keyvalue.ParamError
+def input_script(p, box, skin, rotor_period, case, rotor_stl, chamber_stl, nsteps, every, rho_g=None):
+    """The LIGGGHTS input of the chamber scene. skin: neighbour-list skin (m);
+    rotor_period: signed period (s) of the rotor's rotation about +z (LIGGGHTS turns a mesh
+    positively for a positive period); rho_g: overrides the case's air density in the drag
+    fix (benchmarks)."""
+    drag = ""
+    thermo = "thermo_style    custom step time atoms cpu"
+    if p["drag"]:
+        extra = f" rho_g {rho_g:.9g}" if rho_g is not None else ""
+        drag = (f"# one-way air drag from the field (rho, mu and omega read from the case)\n"
+                f"fix             drag all air/drag field {case} interpolation {p['interpolation']} "
+                f"frame {p['frame']}{extra}\n")
+        thermo = "thermo_style    custom step time atoms f_drag[1] f_drag[2] f_drag[3] f_drag[4] cpu"
+    x0, x1, y0, y1, z0, z1 = box
+    return f"""# drycoat: particles in the hybridizer chamber (written by dem/chamber.py)
+atom_style      granular
+atom_modify     map array sort 0 0
+boundary        f f f
+newton          off
+communicate     single vel yes
+units           si
+region          box block {x0:.9g} {x1:.9g} {y0:.9g} {y1:.9g} {z0:.9g} {z1:.9g} units box
+create_box      1 box
+neighbor        {skin:.6g} bin
+neigh_modify    delay 0
+fix m1 all property/global youngsModulus peratomtype {YOUNG:.9g}
+fix m2 all property/global poissonsRatio peratomtype {POISSON:.9g}
+fix m3 all property/global coefficientRestitution peratomtypepair 1 {RESTITUTION:.9g}
+fix m4 all property/global coefficientFriction peratomtypepair 1 {FRICTION:.9g}
+pair_style      gran model hertz tangential history
+pair_coeff      * *
+timestep        {p['dt']:.9g}
+fix             grav all gravity 9.81 vector 0 -1 0
+# walls: the same geometry as the CFD mesh (meshes/hybridizer.py)
+fix             rotor all mesh/surface file {rotor_stl} type 1 curvature 1e-6
+fix             chamber all mesh/surface file {chamber_stl} type 1 curvature 1e-6
+fix             walls all wall/gran model hertz tangential history mesh n_meshes 2 meshes rotor chamber
+fix             spin all move/mesh mesh rotor rotate origin 0 0 0 axis 0 0 1 period {rotor_period:.12g}
+# particles start at rest in the start zone (create_atoms lines of dem/chamber.py): the
+# same start on any number of MPI ranks, unlike insert/pack
+include         atoms.in
+set             group all diameter {p['d_p']:.9g} density {p['rho_p']:.9g}
+fix             integr all nve/sphere
+{drag}{thermo}
+thermo          {every}
+thermo_modify   lost error
+dump            out all custom {every} dump.chamber id x y z vx vy vz
+dump_modify     out sort id
+run             {nsteps}
+"""
 
 
-def parse_params(pairs):
-    return keyvalue.parse_key_values(pairs, DEFAULTS, RANGES, CHOICES, what="chamber-DEM parameter")
+def prepare(out, p, geo, air, mesh, case, nsteps, every, rho_g=None):
+    """Write the scene's input (in.chamber) and start positions (atoms.in) into `out`:
+    walls of `mesh`, box and start zone of its geometry record, the rotor turning at the
+    field's omega (signed: the DEM rotor turns the way the MRF zone does)."""
+    os.makedirs(out, exist_ok=True)
+    reg = geo["regions"]
+    # skin: a particle at tip speed crosses 2 mm in ~40 us (hundreds of steps) between list
+    # rebuilds; the bins (skin + diameter) stay few enough for LIGGGHTS' limit
+    skin = max(4 * p["d_p"], 0.02 * reg["casing_radius"])
+    script = input_script(p, reg["dem_box"], skin, 2 * math.pi / air["omega"], os.path.abspath(case),
+                          os.path.abspath(os.path.join(mesh, "rotor.stl")),
+                          os.path.abspath(os.path.join(mesh, "chamber.stl")), nsteps, every, rho_g)
+    with open(os.path.join(out, "in.chamber"), "w") as f:
+        f.write(script)
+    write_start_positions(os.path.join(out, "atoms.in"), p["n"], p["d_p"], p["seed"], reg["dem_start"][p["start"]])
+    return os.path.join(out, "in.chamber")
+
+
+def field_of(case, mesh):
+    """The air field's own quantities, and a refusal if it was made on other walls."""
+    import airflow
+    geo = json.load(open(os.path.join(mesh, "geometry.json")))
+    rec_path = os.path.join(case, airflow.CASE_RECORD)
+    if not os.path.exists(rec_path):
+        raise ParamError(f"{rec_path} is missing: {case} is not an air field written by drycoat's air stage")
+    rec = json.load(open(rec_path))
+    if rec["geometry_id"] != geo["geometry_id"]:
+        diff = [f"{k}: field {rec['geometry'][k]} / walls {geo['params'][k]}" for k in geo["params"]
+                if k != "mesh" and rec["geometry"].get(k) != geo["params"][k]]
+        raise ParamError(f"the air field {case} was made on another geometry (id {rec['geometry_id']}) than the "
+                         f"walls of {mesh} (id {geo['geometry_id']}): " + "; ".join(diff))
+    air = airflow.case_air(case)
+    return geo, air
 
 
 def main(argv=None):
@@ -86,55 +228,42 @@ def main(argv=None):
     ap.add_argument("--mesh", required=True)
     ap.add_argument("--case", required=True)
     ap.add_argument("--out", required=True)
+    ap.add_argument("--rho-g", type=float, default=None, help="override the case's air density (benchmarks)")
     ap.add_argument("params", nargs="*")
     a = ap.parse_args(argv)
     try:
         p = parse_params(a.params)
+        conv_path = os.path.join(a.case, "convergence.json")
+        if not os.path.exists(conv_path):
+            raise ParamError(f"{conv_path} is missing: the air field {a.case} has not finished")
+        conv = json.load(open(conv_path))
+        if conv.get("status") != "converged":
+            raise ParamError(f"the air field {a.case} is {conv.get('status')}: refusing to couple to it")
+        geo, air = field_of(a.case, a.mesh)
+        reg = geo["regions"]
+        tip = abs(air["omega"]) * geo["scaled"]["blade_tip_radius"]
+        check_time_step(p, tip)
+        check_start_zone(p, reg)
     except ParamError as e:
         print(f"chamber: {e}", file=sys.stderr)
         return 2
-    conv = json.load(open(os.path.join(a.case, "convergence.json")))
-    if conv["status"] != "converged":
-        print(f"chamber: the air field {a.case} is {conv['status']}: refusing to couple to it", file=sys.stderr)
-        return 2
-    geo = json.load(open(os.path.join(a.mesh, "geometry.json")))
-    tip = 2 * math.pi * conv["rpm"] / 60 * geo["scaled"]["blade_tip_radius"]
-    tc = hertz_contact_time(p["d"], p["rho"], tip)
-    if p["dt"] > tc / 10:
-        print(f"chamber: dt={p['dt']:.3g} s is too long: a particle hit by a blade tip at {tip:.1f} m/s "
-              f"is in contact for t_c = {tc:.3g} s; accepted dt <= t_c/10 = {tc / 10:.3g} s "
-              "(longer steps let particles tunnel through the walls)", file=sys.stderr)
-        return 2
-    os.makedirs(a.out, exist_ok=True)
     nsteps = int(round(p["t_end"] / p["dt"]))
     every = max(1, nsteps // p["dumps"])
-    script = open(os.path.join(ROOT, "dem", "in.chamber_air")).read()
-    if p["drag"] == 1:
-        script = script.replace("interpolation linear frame mrf", f"interpolation {p['interpolation']} frame {p['frame']}")
-    open(os.path.join(a.out, "in.chamber"), "w").write(script)
-    write_start_positions(os.path.join(a.out, "atoms.in"), p["n"], p["d"], p["seed"], geo["params"]["scale"],
-                          p["start"])
-    var = {"case": os.path.abspath(a.case), "rotor_stl": os.path.abspath(os.path.join(a.mesh, "rotor.stl")),
-           "chamber_stl": os.path.abspath(os.path.join(a.mesh, "chamber.stl")), "rpm": conv["rpm"], "atoms": "atoms.in",
-           "d": p["d"], "rho": p["rho"], "dt": p["dt"], "nsteps": nsteps, "dump": "dump.chamber",
-           "drag": p["drag"], "thermo_every": every, "dump_every": every}
-    cmd = ["stdbuf", "-o0", "mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "core", "-np",
-           str(p["dem_nprocs"]), DRIVER, "-in", "in.chamber", "-log", "log.liggghts"]
-    for k, v in var.items():
-        cmd += ["-var", k, str(v)]
-    t0 = time.time()
-    r = subprocess.run(cmd, cwd=a.out, capture_output=True, text=True, errors="replace")
-    wall = time.time() - t0
-    out = r.stdout + r.stderr
+    prepare(a.out, p, geo, air, a.mesh, a.case, nsteps, every, a.rho_g)
+    cmd = liggghts_run.mpirun(p["dem_nprocs"], DRIVER, "in.chamber")
+    r_code, wall, out = liggghts_run.run(cmd, a.out, [nsteps], p["n"], p["dt"], label="dem")
     loops = [float(x) for x in re.findall(r"Loop time of ([0-9.eE+-]+)", out)]
-    rec = {"params": p, "rpm": conv["rpm"], "nsteps": nsteps, "wall_s": wall, "loop_s": loops, "exit_code": r.returncode}
+    rec = {"params": p, "rpm": air["rpm"], "omega_rad_per_s": air["omega"], "rho_g": air["rho"], "mu_g": air["mu"],
+           "tip_speed_m_per_s": tip, "nsteps": nsteps, "wall_s": wall, "loop_s": loops, "exit_code": r_code,
+           "geometry_id": geo["geometry_id"], "radial_zones": reg["radial_zones"]}
     json.dump(rec, open(os.path.join(a.out, "chamber.json"), "w"), indent=1)
-    if r.returncode != 0:
+    if r_code != 0:
         err = [l for l in out.splitlines() if "ERROR" in l][:3]
-        print(f"chamber: LIGGGHTS failed (exit {r.returncode}): {' '.join(err)}; see {a.out}/log.liggghts",
+        print(f"chamber: LIGGGHTS failed (exit {r_code}): {' '.join(err)}; see {a.out}/log.liggghts",
               file=sys.stderr)
         return 3
-    print(f"chamber: {p['n']} particles, {nsteps} steps in {wall:.0f} s ({'with' if p['drag'] else 'without'} air drag)")
+    print(f"chamber: {p['n']} particles, {nsteps} steps in {wall:.0f} s ({'with' if p['drag'] else 'without'} air "
+          f"drag), rotor {air['rpm']:.0f} rpm from the field")
     return 0
 
 

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
-"""Oscillating sectorial container: 2D DEM of unary and binary beds (SPEC.md section 5,
-thesis chapter 7). No CFD and no drag: it runs Debian's plain `liggghts`.
+"""Oscillating sectorial container: 2D DEM of unary and binary beds (thesis chapter 7;
+PHYSICS.md section 5). No CFD and no drag: it runs Debian's plain `liggghts`.
 
 Container: annular sector between R1 and R2, opening psi, pivot at the circles' centre
 (the origin), symmetric about the downward vertical (-y, gravity). It turns about z
@@ -11,7 +11,7 @@ formula by tests/python/test_sector.py).
 Particles are discs (dimension 2, enforce2d). Their 2D density (per area) is chosen so
 that a disc's mass equals the sphere's of the same diameter:
     rho_2d = rho * (pi d^3 / 6) / (pi d^2 / 4) = (2/3) rho d      [kg/m^2]
-(default rho = 2500 kg/m^3, parameter `density`).
+(default rho = 2500 kg/m^3, parameter `rho_p`).
 
 Contact (LIGGGHTS `model hooke/stiffness tangential history`, `absolute_damping on`,
 `tangential_damping off`): Fn = kn delta - eta_n v_n (Cundall-Strack linear
@@ -36,16 +36,15 @@ import json
 import math
 import os
 import random
-import shutil
-import subprocess
 import sys
-import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "postprocess"))
-import keyvalue  # noqa: E402
+from params import Param, ParamError, ParamSet  # noqa: E402
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import liggghts_run  # noqa: E402
 
 BEDS = {
-    # SPEC.md section 5 table
+    # thesis table 7.1 (as printed)
     "unary": {"R1": 0.010, "R2": 0.030, "psi_deg": 60.0, "theta0_deg": 30.0,
               "types": [{"name": "particle", "d": 0.4e-3, "n": 1399}],
               "pp": {"kn": [[230.5]], "eta": [[0.0013]], "mu": 0.5},
@@ -57,20 +56,41 @@ BEDS = {
                "layers": {"large": 4, "small": 15}},
 }
 
-DEFAULTS = {"bed": "unary", "f": 2.6, "cycles": 20.0, "settle": 0.3, "seed": 1, "density": 2500.0,
-            "steps_per_contact": 20, "stiffness_scale": 1.0, "damping_scale": 1.0, "mu": -1.0, "mu_wall": -1.0,
-            "n_scale": 1.0, "dumps_per_cycle": 40, "theta0_deg": -1.0, "nprocs": 1, "g": 9.81, "v_init": 100.0}
-RANGES = {"f": (0.05, 20.0), "cycles": (0.0, 1000.0), "settle": (0.0, 100.0), "seed": (1, 2 ** 31 - 1),
-          "density": (10.0, 50000.0), "steps_per_contact": (5, 1000), "stiffness_scale": (1e-3, 1e3),
-          "damping_scale": (0.0, 100.0), "mu": (-1.0, 10.0), "mu_wall": (-1.0, 10.0), "n_scale": (1e-4, 10.0),
-          "dumps_per_cycle": (4, 10000), "theta0_deg": (-1.0, 89.0), "nprocs": (1, 64), "g": (0.0, 1000.0), "v_init": (0.0, 1e4)}
-
-
-ParamError = keyvalue.ParamError
+CORES = os.cpu_count() or 1
+PARAMS = ParamSet("dem", [
+    Param("bed", "unary", "-", "bed of thesis table 7.1", choices=tuple(BEDS)),
+    Param("f", 2.6, "Hz", "oscillation frequency", (0.05, 20.0)),
+    Param("cycles", 20.0, "-", "oscillation cycles after settling", (1.0, 1000.0)),
+    Param("settle", 0.3, "s", "settling time with the container still", (0.0, 100.0)),
+    Param("seed", 1, "-", "random seed of the start velocities", (1, 2 ** 31 - 1)),
+    Param("rho_p", 2500.0, "kg/m3", "particle density (not in the thesis)", (10.0, 50000.0)),
+    Param("steps_per_contact", 20, "-", "time steps per shortest contact", (5, 1000)),
+    Param("stiffness_scale", 1.0, "-", "multiplies every kn and ks of the table", (1e-3, 1e3)),
+    Param("damping_scale", 1.0, "-", "multiplies every eta_n of the table", (0.0, 100.0)),
+    Param("mu", -1.0, "-", "particle-particle friction (-1: the table's)", (-1.0, 10.0)),
+    Param("mu_wall", -1.0, "-", "particle-wall friction (-1: the table's)", (-1.0, 10.0)),
+    Param("n_scale", 1.0, "-", "multiplies the particle numbers (loading)", (1e-4, 10.0)),
+    Param("dumps_per_cycle", 40, "-", "particle dumps per oscillation cycle", (4, 10000)),
+    Param("theta0_deg", -1.0, "deg", "oscillation amplitude (-1: the table's)", (-1.0, 89.0)),
+    Param("nprocs", 1, "-", "MPI ranks of LIGGGHTS (at most the cores)", (1, CORES)),
+    Param("g", 9.81, "m/s2", "gravity", (0.0, 1000.0)),
+    Param("v_init", 100.0, "d/s", "half range of the random start velocities, particle diameters per second",
+          (0.0, 1e4)),
+])
+DEFAULTS = PARAMS.defaults()
 
 
 def parse_params(pairs):
-    return keyvalue.parse_key_values(pairs, DEFAULTS, RANGES, {"bed": tuple(BEDS)}, what="sector parameter")
+    return PARAMS.parse(pairs)
+
+
+def check(p):
+    """Every check that needs no run: the bed fits the container, the contacts rebound
+    (not overdamped) and give a time step."""
+    b = bed_setup(p)
+    time_step(b, p["steps_per_contact"])
+    initial_particles(p, b, random.Random(1))
+    return p
 
 
 def bed_setup(p):
@@ -93,8 +113,8 @@ def bed_setup(p):
     b["mu_pw"] = b["pw"]["mu"] if p["mu_wall"] < 0 else p["mu_wall"]
     for t in b["types"]:
         t["n"] = max(1, int(round(t["n"] * p["n_scale"])))
-        t["mass"] = p["density"] * math.pi * t["d"] ** 3 / 6
-        t["rho2d"] = 2.0 / 3.0 * p["density"] * t["d"]
+        t["mass"] = p["rho_p"] * math.pi * t["d"] ** 3 / 6
+        t["rho2d"] = 2.0 / 3.0 * p["rho_p"] * t["d"]
     if p["theta0_deg"] >= 0:
         b["theta0_deg"] = p["theta0_deg"]
     return b
@@ -154,7 +174,8 @@ def initial_particles(p, b, rng):
             r_c = r - d / 2 * gap if first else r - d * gap * math.sqrt(3) / 2
             first = False
             if r_c - d / 2 < R1:
-                raise ParamError(f"the {t['name']} particles do not fit in the container (n_scale too large)")
+                raise ParamError(f"n_scale={p['n_scale']:g}: the {t['n']} {t['name']} discs (d = {t['d']:g} m) do not fit in the "
+                                 f"container of the {p['bed']} bed (R1 {R1:g} m, R2 {R2:g} m); lower n_scale")
             # angular room: keep the disc off the radial walls
             dphi = d * gap / r_c
             phi_max = half - (d * gap / 2) / r_c
@@ -291,6 +312,7 @@ def main(argv=None):
     ap.add_argument("--out", required=True)
     ap.add_argument("--force", action="store_true")
     ap.add_argument("--dry-run", action="store_true", help="write the inputs, do not run")
+    ap.add_argument("--settle-only", action="store_true", help="settle the bed, no oscillation (tests)")
     ap.add_argument("params", nargs="*")
     a = ap.parse_args(argv)
     try:
@@ -317,7 +339,7 @@ def main(argv=None):
     period = 1.0 / p["f"]
     n_settle = int(round(p["settle"] / dt))
     dump_every = max(1, int(round(period / p["dumps_per_cycle"] / dt)))
-    n_osc = int(round(p["cycles"] * p["dumps_per_cycle"])) * dump_every   # ends on a dump
+    n_osc = 0 if a.settle_only else int(round(p["cycles"] * p["dumps_per_cycle"])) * dump_every   # ends on a dump
     theta0 = b["theta0_deg"]
     write_input(os.path.join(a.out, "in.sector"), p, b, dt, n_settle, n_osc, dump_every, theta0)
     ts = b["types"]
@@ -334,12 +356,9 @@ def main(argv=None):
     if a.dry_run:
         json.dump(rec, open(os.path.join(a.out, "sector.json"), "w"), indent=1)
         return 0
-    cmd = ["stdbuf", "-o0", "mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-np",
-           str(p["nprocs"]), "liggghts", "-in", "in.sector", "-log", "log.liggghts"]  # (-screen none crashes the STL reader)
-    t0 = time.time()
-    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
-    rc = subprocess.call(cmd, cwd=a.out, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.STDOUT)
-    wall = time.time() - t0
+    # (-screen none crashes the STL reader: the screen output goes to liggghts.out)
+    cmd = liggghts_run.mpirun(p["nprocs"], "liggghts", "in.sector")
+    rc, wall, _ = liggghts_run.run(cmd, a.out, [n_settle, n_osc], len(parts), dt, label="dem", reset_each_run=True)
     log = open(os.path.join(a.out, "log.liggghts"), errors="replace").read()
     rec["wall_s"] = wall
     rec["exit_code"] = rc

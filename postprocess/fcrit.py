@@ -9,7 +9,7 @@ core each), splitting the bracket into jobs + 1 parts. Reported: f_crit as the l
 interpolation of A = 0 inside the final bracket, with the bracket's half width as the
 uncertainty (and the scatter of A per cycle shown in the plot).
 
-Usage: fcrit.py --out DIR [--freqs 1.5,2,2.5,3,3.5] [--rounds 2] [--jobs 2] [sector key=value ...]
+Usage: fcrit.py --out DIR [freqs=1.5,2,2.5,3,3.5 rounds=2 jobs=2 skip_cycles=1] [sector key=value ...]
 """
 import argparse
 import csv
@@ -25,8 +25,29 @@ ROOT = os.path.dirname(HERE)
 sys.path[:0] = [HERE, os.path.join(ROOT, "dem")]
 import sector  # noqa: E402
 import sector_diagnostics  # noqa: E402
+from params import Param, ParamError, ParamSet  # noqa: E402
 
 PY = "/usr/bin/python3"
+F_RANGE = sector.PARAMS.params["f"].range
+PARAMS = ParamSet("fcrit", [
+    Param("freqs", [1.5, 2.0, 2.5, 3.0, 3.5], "Hz", "frequencies of the first sweep", F_RANGE, kind="floats",
+          min_len=2),
+    Param("rounds", 2, "-", "refinement rounds inside the bracket", (0, 20)),
+    Param("jobs", sector.CORES, "-", "runs at once (one core each; at most the cores)", (1, sector.CORES)),
+    Param("skip_cycles", 1, "-", "first cycles left out of the asymmetry", (0, 100)),
+])
+SECTOR_PARAMS = sector.PARAMS.without("f")
+
+
+def parse_params(pairs):
+    """fcrit's own key=value and the sector's (without f): two typed dicts."""
+    mine = [x for x in pairs if x.partition("=")[0] in PARAMS]
+    rest = [x for x in pairs if x.partition("=")[0] not in PARAMS]
+    if any(x.startswith("f=") for x in rest):
+        raise ParamError("f is what the search varies; give freqs instead")
+    q = SECTOR_PARAMS.parse(rest)
+    sector.check(dict(q, f=F_RANGE[0]))
+    return PARAMS.parse(mine), q
 
 
 def run_many(jobs, tasks):
@@ -88,30 +109,26 @@ def zero_crossing(fa, Aa, fb, Ab):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", required=True)
-    ap.add_argument("--freqs", default="1.5,2,2.5,3,3.5")
-    ap.add_argument("--rounds", type=int, default=2)
-    ap.add_argument("--jobs", type=int, default=max(1, os.cpu_count() or 1))
-    ap.add_argument("--skip-cycles", type=int, default=1)
-    ap.add_argument("params", nargs="*", help="sector parameters (bed=..., cycles=..., mu=...)")
+    ap.add_argument("params", nargs="*", help="freqs=..., rounds=..., jobs=..., and sector parameters (bed=...)")
     a = ap.parse_args(argv)
-    if any(x.startswith("f=") for x in a.params):
-        print("fcrit: f is what the search varies; give --freqs instead", file=sys.stderr)
+    try:
+        o, q = parse_params(a.params)
+    except ParamError as e:
+        print(f"fcrit: {e}", file=sys.stderr)
         return 2
-    freqs = sorted(float(x) for x in a.freqs.split(","))
-    if len(freqs) < 2 or freqs[0] <= 0:
-        print("fcrit: --freqs needs at least two positive frequencies", file=sys.stderr)
-        return 2
+    freqs = sorted(o["freqs"])
+    sector_args = SECTOR_PARAMS.args(q)
     os.makedirs(a.out, exist_ok=True)
     t0 = time.time()
     try:
-        points = asymmetry_at(a.out, freqs, a.jobs, a.params, a.skip_cycles)
+        points = asymmetry_at(a.out, freqs, o["jobs"], sector_args, o["skip_cycles"])
         br = bracket(points)
-        for _ in range(a.rounds):
+        for _ in range(o["rounds"]):
             if br is None or br[0] == br[1]:
                 break
             lo, hi = br
-            new = [lo + (hi - lo) * (k + 1) / (a.jobs + 1) for k in range(a.jobs)]
-            points.update(asymmetry_at(a.out, new, a.jobs, a.params, a.skip_cycles))
+            new = [lo + (hi - lo) * (k + 1) / (o["jobs"] + 1) for k in range(o["jobs"])]
+            points.update(asymmetry_at(a.out, new, o["jobs"], sector_args, o["skip_cycles"]))
             br = bracket(points)
     except RuntimeError as e:   # a failed run, or sector_diagnostics.SectorRunError (a subclass)
         print(f"fcrit: {e}", file=sys.stderr)
@@ -159,7 +176,7 @@ def main(argv=None):
         ax.legend()
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("heap asymmetry A (deg)")
-    ax.set_title("critical-frequency search " + " ".join(a.params), fontsize=8)
+    ax.set_title("critical-frequency search " + " ".join(sector_args), fontsize=8)
     fig.tight_layout()
     fig.savefig(os.path.join(a.out, "fcrit_sweep.png"), dpi=110)
     return 0

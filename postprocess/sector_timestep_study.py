@@ -16,6 +16,12 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 import fcrit  # noqa: E402
 import sector_diagnostics  # noqa: E402
+from params import Param, ParamError, ParamSet  # noqa: E402
+
+PARAMS = ParamSet("dt-study", [
+    Param("jobs", fcrit.sector.CORES, "-", "runs at once (one core each; at most the cores)", (1, fcrit.sector.CORES)),
+])
+SECTOR_PARAMS = fcrit.sector.PARAMS.without("steps_per_contact")
 
 
 def main(argv=None):
@@ -23,10 +29,18 @@ def main(argv=None):
     ap.add_argument("--out", required=True)
     ap.add_argument("--spc", default="10,20,50")
     ap.add_argument("--stiff", action="store_true", help="add a run at 10x stiffness (20 steps per contact)")
-    ap.add_argument("--jobs", type=int, default=max(1, os.cpu_count() or 1))
     ap.add_argument("--skip-cycles", type=int, default=1)
-    ap.add_argument("params", nargs="*")
+    ap.add_argument("params", nargs="*", help="jobs=N and sector parameters (bed=..., f=...)")
     a = ap.parse_args(argv)
+    try:
+        mine = PARAMS.parse([x for x in a.params if x.partition("=")[0] in PARAMS])
+        q = SECTOR_PARAMS.parse([x for x in a.params if x.partition("=")[0] not in PARAMS])
+        fcrit.sector.check(dict(q, steps_per_contact=10))
+    except ParamError as e:
+        print(f"sector-dt: {e}", file=sys.stderr)
+        return 2
+    a.jobs = mine["jobs"]
+    a.params = SECTOR_PARAMS.args(q)
     os.makedirs(a.out, exist_ok=True)
     cases = [(f"spc{n}", [f"steps_per_contact={n}"]) for n in (int(x) for x in a.spc.split(","))]
     if a.stiff:

@@ -3,7 +3,7 @@
 settling phase (container still) and the oscillation (moving mesh walls), from
 LIGGGHTS' loop times of one run. Goal: >= 10 M particle-steps/s.
 
-Usage: bench_sector.py [cycles=0.5] [settle=0.05] [bed=unary ...]"""
+Usage: bench_sector.py [cycles=1] [settle=0.05] [bed=unary ...]"""
 import json
 import os
 import subprocess
@@ -14,7 +14,7 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 
 
 def main():
-    args = sys.argv[1:] or ["cycles=0.5", "settle=0.05"]
+    args = sys.argv[1:] or ["cycles=1", "settle=0.05"]
     with tempfile.TemporaryDirectory() as d:
         subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "dem/sector.py"), "--out", d, "f=2.6",
                         "dumps_per_cycle=4"] + args, check=True)

@@ -1,42 +1,96 @@
-"""Allrun: the scene list, parameter checks before any work, and an existing run folder
-made with other parameters is not overwritten."""
+"""Allrun: scenes declared from their stages (no parameter with two owners), every check
+before any work, confined run names, typed parameter records, a lock, and resume that
+checks the outputs on disk (a missing or changed output redoes its stage and the later
+ones). The resume tests run a tiny sector scene (a few seconds)."""
+import importlib.machinery
+import importlib.util
+import json
 import os
 import subprocess
 import tempfile
+import time
 import unittest
 
 from common import ROOT
 
 ALLRUN = os.path.join(ROOT, "Allrun")
+TINY_SECTOR = ("sector", "n_scale=0.01", "f=10", "cycles=1", "settle=0.005", "steps_per_contact=5",
+               "dumps_per_cycle=4")
 
 
-def allrun(*args, runs):
-    return subprocess.run([ALLRUN, *args, "--runs", runs], capture_output=True, text=True, timeout=600)
+def allrun(*args, runs, timeout=600):
+    return subprocess.run([ALLRUN, *args, "--runs", runs], capture_output=True, text=True, timeout=timeout)
 
 
-class Allrun(unittest.TestCase):
+def load_allrun():
+    loader = importlib.machinery.SourceFileLoader("allrun_module", ALLRUN)
+    spec = importlib.util.spec_from_loader("allrun_module", loader)
+    mod = importlib.util.module_from_spec(spec)
+    loader.exec_module(mod)
+    return mod
+
+
+class Declarations(unittest.TestCase):
+    def test_no_parameter_has_two_owners_and_help_shows_units_and_ranges(self):
+        mod = load_allrun()
+        for name in mod.SCENES:
+            r = subprocess.run([ALLRUN, name, "--help"], capture_output=True, text=True, timeout=60)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            line = [l for l in r.stdout.splitlines() if l.startswith("parameters:")][0]
+            keys = [k.strip() for k in line[len("parameters:"):].split(",")]
+            self.assertEqual(len(keys), len(set(keys)), f"{name}: a key listed twice: {keys}")
+            for k in keys:                       # every key has a table row: default, unit, range, stage
+                row = [l for l in r.stdout.splitlines() if l.strip().startswith(k + "=")]
+                self.assertEqual(len(row), 1, f"{name}: {k}")
+                self.assertRegex(row[0], r"(number in|integer in|one of|a word|list of)")
+
+    def test_a_collision_is_refused_when_the_scene_is_declared(self):
+        mod = load_allrun()
+        from params import Param, ParamSet
+        a = ParamSet("air", [Param("rho", 1.2, "kg/m3", "air density", (0.1, 10.0))])
+        b = ParamSet("dem", [Param("rho", 2500.0, "kg/m3", "particle density", (10.0, 1e4))])
+        with self.assertRaises(TypeError) as cm:
+            mod.Scene("x", [a, b], lambda p: [])
+        self.assertIn("rho", str(cm.exception))
+
     def test_list_names_scenes(self):
         with tempfile.TemporaryDirectory() as d:
             r = allrun("--list", runs=d)
         self.assertEqual(r.returncode, 0)
-        for s in ("air", "air-sweep", "air-gci", "chamber-air", "sector", "sector-fcrit"):
+        for s in ("air", "air-sweep", "air-gci", "chamber-air", "sector", "sector-fcrit", "sector-dt"):
             self.assertRegex(r.stdout, rf"(?m)^{s}\s+\S")
 
-    def test_bad_parameters_refused_before_work(self):
-        with tempfile.TemporaryDirectory() as d:
-            for scene, arg, needle in (("air", "rpm=-1", "rpm"), ("air", "blade_tip_radius=0.5", "blade_tip_radius"),
-                                       ("air", "colour=red", "no parameter 'colour'"),
-                                       ("chamber-air", "interpolation=cubic", "interpolation"), ("sector", "bed=ternary", "bed"),
-                                       ("sector", "steps_per_contact=1", "steps_per_contact"),
-                                       ("sector-fcrit", "freqs=2", "freqs")):
-                r = allrun(scene, arg, runs=d)
-                self.assertEqual(r.returncode, 2, r.stdout + r.stderr)
-                self.assertIn(needle, r.stderr)
-            self.assertEqual(os.listdir(d), [])
-            r = allrun("nosuchscene", runs=d)
-            self.assertEqual(r.returncode, 2)
 
-    def test_existing_run_folder_protected(self):
+class BadInput(unittest.TestCase):
+    CASES = (
+        ("air", "rpm=-1", "rpm"), ("air", "blade_tip_radius=0.5", "blade_tip_radius"),
+        ("air", "colour=red", "no parameter 'colour'"), ("air", "rpm=1", "[100, 30000]"),
+        ("air", "nprocs=64", "nprocs=64"),
+        ("air", "rpm=5000 rpm=6000", "given twice"),
+        ("air-sweep", "rpm=8000", "no parameter 'rpm'"), ("air-sweep", "rpms=8000", "rpms"),
+        ("chamber-air", "rho=3000", "no parameter 'rho'"), ("chamber-air", "interpolation=cubic", "interpolation"),
+        ("chamber-air", "d_p=1e-6", "dt=1e-07: too long"), ("chamber-air", "n=100000 d_p=1e-3", "do not fit"),
+        ("chamber-air", "air=../elsewhere", "name=../elsewhere"), ("chamber-air", "air=nosuchrun", "no finished air"),
+        ("sector", "bed=ternary", "bed"), ("sector", "steps_per_contact=1", "steps_per_contact"),
+        ("sector", "n_scale=10", "do not fit"), ("sector", "cycles=0", "cycles"), ("sector", "cycles=1.5x", "cycles"),
+        ("sector-fcrit", "freqs=2", "freqs"), ("sector-fcrit", "jobs=0", "jobs=0"),
+        ("sector-fcrit", "freqs=2,100", "freqs"), ("sector-fcrit", "f=2", "no parameter 'f'"),
+        ("sector-dt", "jobs=0", "jobs=0"), ("air", "name=../escaped", "run name"),
+        ("air", "name=/an/absolute/path", "run name"), ("air", "name=", "run name"), ("air", "name=a/b", "run name"),
+        ("air", "name=.hidden", "run name"),
+    )
+
+    def test_refused_before_any_work_naming_the_parameter(self):
+        with tempfile.TemporaryDirectory() as d:
+            for scene, args, needle in self.CASES:
+                t0 = time.time()
+                r = allrun(scene, *args.split(), runs=d)
+                self.assertEqual(r.returncode, 2, f"{scene} {args}: {r.stdout} {r.stderr}")
+                self.assertIn(needle, r.stderr, f"{scene} {args}")
+                self.assertLess(time.time() - t0, 20)
+            self.assertEqual(os.listdir(d), [], "a refused run wrote something")
+
+    def test_typed_parameters_and_existing_folder_protected(self):
         with tempfile.TemporaryDirectory() as d:
             os.makedirs(os.path.join(d, "mine"))
             open(os.path.join(d, "mine", "precious.txt"), "w").write("user data")
@@ -44,6 +98,64 @@ class Allrun(unittest.TestCase):
             self.assertEqual(r.returncode, 2)
             self.assertIn("exists", r.stderr)
             self.assertEqual(open(os.path.join(d, "mine", "precious.txt")).read(), "user data")
+
+
+class Resume(unittest.TestCase):
+    def test_resume_checks_outputs_and_parameters_compare_as_typed_values(self):
+        with tempfile.TemporaryDirectory() as d:
+            r = allrun(*TINY_SECTOR, "name=tiny", runs=d)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+            run = os.path.join(d, "tiny")
+            rec = json.load(open(os.path.join(run, "params")))
+            self.assertEqual(rec["params"]["cycles"], 1.0)
+            self.assertIsInstance(rec["params"]["steps_per_contact"], int)
+            # same run, parameters written differently: up to date
+            again = [a.replace("cycles=1", "cycles=1.0") for a in TINY_SECTOR]
+            r = allrun(*again, "name=tiny", runs=d)
+            self.assertEqual(r.returncode, 0, r.stderr)
+            self.assertIn("dem          up to date", r.stdout)
+            self.assertIn("diagnostics  up to date", r.stdout)
+            # a changed parameter: refused without --force
+            r = allrun(*TINY_SECTOR[:-1], "dumps_per_cycle=8", "name=tiny", runs=d)
+            self.assertEqual(r.returncode, 2)
+            self.assertIn("dumps_per_cycle 4 -> 8", r.stderr)
+            # a deleted output of the last stage redoes only it
+            os.remove(os.path.join(run, "report", "summary.json"))
+            r = allrun(*TINY_SECTOR, "name=tiny", runs=d)
+            self.assertIn("dem          up to date", r.stdout)
+            self.assertRegex(r.stdout, r"diagnostics  running \(its output report/summary.json is missing\)")
+            self.assertTrue(os.path.exists(os.path.join(run, "report", "summary.json")))
+            # a truncated dump redoes the DEM stage and the diagnostics after it
+            dump = os.path.join(run, "dem", "dump.sector")
+            with open(dump, "r+") as f:
+                f.truncate(os.path.getsize(dump) // 2)
+            r = allrun(*TINY_SECTOR, "name=tiny", runs=d)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+            self.assertRegex(r.stdout, r"dem          running \(its output dem/dump.sector changed size")
+            self.assertRegex(r.stdout, r"diagnostics  running \(its input from dem changed\)")
+
+    def test_a_folder_in_use_is_refused_naming_the_holder(self):
+        mod = load_allrun()
+        with tempfile.TemporaryDirectory() as d:
+            run = os.path.join(d, "busy")
+            os.makedirs(run)
+            holder = subprocess.Popen([mod.PY, "-c", f"""
+import fcntl, os, time
+fd = os.open({os.path.join(run, '.lock')!r}, os.O_RDWR | os.O_CREAT)
+fcntl.flock(fd, fcntl.LOCK_EX)
+os.write(fd, b"pid 4242 on testhost: ./Allrun sector")
+print("locked", flush=True)
+time.sleep(60)
+"""], stdout=subprocess.PIPE, text=True)
+            try:
+                self.assertEqual(holder.stdout.readline().strip(), "locked")
+                json.dump({"scene": "sector", "params": {}}, open(os.path.join(run, "params"), "w"))
+                r = allrun(*TINY_SECTOR, "name=busy", "--force", runs=d)
+                self.assertEqual(r.returncode, 2)
+                self.assertIn("in use by pid 4242 on testhost", r.stderr)
+            finally:
+                holder.kill()
+                holder.wait()
 
 
 if __name__ == "__main__":

@@ -20,7 +20,9 @@ PY = "/usr/bin/python3"
 
 
 def run_sector(out, *pairs):
-    r = subprocess.run([PY, os.path.join(ROOT, "dem/sector.py"), "--out", out, *pairs], capture_output=True,
+    flags = [a for a in pairs if a.startswith("--")]
+    pairs = [a for a in pairs if not a.startswith("--")]
+    r = subprocess.run([PY, os.path.join(ROOT, "dem/sector.py"), "--out", out, *flags, *pairs], capture_output=True,
                        text=True, timeout=1200)
     if r.returncode != 0:
         raise AssertionError(r.stdout + r.stderr)
@@ -103,7 +105,7 @@ class Contacts(unittest.TestCase):
         # (at R2 cos(psi / 2 nseg) from the pivot): overlap = m g / kn_pw
         with tempfile.TemporaryDirectory() as d:
             rec = run_sector(d, "n_scale=0.0007", "stiffness_scale=0.01", "damping_scale=0.1", "settle=0.2",
-                             "cycles=0", "v_init=0")
+                             "--settle-only", "v_init=0")
             fr = sd.read_dump(os.path.join(d, "settled.dump"))[-1][1]
             self.assertEqual(len(fr["x"]), 1)
             r = math.hypot(fr["x"][0], fr["y"][0])
