@@ -24,7 +24,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import foamrun  # noqa: E402
+import caserunner  # noqa: E402
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "postprocess"))
 from params import Param, ParamError, ParamSet  # noqa: E402
@@ -39,6 +39,8 @@ PARAMS = ParamSet("cfd", [
     Param("rpm", 5000.0, "rpm", "rotor speed (positive: rotation about +z)", (100.0, 30000.0)),
     Param("nprocs", min(2, CORES), "-", "MPI ranks of the CFD solver (at most the cores)", (1, CORES)),
     Param("max_iter", 2000, "-", "SIMPLE iteration limit", (10, 100000)),
+    Param("write_every", 100, "-", "iterations between written times (the last two kept; a rerun after a kill "
+          "continues from the latest)", (1, 100000)),
     Param("tol_p", 2e-3, "-", "initial-residual target of p (residualControl)", (1e-12, 1e-1)),
     Param("tol_U", 2e-4, "-", "initial-residual target of U, k and epsilon", (1e-12, 1e-1)),
     Param("probe_tol", 0.01, "-", "allowed relative probe drift over the last 20 % of iterations", (1e-6, 0.5)),
@@ -96,34 +98,37 @@ def fill_template(case, p, geo):
     pref = geo["regions"]["pref_point"]
     tokens = {
         "K_INIT": f"{k0:.6g}", "EPSILON_INIT": f"{eps0:.6g}", "NU": f"{p['nu_air']:.9g}", "RHO": f"{p['rho_air']:.9g}",
-        "OMEGA": f"{omega(p['rpm']):.8g}", "RPM": f"{p['rpm']:g}", "NPROCS": str(p["nprocs"]),
+        "OMEGA": f"{omega(p['rpm']):.15g}", "RPM": f"{p['rpm']:g}", "NPROCS": str(p["nprocs"]),
         "MAX_ITER": str(p["max_iter"]), "TOL_P": f"{p['tol_p']:g}", "TOL_U": f"{p['tol_U']:g}",
-        "PREF_POINT": "(%.6g %.6g %.6g)" % pref,
+        "WRITE_EVERY": str(p["write_every"]),
+        "PREF_POINT": "(%.6g %.6g %.6g)" % tuple(pref),
         "PROBES": "\n".join(f"            ({x:.6g} {y:.6g} {z:.6g})  // {n}" for n, (x, y, z) in probe_points(geo)),
         "LINES": line_sets(geo),
     }
-    for sub in ("0.orig", "constant", "system"):
-        for fn in os.listdir(os.path.join(TEMPLATE, sub)):
-            txt = open(os.path.join(TEMPLATE, sub, fn)).read()
-            for k, v in tokens.items():
-                txt = txt.replace("@" + k + "@", v)
-            left = re.findall(r"@[A-Z_]+@", txt)
-            if left:
-                raise RuntimeError(f"template {sub}/{fn}: unfilled {left}")
-            dst = os.path.join(case, "0" if sub == "0.orig" else sub, fn)
-            os.makedirs(os.path.dirname(dst), exist_ok=True)
-            with open(dst, "w") as f:
-                f.write(txt)
+    caserunner.fill_template(TEMPLATE, case, tokens)
 
 
 CASE_RECORD = "drycoat-case.json"
+WALLS = ("chamber_walls", "rotor_walls", "pipe_walls")
+ZONES = ("rotor_zone", "stator_zone")
+
+
+def same_case(case, p, geo):
+    """True if `case` was set up from these air parameters and this geometry: a rerun may
+    continue it from its latest written time."""
+    try:
+        rec = json.load(open(os.path.join(case, CASE_RECORD)))
+    except (OSError, ValueError):
+        return False
+    return rec.get("air") == p and rec.get("geometry_id") == geo["geometry_id"]
 
 
 def write_case_record(case, p, geo, mesh_dir):
     """What the case was made from: the geometry (its id and parameters) and the air
     parameters. The DEM stages compare it with the walls they are given."""
     rec = {"geometry_id": geo["geometry_id"], "geometry": geo["params"], "air": p, "mesh_dir": os.path.abspath(mesh_dir),
-           "omega_rad_per_s": omega(p["rpm"]), "tip_speed_m_per_s": tip_speed(p, geo["scaled"])}
+           "omega_rad_per_s": omega(p["rpm"]), "tip_speed_m_per_s": tip_speed(p, geo["scaled"]),
+           "regions": geo["regions"]}
     with open(os.path.join(case, CASE_RECORD), "w") as f:
         json.dump(rec, f, indent=1)
 
@@ -133,7 +138,7 @@ def read_foam_entry(path, key):
     text = re.sub(r"//.*", "", open(path).read())
     m = re.search(r"(?m)^\s*" + re.escape(key) + r"\s+([^;]+);", text)
     if not m:
-        raise foamrun.FoamError(f"{path}: no entry '{key}'")
+        raise caserunner.FoamError(f"{path}: no entry '{key}'")
     return m.group(1).strip()
 
 
@@ -145,7 +150,7 @@ def case_air(case):
     tp = os.path.join(case, "constant", "transportProperties")
     for f in (mrf, tp):
         if not os.path.exists(f):
-            raise foamrun.FoamError(f"{f} is missing: {case} is not an air field written by drycoat")
+            raise caserunner.FoamError(f"{f} is missing: {case} is not an air field written by drycoat")
     axis = [float(v) for v in read_foam_entry(mrf, "axis").strip("()").split()]
     w = float(read_foam_entry(mrf, "omega").split()[-1])
     n = math.sqrt(sum(a * a for a in axis))
@@ -155,72 +160,18 @@ def case_air(case):
     return {"omega": w_z, "rpm": w_z * 60 / (2 * math.pi), "nu": nu, "rho": rho, "mu": rho * nu}
 
 
-def set_wall_patches(case):
-    """gmshToFoam makes every patch of type 'patch': make the walls walls."""
-    for patch in ("chamber_walls", "rotor_walls", "pipe_walls"):
-        foamrun.run_app(case, ["foamDictionary", "constant/polyMesh/boundary",
-                               "-entry", f"entry0/{patch}/type", "-set", "wall"], log_name=f"foamDictionary.{patch}")
-    b = open(os.path.join(case, "constant/polyMesh/boundary")).read()
-    for patch in ("chamber_walls", "rotor_walls", "pipe_walls"):
-        if not re.search(patch + r"\s*\{\s*type\s+wall;", b):
-            raise foamrun.FoamError(f"patch {patch} is missing or not a wall in constant/polyMesh/boundary")
-    if "defaultFaces" in b:
-        raise foamrun.FoamError("mesh has unassigned boundary faces (defaultFaces): check the physical groups")
-    zones = open(os.path.join(case, "constant/polyMesh/cellZones"), "rb").read()
-    for z in ("rotor_zone", "stator_zone"):
-        if z.encode() not in zones:
-            raise foamrun.FoamError(f"cell zone {z} missing after gmshToFoam")
-
-
 # ----------------------------------------------------------------------------------
 # convergence analysis
 # ----------------------------------------------------------------------------------
-RES_RE = re.compile(r"Solving for (\w+), Initial residual = ([-+0-9.eE]+|nan|-?inf)", re.I)
-
-
-def parse_residuals(log_text):
-    """Initial residual of each equation per iteration: {field: [r0, r1, ...]}, and the
-    per-iteration execution times."""
-    res = {}
-    times = []
-    it_field_seen = set()
-    for line in log_text.splitlines():
-        if line.startswith("Time = "):
-            it_field_seen = set()
-        m = RES_RE.search(line)
-        if m:
-            f = m.group(1)
-            if f in it_field_seen:   # keep only the first solve of each field per iteration
-                continue
-            it_field_seen.add(f)
-            if f.startswith("U"):
-                f = "U" + f[1:]
-            res.setdefault(f, []).append(float(m.group(2)))
-        elif line.startswith("ExecutionTime"):
-            times.append(float(line.split()[2]))
-    return res, times
-
-
-def read_probes(case, field="U"):
-    """postProcessing/probes/0/U -> (iterations, [[vector per probe] per iteration])."""
-    path = os.path.join(case, "postProcessing", "probes", "0", field)
-    its, vals = [], []
-    for line in open(path):
-        if line.startswith("#") or not line.strip():
-            continue
-        line = line.replace("(", " ").replace(")", " ")
-        nums = [float(x) for x in line.split()]
-        its.append(nums[0])
-        row = nums[1:]
-        vals.append([row[i:i + 3] for i in range(0, len(row), 3)] if field == "U" else row)
-    return its, vals
+parse_residuals = caserunner.parse_residuals
+read_probes = caserunner.read_probes
 
 
 def analyse(case, p, names, tip_speed):
-    text = open(os.path.join(case, "log.simpleFoam")).read()
-    res, times = parse_residuals(text)
+    text = caserunner.read_logs(case, "simpleFoam")
+    res, _ = parse_residuals(text)
     n_it = max((len(v) for v in res.values()), default=0)
-    verdict = {"iterations": n_it, "wall_s": times[-1] if times else None}
+    verdict = {"iterations": n_it, "wall_s": caserunner.solver_wall(case, "simpleFoam")}
     bad = [f for f, v in res.items() if any(not math.isfinite(x) for x in v)]
     fpe = "sigFpe::sigHandler" in text or "Floating point exception (core dumped)" in text
     if fpe or bad:
@@ -265,7 +216,8 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--mesh", required=True, help="folder written by meshes/hybridizer.py")
     ap.add_argument("--case", required=True, help="case folder to create")
-    ap.add_argument("--force", action="store_true", help="overwrite an existing case folder")
+    ap.add_argument("--force", action="store_true",
+                    help="start afresh even if the case holds a run with the same parameters (default: continue it)")
     ap.add_argument("--reanalyse", action="store_true",
                     help="judge an existing case's log again (no solver run) and rewrite convergence.json")
     ap.add_argument("params", nargs="*")
@@ -285,33 +237,29 @@ def main(argv=None):
         json.dump(v, open(os.path.join(a.case, "convergence.json"), "w"), indent=1)
         print(f"airflow: {v['status']} ({v['reason']})")
         return 0 if v["status"] == "converged" else 3
-    if os.path.exists(a.case):
-        if not a.force:
-            print(f"airflow: {a.case} exists; use --force to overwrite", file=sys.stderr)
-            return 2
-        shutil.rmtree(a.case)
-    os.makedirs(a.case)
     case = os.path.abspath(a.case)
     t0 = time.time()
-    fill_template(case, p, geo)
-    write_case_record(case, p, geo, a.mesh)
-    shutil.copy(os.path.join(a.mesh, "hybridizer.msh"), case)
-    foamrun.run_app(case, ["gmshToFoam", "hybridizer.msh"])
-    os.remove(os.path.join(case, "hybridizer.msh"))
-    set_wall_patches(case)
-    foamrun.run_app(case, ["checkMesh"], check=False)
+    fresh = a.force or os.environ.get("DRYCOAT_FRESH") == "1" or not same_case(case, p, geo)
+    if fresh:
+        if os.path.exists(case):
+            shutil.rmtree(case)
+        os.makedirs(case)
+        fill_template(case, p, geo)
+        write_case_record(case, p, geo, a.mesh)
     n = p["nprocs"]
-    if n > 1:
-        foamrun.run_app(case, ["decomposePar", "-force"])
-    t_solve = time.time()
-    rc, _ = foamrun.run_app(case, ["simpleFoam"], nprocs=n, check=False)
-    t_solve = time.time() - t_solve
-    if n > 1:
-        foamrun.run_app(case, ["reconstructPar", "-latestTime"], check=False)
+    mon = caserunner.monitor_steady("simpleFoam", p["max_iter"], case=case)
+    try:
+        if fresh:
+            caserunner.import_gmsh(case, os.path.join(a.mesh, "hybridizer.msh"), WALLS, ZONES)
+        rc, t_solve, restarted = caserunner.run_solver(case, "simpleFoam", n, ("U", "p", "k", "epsilon", "phi"), mon)
+    except caserunner.FoamError as e:
+        print(f"airflow: {e}", file=sys.stderr)
+        return 3
     names = [nm for nm, _ in probe_points(geo)]
     verdict = analyse(case, p, names, omega(p["rpm"]) * geo["scaled"]["blade_tip_radius"])
     verdict["exit_code"] = rc
-    verdict["solver_wall_s"] = t_solve
+    verdict["solver_wall_s"] = verdict["wall_s"]
+    verdict["restarted_from"] = restarted
     verdict["cells"] = geo["cells"]
     verdict["nprocs"] = n
     verdict["rpm"] = p["rpm"]
@@ -320,13 +268,15 @@ def main(argv=None):
     if rc != 0 and verdict["status"] == "converged":
         verdict.update(status="failed", reason=f"simpleFoam exit code {rc}")
     if verdict["status"] in ("converged", "not-converged"):
-        foamrun.run_app(case, ["foamToVTK", "-latestTime", "-overwrite"], check=False)
+        caserunner.write_paraview(case)
+        caserunner.remove_decomposition(case)
     open(os.path.join(case, "case.foam"), "w").close()
     verdict["total_wall_s"] = time.time() - t0
     with open(os.path.join(case, "convergence.json"), "w") as f:
         json.dump(verdict, f, indent=1)
     print(f"airflow: {verdict['status']} ({verdict['reason']}) after {verdict['iterations']} iterations, "
-          f"{t_solve:.0f} s on {n} rank(s), {geo['cells']} cells; ParaView: {os.path.join(case, 'case.foam')}")
+          f"{verdict['solver_wall_s']:.0f} s on {n} rank(s), {geo['cells']} cells"
+          + (f" (restarted from {restarted})" if restarted else "") + f"; ParaView: {os.path.join(case, 'case.foam')}")
     return 0 if verdict["status"] == "converged" else 3
 
 

@@ -1,0 +1,323 @@
+"""The generic OpenFOAM case runner: everything an air-field case needs that does not
+depend on which case it is. A case layer (airflow.py: single-phase MRF) supplies the
+template, its tokens, the wall patches and zones, and its convergence judgement.
+
+  fill_template   copy a template (0.orig, constant, system) with @TOKEN@s filled in
+  import_gmsh     gmshToFoam, patch types (gmshToFoam makes every patch a 'patch'), zone check
+  run_solver      decomposePar, the solver under mpirun, progress lines every ~10 s,
+                  restart from the latest written time, reconstructPar
+  write_paraview  foamToVTK of the latest time and case.foam
+  residuals, probes  read back what the solver wrote (over restarts)
+
+Debian's OpenFOAM v1912 has a broken etc/bashrc and no RunFunctions: run_app sets
+WM_PROJECT_DIR and writes log.<app> in the case, as the tutorials' runApplication does.
+A restarted solver writes log.<app>.<n> (n = 1, 2, ...), the logs are read in order.
+"""
+import os
+import re
+import shutil
+import subprocess
+import sys
+import time
+
+FOAM_ENV = {"WM_PROJECT_DIR": "/usr/share/openfoam"}
+PROGRESS_EVERY_S = 10.0
+
+
+class FoamError(RuntimeError):
+    pass
+
+
+def env():
+    e = dict(os.environ)
+    e.update(FOAM_ENV)
+    e.setdefault("OMPI_ALLOW_RUN_AS_ROOT", "1")
+    e.setdefault("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1")
+    return e
+
+
+def mpirun_prefix(nprocs):
+    return ["mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-np", str(nprocs)]
+
+
+def progress(msg):
+    print(f"progress: {msg}", flush=True)
+
+
+def run_app(case, args, log_name=None, nprocs=1, check=True, monitor=None):
+    """Run an OpenFOAM application in `case`, output to case/log.<name>. monitor(log_path)
+    is called about every PROGRESS_EVERY_S seconds while it runs. Returns (rc, wall s)."""
+    app = args[0]
+    log = os.path.join(case, "log." + (log_name or app))
+    cmd = list(args)
+    if nprocs > 1:
+        cmd = mpirun_prefix(nprocs) + cmd + ["-parallel"]
+    t0 = time.time()
+    with open(log, "w") as f:
+        f.write("# " + " ".join(cmd) + "\n")
+        f.flush()
+        proc = subprocess.Popen(cmd, cwd=case, stdout=f, stderr=subprocess.STDOUT, env=env())
+        while True:
+            try:
+                rc = proc.wait(timeout=PROGRESS_EVERY_S if monitor else None)
+                break
+            except subprocess.TimeoutExpired:
+                monitor(log)
+    dt = time.time() - t0
+    if check and rc != 0:
+        tail = open(log, errors="replace").read().splitlines()[-15:]
+        raise FoamError(f"{app} failed (exit {rc}), see {log}:\n" + "\n".join(tail))
+    return rc, dt
+
+
+# ----------------------------------------------------------------------------------
+# case set-up
+# ----------------------------------------------------------------------------------
+def fill_template(template, case, tokens):
+    """Copy template/{0.orig,constant,system} into case/{0,constant,system}, replacing
+    every @NAME@ by tokens[NAME]; an unfilled token is an error."""
+    for sub in ("0.orig", "constant", "system"):
+        for fn in os.listdir(os.path.join(template, sub)):
+            txt = open(os.path.join(template, sub, fn)).read()
+            for k, v in tokens.items():
+                txt = txt.replace("@" + k + "@", v)
+            left = re.findall(r"@[A-Z_]+@", txt)
+            if left:
+                raise FoamError(f"template {sub}/{fn}: unfilled {left}")
+            dst = os.path.join(case, "0" if sub == "0.orig" else sub, fn)
+            os.makedirs(os.path.dirname(dst), exist_ok=True)
+            with open(dst, "w") as f:
+                f.write(txt)
+
+
+def import_gmsh(case, msh, walls, zones):
+    """gmshToFoam the mesh, make the named patches walls, and check the cell zones."""
+    shutil.copy(msh, os.path.join(case, os.path.basename(msh)))
+    run_app(case, ["gmshToFoam", os.path.basename(msh)])
+    os.remove(os.path.join(case, os.path.basename(msh)))
+    for patch in walls:
+        run_app(case, ["foamDictionary", "constant/polyMesh/boundary", "-entry", f"entry0/{patch}/type", "-set",
+                       "wall"], log_name=f"foamDictionary.{patch}")
+    b = open(os.path.join(case, "constant/polyMesh/boundary")).read()
+    for patch in walls:
+        if not re.search(patch + r"\s*\{\s*type\s+wall;", b):
+            raise FoamError(f"patch {patch} is missing or not a wall in constant/polyMesh/boundary")
+    if "defaultFaces" in b:
+        raise FoamError("mesh has unassigned boundary faces (defaultFaces): check the physical groups")
+    cz = open(os.path.join(case, "constant/polyMesh/cellZones"), "rb").read()
+    for z in zones:
+        if z.encode() not in cz:
+            raise FoamError(f"cell zone {z} missing after gmshToFoam")
+    run_app(case, ["checkMesh"], check=False)
+
+
+# ----------------------------------------------------------------------------------
+# times, restart
+# ----------------------------------------------------------------------------------
+def _times(folder):
+    out = []
+    if os.path.isdir(folder):
+        for d in os.listdir(folder):
+            if re.fullmatch(r"[0-9]+(\.[0-9]+)?(e[+-]?[0-9]+)?", d) and os.path.isdir(os.path.join(folder, d)):
+                out.append(d)
+    return sorted(out, key=float)
+
+
+def written_times(case):
+    """Times written by the solver (decomposed ones if the case was run in parallel)."""
+    proc0 = os.path.join(case, "processor0")
+    return _times(proc0) if os.path.isdir(proc0) else _times(case)
+
+
+def complete_time(case, t, fields):
+    """True if every field of `fields` is in time folder t of every processor (a kill
+    while writing leaves a time folder without some fields)."""
+    dirs = sorted(d for d in os.listdir(case) if re.fullmatch(r"processor[0-9]+", d)) or ["."]
+    return all(os.path.getsize(os.path.join(case, d, t, f)) > 0 if os.path.exists(os.path.join(case, d, t, f))
+               else False for d in dirs for f in fields)
+
+
+def latest_restart_time(case, fields):
+    """The latest written time > 0 with all fields complete, or None."""
+    for t in reversed(written_times(case)):
+        if float(t) > 0 and complete_time(case, t, fields):
+            return t
+    return None
+
+
+def solver_logs(case, app):
+    """log.<app>, log.<app>.1, ... in the order they were written."""
+    logs = [os.path.join(case, f"log.{app}")] if os.path.exists(os.path.join(case, f"log.{app}")) else []
+    n = 1
+    while os.path.exists(os.path.join(case, f"log.{app}.{n}")):
+        logs.append(os.path.join(case, f"log.{app}.{n}"))
+        n += 1
+    return logs
+
+
+def set_start(case, start):
+    """startFrom latestTime (a restart) or startTime (fresh) in system/controlDict (and in
+    the processors' copies, which decomposed runs read from the case's system/)."""
+    path = os.path.join(case, "system", "controlDict")
+    txt = open(path).read()
+    txt = re.sub(r"(?m)^startFrom\s+\S+;", f"startFrom       {'latestTime' if start else 'startTime'};", txt)
+    with open(path, "w") as f:
+        f.write(txt)
+
+
+def run_solver(case, app, nprocs, restart_fields, monitor=None):
+    """Decompose (fresh runs), run `app` (on nprocs ranks), reconstruct the latest time.
+    If the case holds a complete written time > 0, the solver continues from it
+    (startFrom latestTime) and logs to log.<app>.<n>. Returns (rc, solver wall s, restart
+    time or None)."""
+    start = latest_restart_time(case, restart_fields)
+    set_start(case, start)
+    logs = solver_logs(case, app)
+    if start is None:
+        for d in os.listdir(case):
+            if re.fullmatch(r"processor[0-9]+", d):
+                shutil.rmtree(os.path.join(case, d))
+        for lg in logs:
+            os.remove(lg)
+        logs = []
+        if nprocs > 1:
+            run_app(case, ["decomposePar", "-force"])
+        log_name = app
+    else:
+        progress(f"{app}: restarting from the written time {start} (a rerun after an interruption)")
+        log_name = f"{app}.{len(logs)}" if logs else app
+    rc, wall = run_app(case, [app], nprocs=nprocs, check=False, log_name=log_name, monitor=monitor)
+    if nprocs > 1 and os.path.isdir(os.path.join(case, "processor0")):
+        run_app(case, ["reconstructPar", "-latestTime"], check=False)
+    return rc, wall, start
+
+
+def write_paraview(case):
+    """foamToVTK of the latest time (VTK/) and the empty case.foam ParaView opens."""
+    run_app(case, ["foamToVTK", "-latestTime", "-overwrite"], check=False)
+    open(os.path.join(case, "case.foam"), "w").close()
+
+
+def remove_decomposition(case):
+    """The processor folders, once reconstructed (they hold a copy of every field)."""
+    for d in os.listdir(case):
+        if re.fullmatch(r"processor[0-9]+", d):
+            shutil.rmtree(os.path.join(case, d))
+
+
+# ----------------------------------------------------------------------------------
+# reading what the solver wrote
+# ----------------------------------------------------------------------------------
+RES_RE = re.compile(r"Solving for (\w+), Initial residual = ([-+0-9.eE]+|nan|-?inf)", re.I)
+
+
+def parse_residuals(log_text):
+    """Initial residual of each equation per iteration: {field: [r0, r1, ...]}, and the
+    per-iteration execution times."""
+    res = {}
+    times = []
+    it_field_seen = set()
+    for line in log_text.splitlines():
+        if line.startswith("Time = "):
+            it_field_seen = set()
+        m = RES_RE.search(line)
+        if m:
+            f = m.group(1)
+            if f in it_field_seen:   # keep only the first solve of each field per iteration
+                continue
+            it_field_seen.add(f)
+            res.setdefault(f, []).append(float(m.group(2)))
+        elif line.startswith("ExecutionTime"):
+            times.append(float(line.split()[2]))
+    return res, times
+
+
+def read_logs(case, app):
+    """The solver's logs over restarts, as one text in iteration order: a restarted run
+    repeats the iterations after the time it restarted from, and its blocks replace the
+    interrupted run's (each block from a 'Time = ' line to the next)."""
+    blocks = {}
+    for lg in solver_logs(case, app):
+        text = open(lg, errors="replace").read()
+        starts = [m.start() for m in re.finditer(r"(?m)^Time = ", text)]
+        if not starts:
+            blocks[(-1.0, lg)] = text
+            continue
+        for a, b in zip(starts, starts[1:] + [len(text)]):
+            t = float(text[a + 7:text.index("\n", a)].strip())
+            blocks = {k: v for k, v in blocks.items() if not (k[0] >= t and k[1] != lg)}
+            blocks[(t, lg)] = text[a:b]
+    return "".join(v for _, v in sorted(blocks.items(), key=lambda kv: kv[0][0]))
+
+
+def solver_wall(case, app):
+    """Solver seconds over every run of the case (interrupted ones included): the sum of
+    each log's last ExecutionTime."""
+    total = 0.0
+    for lg in solver_logs(case, app):
+        ts = re.findall(r"(?m)^ExecutionTime = ([0-9.eE+-]+)", open(lg, errors="replace").read())
+        total += float(ts[-1]) if ts else 0.0
+    return total
+
+
+def read_probes(case, field="U", name="probes"):
+    """postProcessing/<name>/<start>/<field> over every start time (restarts write a new
+    folder) -> (iterations, [[vector per probe] or [scalar per probe] per iteration]);
+    a restart's rows replace any later rows of the run before it."""
+    base = os.path.join(case, "postProcessing", name)
+    rows = {}
+    for start in _times(base):
+        path = os.path.join(base, start, field)
+        if not os.path.exists(path):
+            continue
+        for line in open(path):
+            if line.startswith("#") or not line.strip():
+                continue
+            nums = [float(x) for x in line.replace("(", " ").replace(")", " ").split()]
+            row = nums[1:]
+            rows[nums[0]] = [row[i:i + 3] for i in range(0, len(row), 3)] if field == "U" else row
+    its = sorted(rows)
+    return its, [rows[i] for i in its]
+
+
+def monitor_steady(app, max_iter, probe_names=None, case=None):
+    """A monitor for run_app: prints iteration, initial residuals, the probes' drift over
+    the last 20 % and the time left at the current rate."""
+    t0 = time.time()
+    state = {"first_it": None}
+
+    def mon(log):
+        text = open(log, errors="replace").read()
+        its = re.findall(r"(?m)^Time = ([0-9.eE+-]+)", text)
+        if not its:
+            progress(f"{app}: starting")
+            return
+        it = float(its[-1])
+        if state["first_it"] is None:
+            state["first_it"] = it
+        starts = [m.start() for m in re.finditer(r"(?m)^Time = ", text)]
+        res, _ = parse_residuals(text[starts[-2]:starts[-1]] if len(starts) >= 2 else text)
+        rs = ", ".join(f"{k} {v[-1]:.2e}" for k, v in res.items() if v)
+        done = it - state["first_it"]
+        rate = done / max(time.time() - t0, 1e-9)
+        left = (max_iter - it) / rate if rate > 0 else float("nan")
+        drift = ""
+        if case:
+            try:
+                _, U = read_probes(case)
+                speeds = [[sum(c * c for c in u) ** 0.5 for u in row] for row in U]
+                if len(speeds) >= 10:
+                    w = speeds[int(0.8 * len(speeds)):]
+                    scale = max(max(speeds[-1]), 1e-12)
+                    d = max(max(abs(x[i] - speeds[-1][i]) for x in w) / scale for i in range(len(speeds[-1])))
+                    drift = f", probe drift {d:.2%}"
+            except (OSError, ValueError, IndexError):
+                pass
+        progress(f"{app}: iteration {it:g} of {max_iter}, initial residuals {rs}{drift}; "
+                 f"{rate:.2f} it/s, at most {left:.0f} s left")
+    return mon
+
+
+def log(msg):
+    print(msg, flush=True)
+    sys.stdout.flush()
