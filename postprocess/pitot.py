@@ -2,22 +2,33 @@
 """Pitot-tube regression of the hybridizer air field against the thesis.
 
 For each case folder (written by openfoam-cases/airflow.py) the computed values are
-compared with the reference bands of reference/air_reference.csv (thesis text,
-5000 rpm). At other speeds the bands are scaled by rpm/5000: the thesis states that
-the air speeds grow linearly with rpm (constant-tip-speed similarity).
+compared with the reference bands of reference/air_reference.csv (thesis text, 5000 rpm,
+full size). At another rotor speed or size the bands are scaled with the blade tip speed
+(rpm x tip radius): the thesis states that the air speeds grow linearly with rpm and that
+the velocity profiles barely change at constant tip speed (PHYSICS.md section 6).
 
   quantity            computed as
-  max_air_speed       max |U| in the domain (fieldMinMax, last iteration)
-  air_speed (blades)  mean |U| of the six blade-region probes (mid-depth, between blades)
-  mean_air_speed pipe |U| at the pitot probe in the middle of the pipe's return leg
+  max_air_speed       the 99th volume percentile of |U| over the air (the speed exceeded in
+                      1 % of the volume): the thesis' "maximum about 50 m/s" is read from
+                      contours, and the single largest cell value (reported beside it) is a
+                      corner of the outlet port or a blade edge that does not converge with
+                      the mesh
+  air_speed (blades)  mean |U| of the blade-region probes (mid-depth, between blades)
+  mean_air_speed pipe the mean axial velocity over the pipe's cross-section in the middle of
+                      its return leg (flow rate / area; the centre-line probe value beside it
+                      swings with the skewed profile behind the elbow: 24.8 / 32.1 m/s on the
+                      coarse / medium mesh where the section mean is 27.9 / 28.8 m/s)
   near pipe exit      |U| at the chamber-centre probe, in front of the hub
 
-It also checks that the air circulates the right way (out of the tangential port,
-back into the front-cover centre: U . d > 0 at the pipe probe) and, with several
-rpm, fits speed = a * rpm through the origin (linear scaling) and reports R^2.
+Also reported: |U| percentiles (50, 90, 95, 99, 99.9 %, volume weighted, from the case's
+VTK output), whether the air circulates the right way (out of the tangential port, back
+into the front-cover centre: U . d > 0 at the pipe probe) and, with several rpm, the fit
+speed = a * rpm through the origin (linear scaling) with R^2.
 
-Writes pitot.csv, pitot.png (and rpm_scaling.csv/.png with several rpm) in --out.
-Exit status 4 if a case did not converge or the air circulates backwards.
+Writes pitot.csv, pitot.json (the summary the regression suite compares), pitot.png,
+radial_profiles.png (and rpm_scaling.csv/.png with several rpm) in --out; the last line
+printed says pass/fail per band. Exit status 4 if a case did not converge or the air
+circulates backwards (a band not met is a finding, reported, not a failure).
 """
 import argparse
 import csv
@@ -29,6 +40,8 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 REFERENCE = os.path.join(HERE, "reference", "air_reference.csv")
 REF_RPM = 5000.0
+REF_TIP_RADIUS = 0.095        # m, the full-size device the bands were stated for
+PERCENTILES = (50, 90, 95, 99, 99.9)
 
 
 def read_reference(path=REFERENCE):
@@ -41,10 +54,59 @@ def read_reference(path=REFERENCE):
     return rows
 
 
-def band_at(ref_row, rpm):
-    """Reference band scaled linearly with rpm (thesis: speeds grow linearly with rpm)."""
-    f = rpm / ref_row["rpm"]
+def band_at(ref_row, tip_speed):
+    """Reference band scaled with the blade tip speed (thesis: speeds grow linearly with
+    rpm; profiles keep their shape at constant tip speed)."""
+    f = tip_speed / (2 * math.pi * ref_row["rpm"] / 60 * REF_TIP_RADIUS)
     return ref_row["low"] * f, ref_row["high"] * f
+
+
+def read_internal(case):
+    """Latest VTK output of the case (foamToVTK: VTK/<case>_<time>/internal.vtu, tetrahedra):
+    cell centres, cell volumes and cell U."""
+    import glob
+    import meshio
+    import numpy as np
+    files = sorted(glob.glob(os.path.join(case, "VTK", "*", "internal.vtu")),
+                   key=lambda f: float(os.path.basename(os.path.dirname(f)).rsplit("_", 1)[-1]))
+    if not files:
+        raise FileNotFoundError(f"{case}/VTK/*/internal.vtu: no VTK output (foamToVTK)")
+    m = meshio.read(files[-1])
+    P, T = m.points, m.cells_dict["tetra"]
+    U = m.cell_data_dict["U"]["tetra"]
+    vol = np.abs(np.einsum("ij,ij->i", np.cross(P[T[:, 1]] - P[T[:, 0]], P[T[:, 2]] - P[T[:, 0]]),
+                           P[T[:, 3]] - P[T[:, 0]])) / 6
+    return P[T].mean(axis=1), vol, U
+
+
+def speed_percentiles(case, qs=PERCENTILES, internal=None):
+    """Volume-weighted percentiles of |U| over the cells."""
+    import numpy as np
+    _, vol, U = internal or read_internal(case)
+    speed = np.linalg.norm(U, axis=1)
+    order = np.argsort(speed)
+    cum = np.cumsum(vol[order]) / vol.sum()
+    out = {f"p{q:g}": float(speed[order][min(np.searchsorted(cum, q / 100), len(cum) - 1)]) for q in qs}
+    out["max"] = float(speed.max())
+    return out
+
+
+def pipe_bulk_velocity(internal, centre, direction, radius):
+    """Mean axial velocity over the pipe's cross-section at `centre` (the flow rate over
+    the area): the volume average of U . d over the cells of a slab of the pipe, |axial
+    offset| < radius/3 -- for incompressible flow the flux through every section of the
+    slab is the same, so the slab average is the section's mean. A point value (the pitot
+    probe) depends on where in the skewed profile behind an elbow it sits."""
+    import numpy as np
+    c, vol, U = internal
+    d = np.asarray(direction, float)
+    rel = c - np.asarray(centre, float)
+    ax = rel @ d
+    rad = np.linalg.norm(rel - np.outer(ax, d), axis=1)
+    sel = (np.abs(ax) < radius / 3) & (rad < radius)
+    if sel.sum() < 4:
+        raise ValueError(f"pipe section at {centre}: only {int(sel.sum())} cells in the slab")
+    return float(np.dot(vol[sel], U[sel] @ d) / vol[sel].sum()), int(sel.sum())
 
 
 def read_max_speed(case):
@@ -85,31 +147,49 @@ def evaluate(case, ref=None):
     """Computed quantities of one case with reference bands and verdicts."""
     ref = ref or read_reference()
     conv = json.load(open(os.path.join(case, "convergence.json")))
-    rpm = conv["rpm"]
+    rec = json.load(open(os.path.join(case, "drycoat-case.json")))
+    rpm, tip = conv["rpm"], rec["tip_speed_m_per_s"]
     names = conv["probe_names"]
     U = dict(zip(names, read_probe_vectors(case)))
     blade = [mag(U[n]) for n in names if n.startswith("blade_region")]
     umax, where = read_max_speed(case)
+    internal = read_internal(case)
+    pct = speed_percentiles(case, internal=internal)
+    reg = rec["regions"]
+    bulk, n_bulk = pipe_bulk_velocity(internal, reg["probes"]["pipe_mid"], reg["pipe_mid_direction"],
+                                      reg["pipe_exit"]["radius"])
     computed = {
-        ("max_air_speed", "chamber (near blades / outer wall)"): umax,
+        ("max_air_speed", "chamber (near blades / outer wall)"): pct["p99"],
         ("air_speed", "chamber (blade region)"): sum(blade) / len(blade),
-        ("mean_air_speed", "recirculation pipe (pitot)"): mag(U["pipe_mid"]),
+        ("mean_air_speed", "recirculation pipe (pitot)"): bulk,
         ("air_speed", "near pipe exit into chamber"): mag(U["chamber_centre"]),
     }
+    how = {"max_air_speed": "99th volume percentile of |U|",
+           "mean_air_speed": "mean axial velocity over the pipe's section at mid return leg"}
     rows = []
     for r in ref:
         key = (r["quantity"], r["location"])
         if key not in computed:
             continue
-        lo, hi = band_at(r, rpm)
+        lo, hi = band_at(r, tip)
         v = computed[key]
         rows.append({"rpm": rpm, "quantity": r["quantity"], "location": r["location"], "computed": v,
-                     "low": lo, "high": hi, "pass": lo <= v <= hi, "source": r["source"]})
+                     "low": lo, "high": hi, "pass": lo <= v <= hi, "source": r["source"],
+                     "computed_as": how.get(r["quantity"], "probe")})
     d = conv["pipe_direction"]
     along = sum(a * b for a, b in zip(U["pipe_mid"], d))
-    return {"case": case, "rpm": rpm, "status": conv["status"], "iterations": conv["iterations"],
-            "rows": rows, "pipe_axial_velocity": along, "circulates_forward": along > 0,
-            "max_location": where, "tip_speed": None}
+    return {"case": case, "rpm": rpm, "tip_speed": tip, "status": conv["status"], "iterations": conv["iterations"],
+            "solver_wall_s": conv.get("solver_wall_s"), "cells": conv.get("cells"), "rows": rows,
+            "pipe_axial_velocity": along, "circulates_forward": along > 0 and bulk > 0, "speed_percentiles": pct,
+            "pipe_bulk_velocity": bulk, "pipe_bulk_cells": n_bulk, "pipe_centre_probe_speed": mag(U["pipe_mid"]),
+            "max_cell_speed": umax, "max_location": where}
+
+
+SHORT = {"max_air_speed": "max (p99)", "air_speed": "blade region", "mean_air_speed": "pipe"}
+
+
+def short_name(row):
+    return "chamber centre" if "exit" in row["location"] else SHORT[row["quantity"]]
 
 
 def fit_through_origin(x, y):
@@ -138,7 +218,7 @@ def plot(results, path):
     ax.set_xticks(range(len(labels)))
     ax.set_xticklabels(labels, fontsize=7)
     ax.set_ylabel("air speed (m/s)")
-    ax.set_title("drycoat air field vs thesis (grey: reference band, scaled with rpm)")
+    ax.set_title("drycoat air field vs thesis (grey: reference band, scaled with the tip speed)")
     ax.legend()
     fig.tight_layout()
     fig.savefig(path, dpi=110)
@@ -205,12 +285,24 @@ def main(argv=None):
         for r in res["rows"]:
             print(f"{r['rpm']:6g} {r['quantity']:16s} {r['location']:36s} {r['computed']:9.2f} "
                   f"{r['low']:6.1f} - {r['high']:5.1f}  {'pass' if r['pass'] else 'FAIL'}")
-        print(f"{res['rpm']:6g} convergence: {res['status']} ({res['iterations']} it); pipe axial velocity "
-              f"{res['pipe_axial_velocity']:.2f} m/s ({'forward' if res['circulates_forward'] else 'BACKWARDS'})")
+        pc = res["speed_percentiles"]
+        print(f"{res['rpm']:6g} |U| volume percentiles: " + ", ".join(f"{k} {v:.1f}" for k, v in pc.items())
+              + f" m/s (tip speed {res['tip_speed']:.1f}); largest cell {res['max_cell_speed']:.1f} m/s at "
+              + "(" + ", ".join(f"{x:.4f}" for x in res["max_location"]) + ")")
+        print(f"{res['rpm']:6g} convergence: {res['status']} ({res['iterations']} it); pipe section mean "
+              f"{res['pipe_bulk_velocity']:.2f} m/s over {res['pipe_bulk_cells']} cells, centre-line probe "
+              f"{res['pipe_axial_velocity']:.2f} m/s along the pipe "
+              f"({'forward' if res['circulates_forward'] else 'BACKWARDS'})")
         ok &= res["status"] == "converged" and res["circulates_forward"]
     n_pass = sum(r["pass"] for res in results for r in res["rows"])
     n_all = sum(len(res["rows"]) for res in results)
-    print(f"pitot: {n_pass} of {n_all} reference bands met")
+    summary = {"cases": [{k: v for k, v in res.items() if k != "case"} | {"case": os.path.basename(res["case"])}
+                         for res in results], "bands_met": n_pass, "bands": n_all}
+    with open(os.path.join(a.out, "pitot.json"), "w") as f:
+        json.dump(summary, f, indent=1)
+    print("pitot: " + "; ".join(f"{res['rpm']:g} rpm: " + ", ".join(
+        f"{short_name(r)} {r['computed']:.1f} {'pass' if r['pass'] else 'FAIL'}" for r in res["rows"])
+        for res in results) + f" -- {n_pass} of {n_all} reference bands met")
     plot(results, os.path.join(a.out, "pitot.png"))
     plot_profiles(results, os.path.join(a.out, "radial_profiles.png"))
     if len({r["rpm"] for r in results}) > 1:      # a speed sweep, not a mesh study

@@ -1,6 +1,7 @@
 """Unit tests of the postprocessing: GCI on synthetic data with a known order, the
 rpm fit, reference reading, OpenFOAM output parsing, and convergence analysis."""
 import math
+import os
 import unittest
 
 import common  # noqa: F401  (sets the import path)
@@ -39,7 +40,55 @@ class Pitot(unittest.TestCase):
         self.assertEqual(len(ref), 4)
         pipe = [r for r in ref if "pipe (pitot)" in r["location"]][0]
         self.assertEqual((pipe["low"], pipe["high"]), (5.0, 20.0))
-        self.assertEqual(pitot.band_at(pipe, 10000), (10.0, 40.0))
+        # bands scale with the tip speed: twice the reference tip speed doubles them,
+        # whether by rpm (10000 rpm, full size) or by size (5000 rpm, twice the radius)
+        tip_ref = 2 * math.pi * 5000 / 60 * 0.095
+        lo, hi = pitot.band_at(pipe, 2 * tip_ref)
+        self.assertAlmostEqual(lo, 10.0)
+        self.assertAlmostEqual(hi, 40.0)
+        lo, hi = pitot.band_at(pipe, 0.2 * tip_ref)
+        self.assertAlmostEqual(hi, 4.0)
+
+    def test_volume_weighted_speed_percentiles(self):
+        # three tetrahedra of volumes 1, 2 and 7 (x 1/6) at speeds 10, 20 and 30 m/s:
+        # half the volume is slower than 30, so p50 = 30, and 10 % of it is at 10
+        import tempfile
+        import meshio
+        import numpy as np
+        pts, tets, speeds = [], [], []
+        for k, (vol, v) in enumerate(((1, 10.0), (2, 20.0), (7, 30.0))):
+            o = 10.0 * k
+            pts += [(o, 0, 0), (o + vol, 0, 0), (o, 1, 0), (o, 0, 1)]
+            tets.append([4 * k, 4 * k + 1, 4 * k + 2, 4 * k + 3])
+            speeds.append((0.0, v, 0.0))
+        with tempfile.TemporaryDirectory() as case:
+            os.makedirs(os.path.join(case, "VTK", "case_7"))
+            meshio.write(os.path.join(case, "VTK", "case_7", "internal.vtu"),
+                         meshio.Mesh(np.array(pts, float), [("tetra", np.array(tets))],
+                                     cell_data={"U": [np.array(speeds)]}))
+            pc = pitot.speed_percentiles(case, qs=(5, 10.5, 25, 50, 99))
+        self.assertEqual((pc["p5"], pc["p10.5"], pc["p25"], pc["p50"], pc["p99"]), (10.0, 20.0, 20.0, 30.0, 30.0))
+        self.assertEqual(pc["max"], 30.0)
+
+    def test_pipe_section_mean_of_a_laminar_profile(self):
+        # Poiseuille profile u = 2 U_b (1 - r^2/R^2) along d in a pipe, cells of equal volume
+        # at random places: the section mean is U_b, while the centre-line value is 2 U_b
+        import numpy as np
+        rng = np.random.default_rng(3)
+        R, Ub = 0.015, 12.0
+        d = np.array([1.0, 1.0, 0.0]) / np.sqrt(2)
+        e1 = np.array([0.0, 0.0, 1.0])
+        e2 = np.cross(d, e1)
+        n = 40000
+        ax = rng.uniform(-0.05, 0.05, n)
+        r = R * np.sqrt(rng.uniform(0, 1, n))
+        th = rng.uniform(0, 2 * np.pi, n)
+        centre = np.array([0.1, -0.2, 0.3])
+        c = centre + np.outer(ax, d) + np.outer(r * np.cos(th), e1) + np.outer(r * np.sin(th), e2)
+        U = np.outer(2 * Ub * (1 - (r / R) ** 2), d) + np.outer(rng.normal(0, 0.5, n), e1)   # + crossflow noise
+        bulk, cells = pitot.pipe_bulk_velocity((c, np.ones(n), U), centre, d, R)
+        self.assertAlmostEqual(bulk / Ub, 1.0, delta=0.02)
+        self.assertGreater(cells, 1000)
 
     def test_fit_through_origin(self):
         a, r2 = pitot.fit_through_origin([5000, 10000, 15000], [50, 100, 150])
