@@ -1,11 +1,12 @@
 #!/usr/bin/python3
 """Diagnostics of a chamber DEM run (dem/chamber.py): particle number in the radial
-regions over time, mean swirl (tangential) and axial velocity, and the particles as an
-XDMF time series (meshio) that ParaView opens.
+regions over time, mean swirl (tangential) and axial velocity, and the particles as a
+ParaView time series (particles.pvd: one .vtu of points per dump, positions as geometry).
 
-Radial regions (SPEC section 3): Inner r < hub radius + (tip - hub)/3, Middle up to
-hub + 2 (tip - hub)/3, Blade beyond (up to the casing). The thesis separated them by
-the air velocity profile; equal thirds of the blade span are our default.
+Radial regions (thesis ch. 5, PHYSICS.md section 4): Inner, Middle and Blade, the radial
+zones of the geometry record (meshes/hybridizer.py regions.radial_zones, copied into
+chamber.json by the DEM stage): thirds of the blade span from the hub. The thesis
+separated them by the air-velocity profile.
 
 Usage: chamber_dem.py RUN_DIR MESH_DIR --out DIR
 """
@@ -20,6 +21,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from liggghts_dump import read_dump  # noqa: E402
+from particle_series import ParticleSeries  # noqa: E402
 
 
 def main(argv=None):
@@ -30,31 +32,24 @@ def main(argv=None):
     a = ap.parse_args(argv)
     os.makedirs(a.out, exist_ok=True)
     rec = json.load(open(os.path.join(a.run, "chamber.json")))
-    geo = json.load(open(os.path.join(a.mesh, "geometry.json")))["scaled"]
-    Rh, Rt = geo["hub_radius"], geo["blade_tip_radius"]
-    edges = [Rh + (Rt - Rh) / 3, Rh + 2 * (Rt - Rh) / 3]
+    zones = rec["radial_zones"]
+    edges = [zones["inner"][1], zones["middle"][1]]
     dt = rec["params"]["dt"]
     frames = read_dump(os.path.join(a.run, "dump.chamber"))
     rows = []
-    import meshio
-    # XML data keeps the series in one file (meshio 5's HDF5 side file lands in the cwd)
-    with meshio.xdmf.TimeSeriesWriter(os.path.join(a.out, "particles.xdmf"), data_format="XML") as w:
-        pts0 = None
-        for step, fr in frames:
-            x, y, z = fr["x"], fr["y"], fr["z"]
-            r = np.hypot(x, y)
-            vt = (x * fr["vy"] - y * fr["vx"]) / np.maximum(r, 1e-12)
-            zone = np.digitize(r, edges)
-            rows.append({"t": step * dt, "n": len(x), "inner": int((zone == 0).sum()), "middle": int((zone == 1).sum()),
-                         "blade": int((zone == 2).sum()), "mean_swirl_m_per_s": float(vt.mean()) if len(x) else 0.0,
-                         "mean_axial_m_per_s": float(fr["vz"].mean()) if len(x) else 0.0})
-            pts = np.column_stack([x, y, z])
-            if pts0 is None and len(pts):
-                pts0 = pts
-                w.write_points_cells(pts, [("vertex", np.arange(len(pts)).reshape(-1, 1))])
-            if pts0 is not None and len(pts) == len(pts0):
-                w.write_data(step * dt, point_data={"velocity": np.column_stack([fr["vx"], fr["vy"], fr["vz"]]),
-                                                    "position": pts})
+    series = ParticleSeries(os.path.join(a.out, "particles"))
+    for step, fr in frames:
+        x, y, z = fr["x"], fr["y"], fr["z"]
+        r = np.hypot(x, y)
+        vt = (x * fr["vy"] - y * fr["vx"]) / np.maximum(r, 1e-12)
+        zone = np.digitize(r, edges)
+        rows.append({"t": step * dt, "n": len(x), "inner": int((zone == 0).sum()), "middle": int((zone == 1).sum()),
+                     "blade": int((zone == 2).sum()), "mean_swirl_m_per_s": float(vt.mean()) if len(x) else 0.0,
+                     "mean_axial_m_per_s": float(fr["vz"].mean()) if len(x) else 0.0})
+        v = np.column_stack([fr["vx"], fr["vy"], fr["vz"]])
+        series.add(step * dt, np.column_stack([x, y, z]), {"velocity": v, "speed": np.linalg.norm(v, axis=1),
+                                                           "id": fr["id"].astype(float), "zone": zone.astype(float)})
+    series.close()
     with open(os.path.join(a.out, "regions.csv"), "w", newline="") as f:
         wr = csv.DictWriter(f, fieldnames=list(rows[0]))
         wr.writeheader()
@@ -77,9 +72,13 @@ def main(argv=None):
     fig.tight_layout()
     fig.savefig(os.path.join(a.out, "regions.png"), dpi=100)
     last = rows[-1]
+    summary = dict(last, n_start=rows[0]["n"], lost=rows[0]["n"] - last["n"], rpm=rec["rpm"],
+                   drag=rec["params"]["drag"], wall_s=rec["wall_s"], nsteps=rec["nsteps"])
+    with open(os.path.join(a.out, "summary.json"), "w") as f:
+        json.dump(summary, f, indent=1)
     print(f"chamber_dem: t = {last['t']:.4g} s, {last['n']} particles (inner {last['inner']}, middle {last['middle']}, "
           f"blade {last['blade']}), mean swirl {last['mean_swirl_m_per_s']:.2f} m/s; ParaView: "
-          f"{os.path.join(a.out, 'particles.xdmf')}")
+          f"{os.path.join(a.out, 'particles.pvd')}")
     return 0
 
 

@@ -2,7 +2,7 @@
 """Diagnostics of an oscillating-sector run (dem/sector.py): mass-centre locus, unit
 fluctuation energy, heap asymmetry, snapshots and, for binary beds, the mixing measure.
 
-Definitions (SPEC.md section 5):
+Definitions (thesis ch. 7; PHYSICS.md section 5):
   container angle    theta(t) = theta0 sin(2 pi f t), t from the start of the oscillation
   heap asymmetry     phi_rel = angle of the bed's mass centre about the pivot, measured in
                      the container from its symmetry line (positive towards +theta);
@@ -43,6 +43,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from liggghts_dump import read_dump  # noqa: E402,F401  (also used by the tests)
+from particle_series import ParticleSeries  # noqa: E402
 
 ALPHA = 5.0
 
@@ -210,7 +211,34 @@ def analyse(run, out=None, skip_cycles=2, plots=True):
                              "(tunnelled: lower the time step, steps_per_contact up)")
     if plots:
         make_plots(rows, per, frames, rec, out, summary)
+        write_series(frames, dt, os.path.join(out, "particles"))
+        write_wall_series(run, dt, os.path.join(out, "walls"))
     return summary
+
+
+def write_wall_series(run, dt, base):
+    """The container's walls as LIGGGHTS dumped them (walls_<step>.stl) as a ParaView
+    series, so that the walls turn with the particles."""
+    import glob
+    import meshio
+    files = sorted(glob.glob(os.path.join(run, "walls_*.stl")), key=lambda f: int(f.rsplit("_", 1)[1][:-4]))
+    series = ParticleSeries(base)
+    for f in files:
+        m = meshio.read(f)
+        series.add_surface(int(f.rsplit("_", 1)[1][:-4]) * dt, m.points, m.cells_dict["triangle"])
+    return series.close()
+
+
+def write_series(frames, dt, base):
+    """The discs as a ParaView time series (lab frame, z = 0): speed, type, spin."""
+    series = ParticleSeries(base)
+    for step, fr in frames:
+        n = len(fr["x"])
+        v = np.column_stack([fr["vx"], fr["vy"], np.zeros(n)])
+        series.add(step * dt, np.column_stack([fr["x"], fr["y"], np.zeros(n)]),
+                   {"velocity": v, "speed": np.linalg.norm(v, axis=1), "type": fr["type"].astype(float),
+                    "omegaz": fr["omegaz"], "radius": fr["radius"]})
+    return series.close()
 
 
 def make_plots(rows, per, frames, rec, out, summary):

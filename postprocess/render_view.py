@@ -1,0 +1,52 @@
+#!/usr/bin/python3
+"""Render a run's ParaView view (view.py, written by paraview_view.py) to a PNG without a
+display: starts its own Xvfb on a free display, waiting until it accepts connections
+(xvfb-run -a races when renders follow each other quickly: "bad X server connection"),
+runs pvbatch with
+DRYCOAT_SCREENSHOT set, stops the X server. Prints pvbatch's lines (one per object
+loaded, with its points and cells).
+
+Usage: render_view.py VIEW_PY OUT_PNG
+"""
+import os
+import subprocess
+import sys
+
+
+def render(view_py, png, timeout=600):
+    """Returns (exit code, pvbatch output). Xvfb -displayfd picks a free display and
+    writes its number only once it accepts connections."""
+    view_py = os.path.abspath(view_py)
+    xvfb = subprocess.Popen(["Xvfb", "-displayfd", "1", "-screen", "0", "1280x1024x24", "-nolisten", "tcp"],
+                            stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+    try:
+        n = xvfb.stdout.readline().strip()
+        if not n.isdigit():
+            return 3, f"Xvfb did not start (exit {xvfb.poll()})"
+        env = dict(os.environ, DISPLAY=f":{n}", DRYCOAT_SCREENSHOT=os.path.abspath(png))
+        r = subprocess.run(["pvbatch", view_py], env=env, capture_output=True, text=True, errors="replace",
+                           timeout=timeout, cwd=os.path.dirname(view_py))
+        return r.returncode, r.stdout + r.stderr
+    finally:
+        xvfb.terminate()
+        try:
+            xvfb.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            xvfb.kill()
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    if len(argv) != 2:
+        print(__doc__, file=sys.stderr)
+        return 2
+    rc, out = render(*argv)
+    sys.stdout.write("".join(l + "\n" for l in out.splitlines() if l.startswith("view:")))
+    if rc != 0 or not os.path.exists(argv[1]):
+        print(f"render_view: pvbatch failed (exit {rc}):\n{out[-2000:]}", file=sys.stderr)
+        return 3
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
