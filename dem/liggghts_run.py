@@ -33,9 +33,11 @@ def last_step(log_path):
     return runs, step
 
 
-def run(cmd, cwd, segments, n_particles, dt, label="liggghts", log="log.liggghts", reset_each_run=False):
+def run(cmd, cwd, segments, n_particles, dt, label="liggghts", log="log.liggghts", reset_each_run=False,
+        on_poll=None):
     """Run cmd in cwd. segments: the step counts of the input's `run` commands, in order;
     reset_each_run: the input resets the step counter to 0 before each (reset_timestep).
+    on_poll() is called at every progress line (e.g. to purge old restart files).
     Prints progress lines; returns (exit code, wall seconds, stdout+stderr text)."""
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
     out_path = os.path.join(cwd, "liggghts.out")
@@ -49,6 +51,8 @@ def run(cmd, cwd, segments, n_particles, dt, label="liggghts", log="log.liggghts
                 rc = proc.wait(timeout=PROGRESS_EVERY_S)
                 break
             except subprocess.TimeoutExpired:
+                if on_poll:
+                    on_poll()
                 runs, step = last_step(os.path.join(cwd, log))
                 if not runs or step is None:
                     print(f"progress: {label}: setting up", flush=True)

@@ -119,8 +119,11 @@ def validate(p):
     rp = p["pipe_diameter"] / 2
     need(rp < p["zone_recess_radius"] < Rh,
          f"zone_recess_radius={p['zone_recess_radius']}: must lie between the pipe radius {rp} and hub_radius={Rh}")
-    need(p["n_blades"] * p["blade_thickness"] < 2 * math.pi * Rh,
-         f"blade_thickness={p['blade_thickness']}: {p['n_blades']} blades do not fit around the hub")
+    gap = 2 * math.pi * Rh / p["n_blades"] - p["blade_thickness"]
+    need(gap >= 0.5 * p["blade_thickness"],
+         f"blade_thickness={p['blade_thickness']}: {p['n_blades']} blades leave {max(gap, 0) * 1e3:.3g} mm between "
+         f"neighbours at the hub; at least half a blade thickness ({0.5e3 * p['blade_thickness']:.3g} mm) is needed "
+         "for cells that the solver can work with (24 blades of 7.8 mm: slivers, the run diverges)")
     need(p["blade_thickness"] < Rh, f"blade_thickness={p['blade_thickness']}: must be smaller than hub_radius={Rh}")
     need(p["outlet_length"] > rp, f"outlet_length={p['outlet_length']}: must exceed the pipe radius {rp}")
     need(p["pipe_front_offset"] > 2 * rp, f"pipe_front_offset={p['pipe_front_offset']}: must exceed the pipe diameter")

@@ -56,6 +56,7 @@ def run_many(jobs, tasks):
     pending = list(tasks)
     running = {}
     codes = {}
+    last_report = time.time()
     while pending or running:
         while pending and len(running) < jobs:
             out, args = pending.pop(0)
@@ -65,13 +66,21 @@ def run_many(jobs, tasks):
                 codes[out] = 0          # already computed with these parameters: reuse
                 continue
             log = open(out + ".log", "w")
-            running[out] = (subprocess.Popen([PY, os.path.join(ROOT, "dem/sector.py"), "--out", out, "--force"] + args,
+            running[out] = (subprocess.Popen([PY, os.path.join(ROOT, "dem/sector.py"), "--out", out] + args,
                                              stdout=log, stderr=subprocess.STDOUT), log)
         for out, (proc, log) in list(running.items()):
             if proc.poll() is not None:
                 log.close()
                 codes[out] = proc.returncode
                 del running[out]
+        if running and time.time() - last_report > 10:
+            last_report = time.time()
+            state = []
+            for out in running:
+                lines = [l for l in open(out + ".log", errors="replace") if l.startswith("progress:")]
+                state.append(f"{os.path.basename(out)}: " + (lines[-1][len("progress: dem:"):].strip().split(",")[0]
+                                                             if lines else "starting"))
+            print(f"progress: {len(codes)} of {len(tasks)} runs done; " + "; ".join(state), flush=True)
         time.sleep(0.5)
     return codes
 

@@ -14,9 +14,10 @@ Definitions (thesis ch. 7; PHYSICS.md section 5):
                      from wall to wall (degrees); at f_crit it is symmetric and nearly
                      stagnant (S -> 0: the bed rocks with the container, its mass centre
                      draws a circular arc). A second, sign-free criterion for f_crit.
-  fluctuation energy per unit mass: translational sum m |v - V|^2 / (2 M), V the mass-centre
-                     velocity; rotational sum I (w - <w>)^2 / (2 M), I = 2/5 m r^2 as
-                     integrated by LIGGGHTS (2D discs keep the sphere's inertia there).
+  fluctuation energy (thesis eq. 7.9): translational per unit mass sum m |v - V|^2 / (2 M),
+                     V the mass-centre velocity; rotational per unit moment of inertia
+                     sum I (w - <w>)^2 / (2 sum I), I = 2/5 m r^2 as integrated by LIGGGHTS
+                     (2D discs keep the sphere's inertia there).
   mixing (binary)    cells of radial and mid-arc size alpha d0 (alpha = 5),
                      d0 = ((N1 d1^3 + N2 d2^3)/(N1 + N2))^(1/3); per non-empty cell the
                      large-particle concentration c_i = N_large,i / N_i; mean and standard
@@ -42,7 +43,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from liggghts_dump import read_dump  # noqa: E402,F401  (also used by the tests)
+from liggghts_dump import DumpError, read_dump  # noqa: E402,F401  (also used by the tests)
 from particle_series import ParticleSeries  # noqa: E402
 
 ALPHA = 5.0
@@ -61,6 +62,41 @@ def to_container(x, y, theta):
 def mass_centre_angle(xc, yc):
     """Angle of a point about the pivot from the downward vertical, positive towards +x."""
     return math.atan2(xc, -yc)
+
+
+def container_frame_to_lab(fr, t, theta0_deg, f):
+    """A frame dumped in the container's frame (positions in container coordinates,
+    velocities and spins relative to the container) -> lab: x = R(theta) r,
+    v = R(theta)(v_rel + Omega x r), omega = omega_rel + Omega (PHYSICS.md section 5)."""
+    th = container_angle(t, theta0_deg, f)
+    w = math.radians(theta0_deg) * 2 * math.pi * f * math.cos(2 * math.pi * f * t)
+    c, s = math.cos(th), math.sin(th)
+    x, y = fr["x"], fr["y"]
+    vx, vy = fr["vx"] - w * y, fr["vy"] + w * x
+    out = dict(fr)
+    out.update(x=c * x - s * y, y=s * x + c * y, vx=c * vx - s * vy, vy=s * vx + c * vy, omegaz=fr["omegaz"] + w)
+    return out
+
+
+def bessel_j1(x, terms=30):
+    """J1(x) by its power series sum (-1)^k (x/2)^(2k+1) / (k! (k+1)!) (|x| < 3 here)."""
+    s, term = 0.0, x / 2
+    for k in range(terms):
+        s += term
+        term *= -(x / 2) ** 2 / ((k + 1) * (k + 2))
+    return s
+
+
+def rigid_bed_frequency(theta0_deg, r, g=9.81):
+    """The frequency at which a bed moving rigidly with the container, its mass centre at
+    radius r from the pivot, feels no net tangential load over a cycle (PHYSICS.md
+    section 5): along the container the load per unit mass is r theta'' + g sin(theta +
+    phi); with theta = theta0 sin(w t) its fundamental is (2 g J1(theta0) - r theta0 w^2)
+    sin(w t) (Jacobi-Anger: sin(theta0 sin wt) = 2 sum J_2k+1(theta0) sin((2k+1) wt)), which
+    changes sign at w^2 = 2 g J1(theta0) / (theta0 r): below it gravity drives the heap
+    down the container, above it the bed's inertia does, the other way."""
+    th0 = math.radians(theta0_deg)
+    return math.sqrt(2 * g * bessel_j1(th0) / (th0 * r)) / (2 * math.pi)
 
 
 class SectorRunError(RuntimeError):
@@ -82,13 +118,17 @@ def escaped(r, phi, rad, R1, R2, psi):
 
 
 def fluctuation_energy(fr):
+    """Thesis eq. 7.9: translational fluctuation energy per unit mass,
+    sum m |v - V|^2 / (2 sum m) (J/kg), V the mass-centre velocity, and rotational per unit
+    moment of inertia, sum I (w - <w>)^2 / (2 sum I) (1/s^2), <w> the inertia-weighted mean
+    spin, I = (2/5) m r^2 as LIGGGHTS integrates it."""
     m, vx, vy, w, r = fr["mass"], fr["vx"], fr["vy"], fr["omegaz"], fr["radius"]
     M = m.sum()
     V = (np.dot(m, vx) / M, np.dot(m, vy) / M)
     trans = 0.5 * np.dot(m, (vx - V[0]) ** 2 + (vy - V[1]) ** 2) / M
     inertia = 0.4 * m * r ** 2
     wbar = np.dot(inertia, w) / inertia.sum()
-    rot = 0.5 * np.dot(inertia, (w - wbar) ** 2) / M
+    rot = 0.5 * np.dot(inertia, (w - wbar) ** 2) / inertia.sum()
     return trans, rot
 
 
@@ -111,7 +151,8 @@ def mixing_cells(r, phi, is_large, R1, R2, psi, d0, alpha=ALPHA):
             inc = cell == c
             conc.append(large[inc].sum() / inc.sum())
     conc = np.array(conc)
-    return float(conc.mean()), float(conc.std()), len(conc)
+    # thesis eq. 7.14: the sample standard deviation over the N_c non-empty cells (N_c - 1)
+    return float(conc.mean()), float(conc.std(ddof=1)) if len(conc) > 1 else 0.0, len(conc)
 
 
 def fit_decay(cycles, s):
@@ -131,6 +172,9 @@ def analyse(run, out=None, skip_cycles=2, plots=True):
     f, th0, dt = p["f"], bed["theta0_deg"], rec["dt"]
     R1, R2, psi = bed["R1"], bed["R2"], math.radians(bed["psi_deg"])
     frames = read_dump(os.path.join(run, "dump.sector"))
+    raw = frames
+    if rec.get("frame") == "container":
+        frames = [(step, container_frame_to_lab(fr, step * dt, th0, f)) for step, fr in frames]
     out = out or os.path.join(run, "report")
     os.makedirs(out, exist_ok=True)
     types = bed["types"]
@@ -190,6 +234,12 @@ def analyse(run, out=None, skip_cycles=2, plots=True):
                "mean_e_trans": float(np.mean([c["e_trans"] for c in per])) if per else None,
                "particle_steps_per_s": rec.get("particle_steps_per_s"), "wall_s": rec.get("wall_s"),
                "escaped_max": escaped_max}
+    # the rigid-bed estimate of f_crit from this run's own mass-centre radius
+    skip_t = skip_cycles / f
+    r_cm = [math.hypot(r["xc"], r["yc"]) for r in rows if r["t"] >= skip_t] or [math.hypot(r["xc"], r["yc"]) for r in rows]
+    summary["r_mass_centre_m"] = float(np.mean(r_cm))
+    summary["f_rigid_bed_hz"] = rigid_bed_frequency(th0, summary["r_mass_centre_m"], p["g"]) if p["g"] > 0 else None
+    summary["f_rigid_bed_at_R2_hz"] = rigid_bed_frequency(th0, R2, p["g"]) if p["g"] > 0 else None
     if binary:
         c = [r["cycle"] for r in rows]
         first5 = [i for i, x in enumerate(c) if x <= 5]
@@ -211,7 +261,8 @@ def analyse(run, out=None, skip_cycles=2, plots=True):
                              "(tunnelled: lower the time step, steps_per_contact up)")
     if plots:
         make_plots(rows, per, frames, rec, out, summary)
-        write_series(frames, dt, os.path.join(out, "particles"))
+        # ParaView: the frame the run was made in (container: its coordinates, walls still)
+        write_series(raw, dt, os.path.join(out, "particles"))
         write_wall_series(run, dt, os.path.join(out, "walls"))
     return summary
 
@@ -226,6 +277,9 @@ def write_wall_series(run, dt, base):
     for f in files:
         m = meshio.read(f)
         series.add_surface(int(f.rsplit("_", 1)[1][:-4]) * dt, m.points, m.cells_dict["triangle"])
+    if not files:                                   # container frame: the walls stand still
+        m = meshio.read(os.path.join(run, "walls.stl"))
+        series.add_surface(0.0, m.points, m.cells_dict["triangle"])
     return series.close()
 
 
@@ -259,10 +313,10 @@ def make_plots(rows, per, frames, rec, out, summary):
     ax[0, 1].set_xlabel("cycles")
     ax[0, 1].set_ylabel("deg")
     ax[0, 1].legend(fontsize=7)
-    ax[1, 0].semilogy(t * f, [max(r["e_trans"], 1e-12) for r in rows], lw=0.7, label="translational")
-    ax[1, 0].semilogy(t * f, [max(r["e_rot"], 1e-12) for r in rows], lw=0.7, label="rotational")
+    ax[1, 0].semilogy(t * f, [max(r["e_trans"], 1e-12) for r in rows], lw=0.7, label="translational (J/kg)")
+    ax[1, 0].semilogy(t * f, [max(r["e_rot"], 1e-12) for r in rows], lw=0.7, label="rotational (1/s², per unit inertia)")
     ax[1, 0].set_xlabel("cycles")
-    ax[1, 0].set_ylabel("fluctuation energy per unit mass (J/kg)")
+    ax[1, 0].set_ylabel("fluctuation energy (thesis eq. 7.9)")
     ax[1, 0].legend(fontsize=7)
     if "conc_std" in rows[0]:
         c = t * f
@@ -324,8 +378,11 @@ def main(argv=None):
     a = ap.parse_args(argv)
     try:
         s = analyse(a.run, a.out, a.skip_cycles)
-    except SectorRunError as e:
+    except (SectorRunError, DumpError) as e:
         print(f"sector diagnostics: FAILED: {e}", file=sys.stderr)
+        return 3
+    except (OSError, ValueError, KeyError) as e:      # sector.json missing or not the sector stage's
+        print(f"sector diagnostics: FAILED: {os.path.join(a.run, 'sector.json')}: {e}", file=sys.stderr)
         return 3
     print("sector diagnostics: " + ", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}"
                                               for k, v in s.items()))

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Share of fix air/drag in a LIGGGHTS step: the chamber scene (dem/in.chamber_air) with
+"""Share of fix air/drag in a LIGGGHTS step: the chamber scene (dem/chamber.py's input) with
 N particles; prints loop times and ratios measured in one invocation (goal: share <= 5 %).
 
 Three runs of the same scene and start positions:
@@ -25,15 +25,17 @@ sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."
 from common import ROOT, liggghts  # noqa: E402
 
 
-def run(case, mesh, n, steps, drag, rho_g=1.2):
+def run(case, mesh, n, steps, drag, rho_g=None):
+    """The chamber scene's input at dt = 2e-6 s (above the scene's time-step guard, which
+    protects studies, not this cost measurement), n particles of 75 um from the hub zone."""
+    import json
+    import airflow
     import chamber
+    geo = json.load(open(os.path.join(mesh, "geometry.json")))
+    p = chamber.parse_params([f"n={n}", "dt=2e-6", f"drag={drag}"])
     with tempfile.TemporaryDirectory() as tmp:
-        chamber.write_start_positions(os.path.join(tmp, "atoms.in"), n, 75e-6, seed=1)
-        r = liggghts(os.path.join(ROOT, "dem/in.chamber_air"),
-                     {"case": case, "rotor_stl": os.path.join(mesh, "rotor.stl"),
-                      "chamber_stl": os.path.join(mesh, "chamber.stl"), "rpm": 5000, "atoms": "atoms.in",
-                      "d": 75e-6, "rho": 2500, "dt": 2e-6, "nsteps": steps, "dump": os.path.join(tmp, "d"),
-                      "drag": drag, "rho_g": rho_g, "thermo_every": steps, "dump_every": steps}, cwd=tmp)
+        path = chamber.prepare(tmp, p, geo, airflow.case_air(case), mesh, case, steps, steps, rho_g)
+        r = liggghts(path, {}, cwd=tmp)
     loop = [float(x) for x in re.findall(r"Loop time of ([0-9.eE+-]+)", r.stdout)][-1]
     m = re.findall(r"time in the fix ([0-9.eE+-]+) s of ([0-9.eE+-]+) s", r.stdout)
     own = (float(m[-1][0]), float(m[-1][1])) if m else None

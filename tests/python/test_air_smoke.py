@@ -1,7 +1,9 @@
 """Coarse smoke run of the air-field case (a few minutes on 2 cores): it must converge,
 the air must circulate through the pipe the right way (out of the tangential port,
-back into the front-cover centre), the blade-region speed must be of the order of the
-tip speed, and the pitot report must be written."""
+back into the front-cover centre) and swirl with the rotor, the blade-region speed must be
+of the order of the tip speed, the walls' nodes must carry the walls' velocities, the
+DEM rotor must turn the way the MRF zone does, the drag fix must take the air's density
+and viscosity from the case, and the pitot report must be written."""
 import json
 import math
 import os
@@ -57,6 +59,76 @@ class AirSmoke(unittest.TestCase):
         self.assertGreater(blade, 0.4 * tip)
         self.assertLess(blade, 1.2 * tip)
 
+    def test_air_swirls_with_the_rotor(self):
+        # omega > 0 in MRFProperties is a rotation about +z: the air between the blades
+        # must swirl that way (tangential velocity > 0 at every blade-region probe)
+        import airflow
+        import pitot
+        air = airflow.case_air(self.case)
+        self.assertAlmostEqual(air["rpm"], 5000.0, places=6)
+        names = self.conv["probe_names"]
+        U = dict(zip(names, pitot.read_probe_vectors(self.case)))
+        probes = json.load(open(os.path.join(self.mesh, "geometry.json")))["regions"]["probes"]
+        for n in names:
+            if n.startswith("blade_region"):
+                x, y, _ = probes[n]
+                ut = (x * U[n][1] - y * U[n][0]) / math.hypot(x, y)
+                self.assertGreater(ut, 0.3 * air["omega"] * math.hypot(x, y), n)
+
+    def test_dem_rotor_turns_the_way_the_mrf_zone_does(self):
+        # the DEM rotor takes its speed and sense from the case's MRFProperties: after
+        # 2000 steps of 2e-7 s the rotor STL (dumped by LIGGGHTS) has turned by omega t,
+        # with omega's sign; a copy of the case with omega reversed turns it back
+        import shutil
+        import meshio
+        import numpy as np
+        import airflow
+        reverse = os.path.join(self.tmp, "reversed")
+        os.makedirs(os.path.join(reverse, "constant"))
+        for fn in ("transportProperties", "MRFProperties"):
+            shutil.copy(os.path.join(self.case, "constant", fn), os.path.join(reverse, "constant", fn))
+        mrf = os.path.join(reverse, "constant", "MRFProperties")
+        txt = open(mrf).read()
+        w = airflow.read_foam_entry(mrf, "omega")
+        open(mrf, "w").write(txt.replace(f"omega       {w}", f"omega       -{w}"))
+        turned = {}
+        for label, case in (("as solved", self.case), ("reversed", reverse)):
+            saved, self.case = self.case, case
+            try:
+                _, _, out = self.dem(1, 2000, drag=0, n=5, extra="dump rot all mesh/stl 2000 rotor_*.stl rotor\n")
+            finally:
+                self.case = saved
+            # the rotor's angle from its n-fold pattern (independent of the vertex order):
+            # phase of sum over the blade-tip vertices of exp(i n phi), divided by n
+            n = json.load(open(os.path.join(self.mesh, "geometry.json")))["params"]["n_blades"]
+
+            def phase(path):
+                q = meshio.read(path).points
+                r = np.hypot(q[:, 0], q[:, 1])
+                tip = q[r > 0.8 * r.max()]
+                return np.angle(np.exp(1j * n * np.arctan2(tip[:, 1], tip[:, 0])).sum()) / n
+            sector = 2 * math.pi / n
+            d = phase(os.path.join(out, "rotor_2000.stl")) - phase(os.path.join(self.mesh, "rotor.stl"))
+            turned[label] = (d + sector / 2) % sector - sector / 2
+            expect = airflow.case_air(case)["omega"] * 2000 * 2e-7
+            self.assertAlmostEqual(turned[label] / expect, 1.0, delta=0.01, msg=label)
+        self.assertGreater(turned["as solved"], 0)
+        self.assertLess(turned["reversed"], 0)
+
+    def test_wall_nodes_carry_the_wall_velocity(self):
+        # rotor nodes: omega x r (absolute frame; the MRF zone's moving wall), stationary
+        # walls: 0 -- what a particle touching a wall samples
+        from common import BUILD
+        r = subprocess.run([os.path.join(BUILD, "tests", "wall_values_check"), self.case, self.mesh],
+                           capture_output=True, text=True)
+        self.assertEqual(r.returncode, 0, r.stderr)
+        vals = {l.split()[0]: [float(v) for v in l.split()[1:]] for l in r.stdout.splitlines()}
+        print("\nwall nodes (matched, mean |U - U_wall|, mean |U_wall|):", vals)
+        n, dev, ref = vals["rotor"]
+        self.assertGreater(n, 1000)
+        self.assertLess(dev, 0.02 * ref)          # node values are face-value averages: O(h omega)
+        self.assertEqual(vals["chamber"][1], 0.0)
+
     def test_outputs_for_paraview_and_report(self):
         self.assertTrue(os.path.exists(os.path.join(self.case, "case.foam")))
         self.assertTrue(os.path.isdir(os.path.join(self.case, "VTK")))
@@ -71,25 +143,27 @@ class AirSmoke(unittest.TestCase):
         self.assertTrue(lines)
 
 
-    def dem(self, nprocs, nsteps, drag=1, n=200, dt=2e-7, start="front_gap"):
+    def dem(self, nprocs, nsteps, drag=1, n=200, dt=2e-7, start="front_gap", extra=""):
+        """The chamber scene's own input (dem/chamber.py) on this case; returns the last
+        frame of the dump and LIGGGHTS' output."""
         from common import liggghts
+        import airflow
         import chamber
         out = tempfile.mkdtemp(dir=self.tmp)
-        dump = os.path.join(out, "dump.txt")
-        chamber.write_start_positions(os.path.join(out, "atoms.in"), n, 75e-6, seed=1, region=start)
-        r = liggghts(os.path.join(ROOT, "dem/in.chamber_air"),
-                     {"case": self.case, "rotor_stl": os.path.join(self.mesh, "rotor.stl"),
-                      "chamber_stl": os.path.join(self.mesh, "chamber.stl"), "rpm": 5000, "atoms": "atoms.in",
-                      "d": 75e-6, "rho": 2500, "dt": dt, "nsteps": nsteps, "dump": dump, "drag": drag,
-                      "thermo_every": nsteps, "dump_every": nsteps}, nprocs=nprocs, cwd=out)
-        return read_last_frame(dump), r.stdout
+        geo = json.load(open(os.path.join(self.mesh, "geometry.json")))
+        p = chamber.parse_params([f"n={n}", f"dt={dt}", f"drag={drag}", f"start={start}"])
+        path = chamber.prepare(out, p, geo, airflow.case_air(self.case), self.mesh, self.case, nsteps, nsteps)
+        script = open(path).read()
+        open(path, "w").write(script.replace("run             ", extra + "run             "))
+        r = liggghts(path, {}, nprocs=nprocs, cwd=out)
+        return read_last_frame(os.path.join(out, "dump.chamber")), r.stdout, out
 
     def test_particles_pick_up_the_swirl(self):
         # light particles (75 um, 2500 kg/m3, tau ~ 10 ms) released at rest in the gap in
         # front of the blades: after 2 ms with the drag they swirl with the air (in the
         # rotor's sense, +z); without it they do not
-        frame, out = self.dem(1, 10000)
-        still, _ = self.dem(1, 10000, drag=0)
+        frame, out, _ = self.dem(1, 10000)
+        still, _, _ = self.dem(1, 10000, drag=0)
         self.assertEqual(len(frame), 200, "particles lost")
 
         def swirl(fr):
@@ -103,6 +177,8 @@ class AirSmoke(unittest.TestCase):
         self.assertLess(abs(swirl(still)[0]), 0.05 * mean_vt)
         self.assertIn("fix air/drag: OpenFOAM field", out)
         self.assertIn("0 outside the field", out)
+        # the air stage owns rho and mu: the fix read them from the case's transportProperties
+        self.assertRegex(out, r"rho_g 1\.20*, mu_g 0\.0000180* \(from the case\)")
 
     def test_sampling_a_known_field_on_the_real_case(self):
         # write U = A x + b (cell centres and boundary face centres from writeCellCentres)
@@ -110,12 +186,12 @@ class AirSmoke(unittest.TestCase):
         import re
         import shutil
         from common import BUILD
-        import foamrun
+        import caserunner
         case = os.path.join(self.tmp, "analytic")
         shutil.copytree(self.case, case, ignore=shutil.ignore_patterns("processor*", "VTK"))
         latest = max((d for d in os.listdir(case) if re.fullmatch(r"[0-9.]+", d) and d != "0"), key=float)
-        foamrun.run_app(case, ["foamDictionary", "system/controlDict", "-entry", "writeFormat", "-set", "ascii"])
-        foamrun.run_app(case, ["postProcess", "-func", "writeCellCentres", "-time", latest])
+        caserunner.run_app(case, ["foamDictionary", "system/controlDict", "-entry", "writeFormat", "-set", "ascii"])
+        caserunner.run_app(case, ["postProcess", "-func", "writeCellCentres", "-time", latest])
         text = open(os.path.join(case, latest, "C")).read()
 
         def field(m):
@@ -136,8 +212,8 @@ class AirSmoke(unittest.TestCase):
         self.assertLess(err["linear"][1], 0.1)
 
     def test_same_trajectories_on_one_and_two_ranks(self):
-        f1, _ = self.dem(1, 400)
-        f2, _ = self.dem(2, 400)
+        f1, _, _ = self.dem(1, 400)
+        f2, _, _ = self.dem(2, 400)
         self.assertEqual(sorted(f1), sorted(f2))
         worst = max(abs(a - b) for i in f1 for a, b in zip(f1[i][:3], f2[i][:3]))
         self.assertLess(worst, 1e-9, "positions differ between 1 and 2 MPI ranks")

@@ -22,7 +22,7 @@ def analytic_slip(regime, w0, d, rho, t):
     if regime == "intermediate":
         c = 0.5 * D_INTER * RHO_G * A * (MU_G / (RHO_G * d)) ** N_INTER / m
         return (w0 ** -0.4 + 0.4 * c * t) ** -2.5
-    k = 0.5 * 0.44 * RHO_G * A / m
+    k = 0.5 * D_INTER * 500 ** -N_INTER * RHO_G * A / m     # the default Newton C_D, continuous at Re = 500
     return w0 / (1 + k * w0 * t)
 
 

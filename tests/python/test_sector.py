@@ -216,6 +216,33 @@ class HeapMeasures(unittest.TestCase):
             self.assertAlmostEqual(s["swing_deg"], abs(shift), delta=0.05)   # dump sampling of the extremes
 
 
+    def test_rigid_bed_estimate_against_the_load_of_a_rigid_bed(self):
+        # the stagnant synthetic bed moves rigidly with the container; its mass-centre
+        # radius is known, and the frequency at which the fundamental of the tangential
+        # load r theta'' + g sin(theta) changes sign is found here by numerical Fourier
+        # projection and bisection -- independent of the Bessel formula of the diagnostics
+        with tempfile.TemporaryDirectory() as tmp:
+            s = self.make_run(tmp, 0.0)
+            rec = json.load(open(os.path.join(tmp, "sector.json")))
+            fr = sd.read_dump(os.path.join(tmp, "dump.sector"))[0][1]
+        r_cm = math.hypot(fr["x"].mean(), fr["y"].mean())      # equal masses
+        self.assertAlmostEqual(s["r_mass_centre_m"], r_cm, delta=1e-9)
+        th0 = math.radians(rec["bed"]["theta0_deg"])
+
+        def fundamental(f):
+            w, n = 2 * math.pi * f, 4000
+            tt = np.arange(n) / n / f
+            load = -r_cm * th0 * w * w * np.sin(w * tt) + 9.81 * np.sin(th0 * np.sin(w * tt))
+            return float(np.mean(load * np.sin(w * tt)))
+        lo, hi = 0.5, 10.0
+        for _ in range(60):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if fundamental(mid) > 0 else (lo, mid)
+        self.assertAlmostEqual(s["f_rigid_bed_hz"], 0.5 * (lo + hi), delta=1e-6)
+        # the unary bed's bound for any bed inside the container (mass centre at most R2)
+        self.assertAlmostEqual(sd.rigid_bed_frequency(30.0, 0.030), 2.829, delta=1e-3)
+        self.assertAlmostEqual(sd.rigid_bed_frequency(45.0, 0.060), 1.957, delta=1e-3)
+
     def test_particle_through_a_wall_is_an_error(self):
         with tempfile.TemporaryDirectory() as tmp:
             with self.assertRaisesRegex(sd.SectorRunError, "outside the container"):

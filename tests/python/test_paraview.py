@@ -1,0 +1,59 @@
+"""ParaView in the loop: a scene's view (view/view.py) renders headless with pvbatch, the
+image is not blank and shows what it should (the particles in their colour map, the
+walls), and the objects it loaded have the sizes of the run's outputs."""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+from common import ROOT
+
+sys.path.insert(0, os.path.join(ROOT, "postprocess"))
+import render_view  # noqa: E402
+
+BACKGROUND = (0.32, 0.34, 0.43)
+
+
+def image_stats(png):
+    """(share of pixels unlike the background, number of pixels in a colour map's colours:
+    saturated, or near black -- the translucent walls are light grey, the background
+    blue-grey). The colour bar and the title (top right, top left) are left out."""
+    import matplotlib.image as mpimg
+    import numpy as np
+    im = mpimg.imread(png)[:, :, :3]
+    differs = np.abs(im - np.array(BACKGROUND)).max(axis=2) > 0.1
+    sat = im.max(axis=2) - im.min(axis=2)
+    mapped = differs & ((sat > 0.15) | (im.max(axis=2) < 0.15))
+    h, w = mapped.shape
+    mapped[:, int(0.85 * w):] = False
+    mapped[:int(0.05 * h), :] = False
+    return differs.mean(), int(mapped.sum())
+
+
+class SectorView(unittest.TestCase):
+    def test_view_renders_the_particles_and_the_walls(self):
+        with tempfile.TemporaryDirectory() as d:
+            r = subprocess.run([os.path.join(ROOT, "Allrun"), "sector", "n_scale=0.05", "f=5", "cycles=1",
+                                "settle=0.02", "steps_per_contact=5", "dumps_per_cycle=8", "name=v", "--runs", d],
+                               capture_output=True, text=True, timeout=900)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+            run = os.path.join(d, "v")
+            self.assertIn(f"ParaView: paraview --script={run}/view/view.py", r.stdout)
+            self.assertTrue(os.path.getsize(os.path.join(run, "view", "view.png")) > 10000)
+            png = os.path.join(d, "again.png")
+            rc, out = render_view.render(os.path.join(run, "view", "view.py"), png)
+            self.assertEqual(rc, 0, out[-2000:])
+            n = json.load(open(os.path.join(run, "dem", "sector.json")))["n_particles"]
+            lines = {l.split(":")[1].strip(): l for l in out.splitlines() if l.startswith("view:") and l.count(":") > 1}
+            self.assertIn(f"particles: {n} points", out)
+            self.assertRegex(out, r"view: walls walls.pvd: [1-9][0-9]* points")
+            differs, warm = image_stats(png)
+            print(f"\nsector view: {100 * differs:.1f} % of the pixels drawn, {warm} particle-coloured pixels; {lines}")
+            self.assertGreater(differs, 0.005)      # not blank
+            self.assertGreater(warm, 5 * n)          # the discs, in their colour map (several pixels each)
+
+
+if __name__ == "__main__":
+    unittest.main()

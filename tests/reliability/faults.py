@@ -1,0 +1,297 @@
+#!/usr/bin/python3
+"""Fault injection: drycoat must survive bad input, kills, corrupted outputs and two runs
+on one folder. Prints every case with its verdict and the count of cases tried and
+survived; exits 1 if one did not survive.
+
+  faults.py [--only input,kill,corrupt,lock] [--keep DIR]
+
+  input    every scene x every kind of bad value (unknown key, not a number, below and
+           above the range, empty, repeated, shell text, NaN/inf, path names): refused with
+           exit 2 in under 20 s, the message naming the key, nothing written, no shell
+           text executed
+  kill     kill -9 the CFD solver in the middle (air stage, coarse mesh, 60 iterations
+           written every 20): the rerun continues from the latest written iteration and
+           its final fields equal an uninterrupted run's, bit for bit; kill -9 a sector
+           DEM stage in the oscillation: the rerun continues from its latest restart file
+           and the bed's final state matches an uninterrupted run's (tolerance below)
+  corrupt  a truncated dump, a missing or garbled record: one line naming the file, exit
+           non-zero, no traceback
+  lock     a second ./Allrun on a folder in use is refused, naming the holder
+"""
+import argparse
+import json
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+ALLRUN = os.path.join(ROOT, "Allrun")
+PY = "/usr/bin/python3"
+sys.path[:0] = [os.path.join(ROOT, d) for d in ("postprocess", "openfoam-cases", "dem", "meshes")]
+
+results = []
+
+
+def case(name, ok, detail=""):
+    results.append((name, ok, detail))
+    print(f"  {'survived' if ok else 'FAILED  '}  {name}" + (f"  -- {detail}" if detail and not ok else ""),
+          flush=True)
+
+
+def allrun(args, runs, timeout=60, cwd=None):
+    return subprocess.run([ALLRUN, *args, "--runs", runs], capture_output=True, text=True, timeout=timeout,
+                          cwd=cwd)
+
+
+# ----------------------------------------------------------------------------------
+BAD_VALUES = {   # kind -> function(param) -> list of bad key=value words
+    "unknown key": lambda p: ["no_such_key=1"],
+    "not a number": lambda p: [f"{p.name}=abc"] if p.kind in (int, float) else [],
+    "below range": lambda p: [f"{p.name}={p.range[0] - abs(p.range[0]) - 1}"] if p.kind in (int, float) else [],
+    "above range": lambda p: [f"{p.name}={p.range[1] * 10 + 1}"] if p.kind in (int, float) else [],
+    "empty": lambda p: [f"{p.name}="] if p.kind is not str or p.choices else [],
+    "NaN / inf": lambda p: [f"{p.name}=nan", f"{p.name}=inf"] if p.kind in (int, float) else [],
+    "not a choice": lambda p: [f"{p.name}=bogus"] if p.choices else [],
+    "repeated key": lambda p: [f"{p.name}={p.default}", f"{p.name}={p.default}"] if p.kind is not str else [],
+    "list item out of range": lambda p: [f"{p.name}=1,{p.range[1] * 10 + 1}"] if p.kind == "floats" else [],
+}
+CROSS = [   # checks that need more than one value, or the geometry (scene, kind, key named, words)
+    ("air", "blades nearly touching at the hub", "blade_thickness", ["n_blades=24", "blade_thickness=0.0078"]),
+    ("air", "impossible geometry", "blade_tip_radius", ["blade_tip_radius=0.2"]),
+    ("air", "ranks above the cores", "nprocs", [f"nprocs={(os.cpu_count() or 1) + 1}"]),
+    ("chamber-air", "time step too long", "dt", ["d_p=1e-6"]),
+    ("chamber-air", "start zone too small", "n", ["n=100000", "d_p=1e-3"]),
+    ("chamber-air", "air field missing", "air", ["air=nosuchrun"]),
+    ("sector", "bed does not fit", "n_scale", ["n_scale=10"]),
+    ("sector", "overdamped contact", "damping_scale", ["damping_scale=100"]),
+    ("sector-fcrit", "one frequency", "freqs", ["freqs=2"]),
+    ("sector-fcrit", "jobs=0", "jobs", ["jobs=0"]),
+    ("sector-dt", "jobs=0", "jobs", ["jobs=0"]),
+]
+SHELL = ["name=$(touch INJECTED)", "name=`touch INJECTED`", "name=a;touch INJECTED", "air=$(touch INJECTED)",
+         "name=../escaped", "name=/tmp/escaped", "name=a/b", "name=", "name=.hidden"]
+
+
+def bad_input():
+    import importlib.machinery
+    import importlib.util
+    loader = importlib.machinery.SourceFileLoader("allrun_module", ALLRUN)
+    spec = importlib.util.spec_from_loader("allrun_module", loader)
+    mod = importlib.util.module_from_spec(spec)
+    loader.exec_module(mod)
+    with tempfile.TemporaryDirectory() as runs, tempfile.TemporaryDirectory() as cwd:
+        for scene, sc in mod.SCENES.items():
+            tried = []
+            # every kind of bad value, each on up to three parameters spread over the
+            # scene's stages (one parser checks them all; the spread catches a stage whose
+            # declaration lost its range), and the cross checks below
+            params = sc.params()
+            for kind, make in BAD_VALUES.items():
+                cands = [(st, prm, make(prm)) for st, prm in params if make(prm)]
+                picks = cands if len(cands) <= 3 else [cands[0], cands[len(cands) // 2], cands[-1]]
+                for _, prm, words in picks[:1] if kind == "unknown key" else picks:
+                    tried.append((kind, prm.name, words))
+            tried += [("shell or path text", "name" if w.startswith("name") else "air", [w]) for w in SHELL
+                      if not w.startswith("air") or "air" in sc.owner]
+            tried += [(kind, key, words) for s2, kind, key, words in CROSS if s2 == scene]
+            for kind, key, words in tried:
+                t0 = time.time()
+                r = allrun([scene, *words], runs, cwd=cwd)
+                dt = time.time() - t0
+                named = (key in r.stderr) or ("no_such_key" in r.stderr) or ("given twice" in r.stderr)
+                ok = r.returncode == 2 and named and dt < 20 and "Traceback" not in r.stderr and not os.listdir(runs) \
+                    and not os.path.exists(os.path.join(cwd, "INJECTED"))
+                case(f"input  {scene:12s} {kind:22s} {' '.join(words)}", ok,
+                     f"exit {r.returncode} in {dt:.1f} s: {r.stderr.strip()[-300:]}")
+                for f in os.listdir(runs):
+                    shutil.rmtree(os.path.join(runs, f), ignore_errors=True)
+
+
+# ----------------------------------------------------------------------------------
+def kill_when(proc, path, pattern, timeout):
+    """SIGKILL the process group of proc once `pattern` appears in the file at `path`."""
+    t0 = time.time()
+    while time.time() - t0 < timeout:
+        if proc.poll() is not None:
+            return False
+        if os.path.exists(path) and pattern in open(path, errors="replace").read():
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait()
+            return True
+        time.sleep(0.2)
+    os.killpg(proc.pid, signal.SIGKILL)
+    return False
+
+
+def same_fields(a, b, time_dir, fields=("U", "p", "k", "epsilon")):
+    diff = [f for f in fields if open(os.path.join(a, time_dir, f), "rb").read().split(b"internalField", 1)[1]
+            != open(os.path.join(b, time_dir, f), "rb").read().split(b"internalField", 1)[1]]
+    return diff
+
+
+def kill_cfd(work):
+    mesh = os.path.join(work, "mesh")
+    subprocess.run([PY, os.path.join(ROOT, "meshes/hybridizer.py"), "--out", mesh, "mesh=coarse"], check=True,
+                   capture_output=True)
+    args = ["rpm=5000", "nprocs=2", "max_iter=60", "write_every=20", "tol_p=1e-9", "tol_U=1e-9"]
+    straight = os.path.join(work, "straight")
+    r = subprocess.run([PY, os.path.join(ROOT, "openfoam-cases/airflow.py"), "--mesh", mesh, "--case", straight] + args,
+                       capture_output=True, text=True)
+    killed = os.path.join(work, "killed")
+    proc = subprocess.Popen([PY, os.path.join(ROOT, "openfoam-cases/airflow.py"), "--mesh", mesh, "--case", killed]
+                            + args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    hit = kill_when(proc, os.path.join(killed, "log.simpleFoam"), "\nTime = 33\n", 600)
+    before = sorted(os.listdir(os.path.join(killed, "processor0"))) if hit else []
+    r2 = subprocess.run([PY, os.path.join(ROOT, "openfoam-cases/airflow.py"), "--mesh", mesh, "--case", killed] + args,
+                        capture_output=True, text=True)
+    conv = json.load(open(os.path.join(killed, "convergence.json"))) if os.path.exists(
+        os.path.join(killed, "convergence.json")) else {}
+    ok = hit and conv.get("restarted_from") == "20" and conv.get("iterations") == 60
+    case("kill   CFD killed at iteration 33, rerun continues from 20", ok,
+         f"killed={hit}, times then {before}, rerun: {r2.stdout.strip()[-200:]} {r2.stderr.strip()[-300:]}; "
+         f"restarted_from {conv.get('restarted_from')}, iterations {conv.get('iterations')}")
+    if ok:
+        diff = same_fields(straight, killed, "60")
+        case("kill   CFD fields after the resumed run equal the uninterrupted run's, bit for bit", not diff,
+             f"differ: {diff}")
+
+
+def kill_sector(work):
+    args = ["sector", "n_scale=0.1", "f=4", "cycles=2", "settle=0.05", "steps_per_contact=10", "dumps_per_cycle=20",
+            "restart_every=2000"]
+    runs = os.path.join(work, "runs")
+    r = allrun(args + ["name=straight"], runs, timeout=900)
+    if r.returncode != 0:
+        case("kill   sector uninterrupted run", False, r.stderr[-300:])
+        return
+    proc = subprocess.Popen([ALLRUN, *args, "name=killed", "--runs", runs], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True)
+    log = os.path.join(runs, "killed", "dem", "log.liggghts")
+    hit = kill_when(proc, log, "\nStep Time Atoms", 600)        # in the oscillation's run
+    time.sleep(0)
+    t0 = time.time()
+    r2 = allrun(args + ["name=killed"], runs, timeout=900)
+    rec = json.load(open(os.path.join(runs, "killed", "dem", "sector.json"))) if r2.returncode == 0 else {}
+    ok = hit and r2.returncode == 0 and rec.get("restarted_from_step") is not None
+    case("kill   sector DEM killed in the oscillation, rerun continues from its restart file", ok,
+         f"killed={hit}, rerun exit {r2.returncode} in {time.time() - t0:.0f} s: {r2.stderr.strip()[-300:]}; "
+         f"restarted from {rec.get('restarted_from_step')}")
+    if ok:
+        a = json.load(open(os.path.join(runs, "straight", "report", "summary.json")))
+        b = json.load(open(os.path.join(runs, "killed", "report", "summary.json")))
+        # granular beds are chaotic: a restart rebuilds the neighbour lists (another force
+        # summation order), so states part at round-off and grow apart; over the rest of a
+        # cycle the bed's statistics stay within these bounds
+        dA = abs(a["asymmetry_deg"] - b["asymmetry_deg"])
+        dE = abs(a["mean_e_trans"] - b["mean_e_trans"]) / a["mean_e_trans"]
+        case("kill   sector statistics after the resumed run match the uninterrupted run's", dA < 0.5 and dE < 0.1,
+             f"asymmetry {a['asymmetry_deg']:.4f} / {b['asymmetry_deg']:.4f} deg, E_fluct rel diff {dE:.3g}")
+
+
+# ----------------------------------------------------------------------------------
+def corrupt(work):
+    runs = os.path.join(work, "runs")
+    args = ["sector", "n_scale=0.02", "f=8", "cycles=1", "settle=0.01", "steps_per_contact=5", "dumps_per_cycle=8"]
+    r = allrun(args + ["name=c"], runs, timeout=600)
+    if r.returncode != 0:
+        case("corrupt  base run", False, r.stderr[-300:])
+        return
+    dem = os.path.join(runs, "c", "dem")
+    dump = os.path.join(dem, "dump.sector")
+    text = open(dump).read()
+    with open(dump, "w") as f:
+        f.write(text[:len(text) // 2])
+    r = subprocess.run([PY, os.path.join(ROOT, "postprocess/sector_diagnostics.py"), dem, "--out",
+                        os.path.join(work, "rep")], capture_output=True, text=True)
+    ok = r.returncode == 3 and "dump.sector" in r.stderr and "Traceback" not in r.stderr and \
+        len(r.stderr.strip().splitlines()) == 1
+    case("corrupt  truncated dump -> one line naming the file", ok, r.stderr.strip()[-300:])
+    os.remove(os.path.join(dem, "sector.json"))
+    r = subprocess.run([PY, os.path.join(ROOT, "postprocess/sector_diagnostics.py"), dem], capture_output=True,
+                       text=True)
+    ok = r.returncode == 3 and "sector.json" in r.stderr and "Traceback" not in r.stderr
+    case("corrupt  missing sector.json -> one line naming the file", ok, r.stderr.strip()[-300:])
+    # the chamber stage handed a case that never finished
+    fake = os.path.join(work, "fakecase")
+    os.makedirs(fake)
+    r = subprocess.run([PY, os.path.join(ROOT, "dem/chamber.py"), "--mesh", work, "--case", fake, "--out",
+                        os.path.join(work, "dem")], capture_output=True, text=True)
+    ok = r.returncode == 2 and "convergence.json" in r.stderr and "Traceback" not in r.stderr
+    case("corrupt  air field without convergence.json -> one line naming it", ok, r.stderr.strip()[-300:])
+    json.dump({"status": "converged"}, open(os.path.join(fake, "convergence.json"), "w"))
+    open(os.path.join(work, "geometry.json"), "w").write("{not json")
+    r = subprocess.run([PY, os.path.join(ROOT, "dem/chamber.py"), "--mesh", work, "--case", fake, "--out",
+                        os.path.join(work, "dem")], capture_output=True, text=True)
+    ok = r.returncode == 2 and "geometry.json" in r.stderr and "Traceback" not in r.stderr
+    case("corrupt  garbled geometry.json -> one line naming it", ok, r.stderr.strip()[-300:])
+    # a garbled run record: the stage is redone, not trusted
+    rec = os.path.join(runs, "c", "records", "diagnostics.json")
+    open(rec, "w").write("{garbage")
+    r = allrun(args + ["name=c"], runs, timeout=600)
+    ok = r.returncode == 0 and "diagnostics  running (not run yet)" in r.stdout
+    case("corrupt  garbled stage record -> the stage is redone", ok, r.stdout[-300:] + r.stderr[-300:])
+
+
+def lock(work):
+    runs = os.path.join(work, "runs")
+    args = ["sector", "n_scale=0.3", "f=2", "cycles=2", "settle=0.05"]
+    proc = subprocess.Popen([ALLRUN, *args, "name=busy", "--runs", runs], stdout=subprocess.PIPE,
+                            stderr=subprocess.STDOUT, text=True, start_new_session=True)
+    try:
+        for line in proc.stdout:
+            if "running" in line:
+                break
+        r = allrun(args + ["name=busy"], runs)
+        ok = r.returncode == 2 and "in use by pid" in r.stderr and f"pid {proc.pid}" in r.stderr
+        case("lock   a second ./Allrun on a folder in use is refused, naming the holder", ok, r.stderr[-300:])
+        r = allrun(args + ["name=busy", "--force"], runs)
+        ok = r.returncode == 2 and "in use by pid" in r.stderr
+        case("lock   ... also with --force", ok, r.stderr[-300:])
+    finally:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+    r = allrun(args[:1] + ["n_scale=0.02", "f=8", "cycles=1", "settle=0.01", "steps_per_contact=5",
+                           "name=busy", "--force"], runs, timeout=600)
+    case("lock   released when the holder is killed (kill -9): the folder can be used again", r.returncode == 0,
+         r.stderr[-300:])
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--only", default="input,kill,corrupt,lock")
+    ap.add_argument("--keep", help="work folder to keep (default: a temporary one)")
+    a = ap.parse_args(argv)
+    work = a.keep or tempfile.mkdtemp(prefix="drycoat-faults-")
+    os.makedirs(work, exist_ok=True)
+    groups = a.only.split(",")
+    t0 = time.time()
+    try:
+        if "input" in groups:
+            print("bad input:", flush=True)
+            bad_input()
+        if "corrupt" in groups:
+            print("corrupted outputs:", flush=True)
+            corrupt(os.path.join(work, "corrupt"))
+        if "lock" in groups:
+            print("two runs on one folder:", flush=True)
+            lock(os.path.join(work, "lock"))
+        if "kill" in groups:
+            print("kill -9 and resume:", flush=True)
+            kill_cfd(os.path.join(work, "cfd"))
+            kill_sector(os.path.join(work, "sector"))
+    finally:
+        if not a.keep:
+            shutil.rmtree(work, ignore_errors=True)
+    bad = [r for r in results if not r[1]]
+    print(f"faults: {len(results)} cases tried, {len(results) - len(bad)} survived, {len(bad)} failed "
+          f"({time.time() - t0:.0f} s)")
+    return 1 if bad else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
