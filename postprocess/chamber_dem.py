@@ -20,7 +20,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from liggghts_dump import read_dump  # noqa: E402
+from liggghts_dump import DumpError, read_dump  # noqa: E402
 from particle_series import ParticleSeries  # noqa: E402
 
 
@@ -31,11 +31,23 @@ def main(argv=None):
     ap.add_argument("--out", required=True)
     a = ap.parse_args(argv)
     os.makedirs(a.out, exist_ok=True)
-    rec = json.load(open(os.path.join(a.run, "chamber.json")))
-    zones = rec["radial_zones"]
+    try:
+        rec = json.load(open(os.path.join(a.run, "chamber.json")))
+        zones = rec["radial_zones"]
+        frames = read_dump(os.path.join(a.run, "dump.chamber"))
+    except DumpError as e:
+        print(f"chamber_dem: FAILED: {e}", file=sys.stderr)
+        return 3
+    except (OSError, ValueError, KeyError) as e:
+        print(f"chamber_dem: FAILED: {os.path.join(a.run, 'chamber.json')}: not the DEM stage's record ({e})",
+              file=sys.stderr)
+        return 3
+    if not frames or len(frames[-1][1]["x"]) != len(frames[0][1]["x"]):
+        print(f"chamber_dem: FAILED: {os.path.join(a.run, 'dump.chamber')}: particles lost "
+              f"({len(frames[0][1]['x'])} -> {len(frames[-1][1]['x'])})", file=sys.stderr)
+        return 3
     edges = [zones["inner"][1], zones["middle"][1]]
     dt = rec["params"]["dt"]
-    frames = read_dump(os.path.join(a.run, "dump.chamber"))
     rows = []
     series = ParticleSeries(os.path.join(a.out, "particles"))
     for step, fr in frames:
