@@ -1,6 +1,7 @@
 # drycoat tests. C++ unit tests (GoogleTest) and the Python/integration tests, all in ctest.
 add_executable(coupling_unit_tests
-  cpp/test_drag_law.cpp cpp/test_drag_integrator.cpp cpp/test_locator.cpp cpp/test_sampler.cpp)
+  cpp/test_drag_law.cpp cpp/test_drag_integrator.cpp cpp/test_locator.cpp cpp/test_sampler.cpp
+  cpp/test_rotating_frame.cpp)
 target_link_libraries(coupling_unit_tests PRIVATE drycoat_coupling GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(coupling_unit_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,132 @@
+// drycoat: a reference frame turning about a fixed axis with a prescribed angle theta(t),
+// and the fictitious forces on a particle described in it (used by the LIGGGHTS fix
+// frame/rotating; doc page coupling/liggghts/fix_frame_rotating.md).
+//
+// Motions:  constant     theta = W t                     (a rotor turning at W rad/s)
+//           oscillating  theta = theta0 sin(2 pi f t)    (theta(0) = 0, theta'(0) = 2 pi f theta0:
+//                                                          LIGGGHTS move/mesh riggle)
+// With k the unit axis, Omega = theta' k, Omega_dot = theta'' k, r = x - origin in frame
+// coordinates and v the velocity relative to the frame, the acceleration of a particle is
+//
+//   a = R(-theta) g  -  Omega_dot x r  -  2 Omega x v  -  Omega x (Omega x r)
+//       (lab gravity turned by -theta; Euler; Coriolis; centrifugal)
+//
+// and, with w its spin relative to the frame, its angular acceleration (the torque divided
+// by the moment of inertia, so independent of it) is
+//
+//   alpha = -(Omega_dot + Omega x w)       (Euler term of the spin; gyroscopic term)
+//
+// Lab quantities: x_lab = origin + R(theta) r, v_lab = R(theta)(v + Omega x r),
+// w_lab = R(theta)(w + Omega)  (R(theta) leaves vectors along k unchanged, so in 2D with k = z
+// this is w_lab = w + Omega).
+//
+// Velocity Verlet (LIGGGHTS fix nve/sphere) evaluates forces with the half-step velocity
+// v(n+1/2); a velocity-dependent force evaluated there makes the scheme first order in dt.
+// verlet_acceleration() offers the second-order alternative: the Coriolis (and gyroscopic)
+// term evaluated at the end-of-step velocity u = v(n+1) that the last half kick will produce,
+// u = v(n+1/2) + dt/2 (a_other + a(r, u)), solved exactly (a 3x3 linear system, closed form).
+#pragma once
+#include <string>
+
+#include "drycoat/vec3.hpp"
+
+namespace drycoat {
+
+enum class FrameMotion { Constant, Oscillating };
+
+FrameMotion parse_frame_motion(const std::string& name);  // "constant" | "oscillating"
+
+struct FrameParams {
+  FrameMotion motion = FrameMotion::Constant;
+  double omega = 0.0;      // rad/s (constant)
+  double theta0 = 0.0;     // rad (oscillating amplitude)
+  double freq = 0.0;       // Hz (oscillating), > 0
+  Vec3 origin{0, 0, 0};    // a point on the axis (m)
+  Vec3 axis{0, 0, 1};      // direction of the axis; normalised by RotatingFrame, must not be zero
+  Vec3 gravity{0, 0, 0};   // lab-frame gravitational acceleration (m/s^2); zero: none
+};
+
+// Everything about the frame at one time that the per-particle formulas need.
+struct FrameState {
+  double theta = 0, omega = 0, omega_dot = 0;  // rad, rad/s, rad/s^2 (about the axis)
+  double cos_theta = 1, sin_theta = 0;
+  Vec3 Omega{0, 0, 0}, Omega_dot{0, 0, 0};    // omega k, omega_dot k
+  Vec3 gravity{0, 0, 0};                       // R(-theta) g: lab gravity in frame coordinates
+};
+
+// How the velocity-dependent terms (Coriolis, gyroscopic) see the velocity inside a
+// velocity-Verlet step: the half-step value the integrator holds at force time (first
+// order), or the end-of-step value solved implicitly (second order).
+enum class VelocityTerms { HalfStep, Implicit };
+
+class RotatingFrame {
+ public:
+  explicit RotatingFrame(const FrameParams& p);  // throws std::invalid_argument
+  const FrameParams& params() const { return p_; }
+  const Vec3& axis() const { return p_.axis; }
+  const Vec3& origin() const { return p_.origin; }
+
+  double theta(double t) const;      // rad
+  double omega(double t) const;      // theta'(t), rad/s
+  double omega_dot(double t) const;  // theta''(t), rad/s^2
+  FrameState state(double t) const;
+
+  // Acceleration of a particle at r = x - origin (frame coordinates) moving with v relative
+  // to the frame (gravity, Euler, Coriolis, centrifugal).
+  Vec3 acceleration(const Vec3& r, const Vec3& v, double t) const { return acceleration(state(t), r, v); }
+  static Vec3 acceleration(const FrameState& s, const Vec3& r, const Vec3& v) {
+    return position_acceleration(s, r) + coriolis(s, v);
+  }
+  // the terms that depend on position and time only: R(-theta) g - Omega_dot x r - Omega x (Omega x r)
+  static Vec3 position_acceleration(const FrameState& s, const Vec3& r) {
+    return s.gravity - cross(s.Omega_dot, r) - cross(s.Omega, cross(s.Omega, r));
+  }
+  static Vec3 coriolis(const FrameState& s, const Vec3& v) { return -2.0 * cross(s.Omega, v); }
+
+  // Angular acceleration of a particle spinning with w relative to the frame.
+  Vec3 spin_acceleration(const Vec3& w, double t) const { return spin_acceleration(state(t), w); }
+  static Vec3 spin_acceleration(const FrameState& s, const Vec3& w) { return -1.0 * (s.Omega_dot + cross(s.Omega, w)); }
+
+  // The fictitious acceleration to add at force time of a velocity-Verlet step of size dt:
+  // v is the velocity the integrator holds then (v(n+1/2)), a_other the acceleration from all
+  // other forces known then. HalfStep: acceleration(s, r, v). Implicit: acceleration(s, r, u)
+  // with u = v + dt/2 (a_other + acceleration(s, r, u)), the velocity the step ends with.
+  Vec3 verlet_acceleration(const FrameState& s, const Vec3& r, const Vec3& v, const Vec3& a_other, double dt,
+                           VelocityTerms mode) const {
+    const Vec3 a_pos = position_acceleration(s, r);
+    if (mode == VelocityTerms::HalfStep) return a_pos + coriolis(s, v);
+    // u + dt (Omega x u) = v + dt/2 (a_other + a_pos)
+    const Vec3 u = solve_cross(v + (0.5 * dt) * (a_other + a_pos), dt * s.omega);
+    return a_pos + coriolis(s, u);
+  }
+  // The same for the spin: alpha_other = other torques / moment of inertia;
+  // implicit: u = w + dt/2 (alpha_other + spin_acceleration(s, u)).
+  Vec3 verlet_spin_acceleration(const FrameState& s, const Vec3& w, const Vec3& alpha_other, double dt,
+                                VelocityTerms mode) const {
+    if (mode == VelocityTerms::HalfStep) return spin_acceleration(s, w);
+    // u + dt/2 (Omega x u) = w + dt/2 (alpha_other - Omega_dot)
+    const Vec3 u = solve_cross(w + (0.5 * dt) * (alpha_other - s.Omega_dot), 0.5 * dt * s.omega);
+    return spin_acceleration(s, u);
+  }
+
+  // Frame <-> lab. x are absolute frame coordinates (origin + r), x_lab lab coordinates.
+  struct Motion {
+    Vec3 x, v, w;
+  };
+  Motion to_lab(const Vec3& x, const Vec3& v, const Vec3& w, double t) const;
+  Motion from_lab(const Vec3& x_lab, const Vec3& v_lab, const Vec3& w_lab, double t) const;
+  Vec3 to_lab_position(const Vec3& x, double t) const;
+
+  // One line: the motion, axis, origin and gravity.
+  std::string describe() const;
+
+ private:
+  FrameParams p_;
+  // solves u + c (k x u) = p for u (k the unit axis): u = (p - c k x p + c^2 (k.p) k) / (1 + c^2)
+  Vec3 solve_cross(const Vec3& p, double c) const {
+    const Vec3& k = p_.axis;
+    return (1.0 / (1.0 + c * c)) * (p - c * cross(k, p) + (c * c * dot(k, p)) * k);
+  }
+};
+
+}  // namespace drycoat
