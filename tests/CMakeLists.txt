@@ -8,13 +8,15 @@ gtest_discover_tests(coupling_unit_tests DISCOVERY_TIMEOUT 60)
 
 # Python tests (Debian's interpreter has gmsh, meshio, numpy, matplotlib)
 set(DRYCOAT_PY /usr/bin/python3)
-foreach(t geometry postprocess allrun liggghts_drag sector air_smoke)
+foreach(t geometry postprocess allrun liggghts_drag sector air_smoke frame_fix)
   add_test(NAME python_${t}
            COMMAND ${DRYCOAT_PY} -m unittest -v test_${t}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python_${t} PROPERTIES ENVIRONMENT "DRYCOAT_BUILD=${CMAKE_BINARY_DIR}" TIMEOUT 1500)
 endforeach()
 set_tests_properties(python_air_smoke PROPERTIES RUN_SERIAL TRUE)
+# fix frame/rotating through LIGGGHTS (a lab-frame moving-mesh run among them, ~1 min)
+set_tests_properties(python_frame_fix PROPERTIES LABELS integration)
 
 # benchmarks: built, not run by ctest (see tests/bench/README.md)
 add_executable(bench_coupling bench/bench_coupling.cpp)
