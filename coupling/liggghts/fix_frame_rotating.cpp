@@ -206,10 +206,11 @@ void FixFrameRotating::setup(int) {
 void FixFrameRotating::post_force(int) { add_fictitious(true); }
 
 void FixFrameRotating::add_fictitious(bool half_step_velocities) {
-  const drycoat::FrameState s = frame_->state(frame_time());
   const drycoat::VelocityTerms mode = half_step_velocities ? velocity_terms_ : drycoat::VelocityTerms::HalfStep;
-  const double dt = update->dt;
+  const auto step = frame_->verlet_step(frame_time(), update->dt, mode);
   const bool two_d = domain->dimension == 2;
+  // 2D: the spin is along z like Omega, so Omega x w = 0 and the spin term is -Omega_dot
+  const drycoat::Vec3 alpha_2d = drycoat::RotatingFrame::spin_acceleration(step.s, {0, 0, 0});
   const drycoat::Vec3 &o = frame_->origin();
   double **x = atom->x, **v = atom->v, **f = atom->f, **omega = atom->omega, **torque = atom->torque;
   const double *radius = atom->radius, *rmass = atom->rmass;
@@ -217,18 +218,19 @@ void FixFrameRotating::add_fictitious(bool half_step_velocities) {
   const int nlocal = atom->nlocal;
   for (int i = 0; i < nlocal; ++i) {
     if (!(mask[i] & groupbit)) continue;
-    const double m = rmass[i];
+    const double m = rmass[i], inv_m = 1.0 / m;
     const double I = inertia_factor_ * m * radius[i] * radius[i];
     const drycoat::Vec3 r{x[i][0] - o[0], x[i][1] - o[1], x[i][2] - o[2]};
-    const drycoat::Vec3 vi{v[i][0], v[i][1], v[i][2]};
-    const drycoat::Vec3 a_other{f[i][0] / m, f[i][1] / m, f[i][2] / m};
-    drycoat::Vec3 a = frame_->verlet_acceleration(s, r, vi, a_other, dt, mode);
-    const drycoat::Vec3 wi{omega[i][0], omega[i][1], omega[i][2]};
-    const drycoat::Vec3 alpha_other{torque[i][0] / I, torque[i][1] / I, torque[i][2] / I};
-    drycoat::Vec3 alpha = frame_->verlet_spin_acceleration(s, wi, alpha_other, dt, mode);
-    if (two_d) {   // what fix enforce2d would remove anyway: the fix's result is then independent of their order
+    drycoat::Vec3 a = step.acceleration(r, {v[i][0], v[i][1], v[i][2]},
+                                        {f[i][0] * inv_m, f[i][1] * inv_m, f[i][2] * inv_m});
+    drycoat::Vec3 alpha;
+    if (two_d) {   // and only what fix enforce2d keeps: the result is then independent of their order
       a[2] = 0;
-      alpha[0] = alpha[1] = 0;
+      alpha = alpha_2d;
+    } else {
+      const double inv_I = 1.0 / I;
+      alpha = step.spin_acceleration({omega[i][0], omega[i][1], omega[i][2]},
+                                     {torque[i][0] * inv_I, torque[i][1] * inv_I, torque[i][2] * inv_I});
     }
     for (int d = 0; d < 3; ++d) {
       f[i][d] += m * a[d];

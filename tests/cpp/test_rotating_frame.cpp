@@ -206,9 +206,8 @@ VerletError verlet_free_particle(const FrameParams& p, VelocityTerms mode, doubl
   Vec3 x = s0.x, v = s0.v, w = s0.w;
   const double dt = T / n;
   const Vec3 zero{0, 0, 0};
-  FrameState st = f.state(0.0);
-  Vec3 a = f.verlet_acceleration(st, x - f.origin(), v, zero, dt, VelocityTerms::HalfStep);   // setup: full-step v
-  Vec3 al = f.verlet_spin_acceleration(st, w, zero, dt, VelocityTerms::HalfStep);
+  Vec3 a = f.verlet_acceleration(0.0, x - f.origin(), v, zero, dt, VelocityTerms::HalfStep);   // setup: full-step v
+  Vec3 al = f.verlet_spin_acceleration(0.0, w, zero, dt, VelocityTerms::HalfStep);
   VerletError e;
   const double L = norm(x0) + norm(v0) * T;
   for (int i = 1; i <= n; ++i) {
@@ -216,9 +215,9 @@ VerletError verlet_free_particle(const FrameParams& p, VelocityTerms mode, doubl
     w = w + (0.5 * dt) * al;
     x = x + dt * v;
     const double t = i * dt;
-    st = f.state(t);
-    a = f.verlet_acceleration(st, x - f.origin(), v, zero, dt, mode);
-    al = f.verlet_spin_acceleration(st, w, zero, dt, mode);
+    const auto step = f.verlet_step(t, dt, mode);   // as the fix: once per step, then per particle
+    a = step.acceleration(x - f.origin(), v, zero);
+    al = step.spin_acceleration(w, zero);
     v = v + (0.5 * dt) * a;
     w = w + (0.5 * dt) * al;
     const auto lab = f.to_lab(x, v, w, t);

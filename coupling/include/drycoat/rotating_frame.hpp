@@ -22,7 +22,7 @@
 //
 // Velocity Verlet (LIGGGHTS fix nve/sphere) evaluates forces with the half-step velocity
 // v(n+1/2); a velocity-dependent force evaluated there makes the scheme first order in dt.
-// verlet_acceleration() offers the second-order alternative: the Coriolis (and gyroscopic)
+// VerletStep offers the second-order alternative: the Coriolis (and gyroscopic)
 // term evaluated at the end-of-step velocity u = v(n+1) that the last half kick will produce,
 // u = v(n+1/2) + dt/2 (a_other + a(r, u)), solved exactly (a 3x3 linear system, closed form).
 #pragma once
@@ -87,26 +87,59 @@ class RotatingFrame {
   Vec3 spin_acceleration(const Vec3& w, double t) const { return spin_acceleration(state(t), w); }
   static Vec3 spin_acceleration(const FrameState& s, const Vec3& w) { return -1.0 * (s.Omega_dot + cross(s.Omega, w)); }
 
-  // The fictitious acceleration to add at force time of a velocity-Verlet step of size dt:
-  // v is the velocity the integrator holds then (v(n+1/2)), a_other the acceleration from all
-  // other forces known then. HalfStep: acceleration(s, r, v). Implicit: acceleration(s, r, u)
-  // with u = v + dt/2 (a_other + acceleration(s, r, u)), the velocity the step ends with.
-  Vec3 verlet_acceleration(const FrameState& s, const Vec3& r, const Vec3& v, const Vec3& a_other, double dt,
-                           VelocityTerms mode) const {
-    const Vec3 a_pos = position_acceleration(s, r);
-    if (mode == VelocityTerms::HalfStep) return a_pos + coriolis(s, v);
-    // u + dt (Omega x u) = v + dt/2 (a_other + a_pos)
-    const Vec3 u = solve_cross(v + (0.5 * dt) * (a_other + a_pos), dt * s.omega);
-    return a_pos + coriolis(s, u);
+  // One velocity-Verlet step of size dt at the frame state s: what the per-particle
+  // formulas below need, computed once per step (the implicit solves' coefficients).
+  struct VerletStep {
+    FrameState s;
+    Vec3 axis;
+    double dt = 0;
+    VelocityTerms mode = VelocityTerms::Implicit;
+    double c_v = 0, inv_v = 1;   // Coriolis solve: c = dt theta', 1 / (1 + c^2)
+    double c_w = 0, inv_w = 1;   // gyroscopic solve: c = dt theta' / 2
+
+    // The fictitious acceleration to add at force time: v is the velocity the integrator
+    // holds then (v(n+1/2)), a_other the acceleration from all other forces known then.
+    // HalfStep: acceleration(s, r, v). Implicit: acceleration(s, r, u) with
+    // u = v + dt/2 (a_other + acceleration(s, r, u)), the velocity the step ends with.
+    Vec3 acceleration(const Vec3& r, const Vec3& v, const Vec3& a_other) const {
+      const Vec3 a_pos = position_acceleration(s, r);
+      if (mode == VelocityTerms::HalfStep) return a_pos + coriolis(s, v);
+      // u + dt (Omega x u) = v + dt/2 (a_other + a_pos)
+      const Vec3 u = solve(v + (0.5 * dt) * (a_other + a_pos), c_v, inv_v);
+      return a_pos + coriolis(s, u);
+    }
+    // The same for the spin: alpha_other = other torques / moment of inertia;
+    // implicit: u = w + dt/2 (alpha_other + spin_acceleration(s, u)).
+    Vec3 spin_acceleration(const Vec3& w, const Vec3& alpha_other) const {
+      if (mode == VelocityTerms::HalfStep) return RotatingFrame::spin_acceleration(s, w);
+      // u + dt/2 (Omega x u) = w + dt/2 (alpha_other - Omega_dot)
+      const Vec3 u = solve(w + (0.5 * dt) * (alpha_other - s.Omega_dot), c_w, inv_w);
+      return RotatingFrame::spin_acceleration(s, u);
+    }
+    // solves u + c (k x u) = p for u (k the unit axis): u = (p - c k x p + c^2 (k.p) k) / (1 + c^2)
+    Vec3 solve(const Vec3& p, double c, double inv) const {
+      return inv * (p - c * cross(axis, p) + (c * c * dot(axis, p)) * axis);
+    }
+  };
+  VerletStep verlet_step(double t, double dt, VelocityTerms mode) const {
+    VerletStep v;
+    v.s = state(t);
+    v.axis = p_.axis;
+    v.dt = dt;
+    v.mode = mode;
+    v.c_v = dt * v.s.omega;
+    v.inv_v = 1.0 / (1.0 + v.c_v * v.c_v);
+    v.c_w = 0.5 * dt * v.s.omega;
+    v.inv_w = 1.0 / (1.0 + v.c_w * v.c_w);
+    return v;
   }
-  // The same for the spin: alpha_other = other torques / moment of inertia;
-  // implicit: u = w + dt/2 (alpha_other + spin_acceleration(s, u)).
-  Vec3 verlet_spin_acceleration(const FrameState& s, const Vec3& w, const Vec3& alpha_other, double dt,
-                                VelocityTerms mode) const {
-    if (mode == VelocityTerms::HalfStep) return spin_acceleration(s, w);
-    // u + dt/2 (Omega x u) = w + dt/2 (alpha_other - Omega_dot)
-    const Vec3 u = solve_cross(w + (0.5 * dt) * (alpha_other - s.Omega_dot), 0.5 * dt * s.omega);
-    return spin_acceleration(s, u);
+  // Per-call forms of the same (the step recomputed each time; for tests and single particles).
+  Vec3 verlet_acceleration(double t, const Vec3& r, const Vec3& v, const Vec3& a_other, double dt,
+                           VelocityTerms mode) const {
+    return verlet_step(t, dt, mode).acceleration(r, v, a_other);
+  }
+  Vec3 verlet_spin_acceleration(double t, const Vec3& w, const Vec3& alpha_other, double dt, VelocityTerms mode) const {
+    return verlet_step(t, dt, mode).spin_acceleration(w, alpha_other);
   }
 
   // Frame <-> lab. x are absolute frame coordinates (origin + r), x_lab lab coordinates.
@@ -122,11 +155,6 @@ class RotatingFrame {
 
  private:
   FrameParams p_;
-  // solves u + c (k x u) = p for u (k the unit axis): u = (p - c k x p + c^2 (k.p) k) / (1 + c^2)
-  Vec3 solve_cross(const Vec3& p, double c) const {
-    const Vec3& k = p_.axis;
-    return (1.0 / (1.0 + c * c)) * (p - c * cross(k, p) + (c * c * dot(k, p)) * k);
-  }
 };
 
 }  // namespace drycoat
