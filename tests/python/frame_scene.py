@@ -6,7 +6,8 @@ Built here (meshio, numpy) so the tests do not depend on the scene's driver.
 
 The LIGGGHTS input is tests/liggghts/in.frame_container; `frame=0` runs it in the lab with
 the walls turned by move/mesh riggle and fix gravity, `frame=1` with static walls, fix
-frame/rotating (gravity in it) and the lab velocities converted to the frame."""
+frame/rotating (gravity in it) and the lab velocities converted to the frame, `frame=2`
+with the container standing still (settling)."""
 import math
 import os
 
@@ -99,17 +100,19 @@ def bed(b, n, rng, v_init=100.0):
 
 
 def write_data(path, parts, b, zw):
+    """parts: (x, y, vx, vy) or (x, y, vx, vy, wz) per disc."""
     R2, d, rho = b["R2"], b["d"], rho2d(b)
     with open(path, "w") as f:
         f.write("drycoat frame/rotating container scene\n\n")
         f.write(f"{len(parts)} atoms\n2 atom types\n\n")
         f.write(f"{-1.2 * R2:.9g} {1.2 * R2:.9g} xlo xhi\n{-1.2 * R2:.9g} {0.5 * R2:.9g} ylo yhi\n"
                 f"{-zw:.9g} {zw:.9g} zlo zhi\n\nAtoms\n\n")
-        for i, (x, y, vx, vy) in enumerate(parts, 1):
-            f.write(f"{i} 1 {d:.9g} {rho:.9g} {x:.17g} {y:.17g} 0\n")
+        for i, q in enumerate(parts, 1):
+            f.write(f"{i} 1 {d:.9g} {rho:.9g} {q[0]:.17g} {q[1]:.17g} 0\n")
         f.write("\nVelocities\n\n")
-        for i, (x, y, vx, vy) in enumerate(parts, 1):
-            f.write(f"{i} {vx:.17g} {vy:.17g} 0 0 0 0\n")
+        for i, q in enumerate(parts, 1):
+            wz = q[4] if len(q) > 4 else 0.0
+            f.write(f"{i} {q[2]:.17g} {q[3]:.17g} 0 0 0 {wz:.17g}\n")
 
 
 def prepare(folder, b, parts):
@@ -132,3 +135,12 @@ def riggle_angle(th0_deg, f, dt, steps):
     inc = math.radians(th0_deg) * w * np.cos(w * dt * np.arange(1, n + 1)) * dt
     cum = np.concatenate([[0.0], np.cumsum(inc)])
     return cum[np.asarray(steps, dtype=int)]
+
+
+def last_snapshot(path):
+    """The last snapshot of in.frame_container's dump (id x y vx vy omegaz, sorted by id):
+    a list of (x, y, vx, vy, wz)."""
+    with open(path) as f:
+        lines = f.read().splitlines()
+    start = max(i for i, l in enumerate(lines) if l.startswith("ITEM: ATOMS")) + 1
+    return [tuple(map(float, l.split()[1:6])) for l in lines[start:] if l.strip()]
