@@ -218,23 +218,20 @@ void FixFrameRotating::add_fictitious(bool half_step_velocities) {
   const int nlocal = atom->nlocal;
   for (int i = 0; i < nlocal; ++i) {
     if (!(mask[i] & groupbit)) continue;
-    const double m = rmass[i], inv_m = 1.0 / m;
+    const double m = rmass[i];
     const double I = inertia_factor_ * m * radius[i] * radius[i];
     const drycoat::Vec3 r{x[i][0] - o[0], x[i][1] - o[1], x[i][2] - o[2]};
-    drycoat::Vec3 a = step.acceleration(r, {v[i][0], v[i][1], v[i][2]},
-                                        {f[i][0] * inv_m, f[i][1] * inv_m, f[i][2] * inv_m});
-    drycoat::Vec3 alpha;
+    drycoat::Vec3 F = step.force(m, r, {v[i][0], v[i][1], v[i][2]}, {f[i][0], f[i][1], f[i][2]});
+    drycoat::Vec3 T;
     if (two_d) {   // and only what fix enforce2d keeps: the result is then independent of their order
-      a[2] = 0;
-      alpha = alpha_2d;
+      F[2] = 0;
+      T = drycoat::operator*(I, alpha_2d);
     } else {
-      const double inv_I = 1.0 / I;
-      alpha = step.spin_acceleration({omega[i][0], omega[i][1], omega[i][2]},
-                                     {torque[i][0] * inv_I, torque[i][1] * inv_I, torque[i][2] * inv_I});
+      T = step.torque(I, {omega[i][0], omega[i][1], omega[i][2]}, {torque[i][0], torque[i][1], torque[i][2]});
     }
     for (int d = 0; d < 3; ++d) {
-      f[i][d] += m * a[d];
-      torque[i][d] += I * alpha[d];
+      f[i][d] += F[d];
+      torque[i][d] += T[d];
     }
   }
 }

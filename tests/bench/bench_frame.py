@@ -12,7 +12,10 @@ Also prints the bed's centre of mass in container coordinates at the end of both
 sanity check: the two describe the same physics; a granular bed is chaotic, so they agree
 only statistically).
 
-Usage: bench_frame.py [t=0.2] [settle=0.03] [f=2.6] [th0=30] [n=1399] [seed=1]   (simulated seconds)"""
+With static=1 a third run times the still container (static walls, fix gravity, no
+frame/rotating): the floor of the static-wall cost, so the fix's own share shows.
+
+Usage: bench_frame.py [t=0.2] [settle=0.03] [f=2.6] [th0=30] [n=1399] [seed=1] [static=0]   (simulated seconds)"""
 import math
 import os
 import random
@@ -30,7 +33,7 @@ DRIVER = os.path.join(BUILD, "coupling", "liggghts", "drycoat-liggghts")
 
 
 def parse(argv):
-    p = {"t": 0.2, "settle": 0.03, "f": 2.6, "th0": 30.0, "n": 1399, "seed": 1}
+    p = {"t": 0.2, "settle": 0.03, "f": 2.6, "th0": 30.0, "n": 1399, "seed": 1, "static": 0}
     for a in argv:
         k, _, v = a.partition("=")
         if k not in p or not v:
@@ -78,6 +81,8 @@ def main():
         var.update({"nsteps": nsteps, "every": nsteps})
         lab_s, lab_wall, lab_xy = run(d, var, 0)
         frm_s, frm_wall, frm_xy = run(d, var, 1)
+        if p["static"]:
+            sta_s, sta_wall, _ = run(d, var, 2)
     load1 = os.getloadavg()
     n = len(parts)
     th = fs.riggle_angle(p["th0"], p["f"], dt, [nsteps])[0]
@@ -97,6 +102,11 @@ def main():
     print(f"      {split(lab_wall)}")
     print(f"  container frame, frame/rotating:    loop {frm_s:7.2f} s  {ps_frm / 1e6:6.2f} M particle-steps/s")
     print(f"      {split(frm_wall)}")
+    if p["static"]:
+        print(f"  still container, no frame/rotating: loop {sta_s:7.2f} s  {n * nsteps / sta_s / 1e6:6.2f} M particle-steps/s")
+        print(f"      {split(sta_wall)}")
+        print(f"  frame/rotating's own cost: about {(frm_wall.get('Other', 0) - sta_wall.get('Other', 0)) / (n * nsteps) * 1e9:.0f} "
+              f"ns per particle-step (difference of the 'other' times; the bed moves differently in the still container)")
     print(f"  ratio frame/rotating vs moving mesh: {ps_frm / ps_lab:.2f}x")
     print(f"  centre of mass at the end, container coordinates (mm): lab ({com(lab_c)[0]:.3f}, {com(lab_c)[1]:.3f}), "
           f"frame ({com(frm_xy)[0]:.3f}, {com(frm_xy)[1]:.3f})")

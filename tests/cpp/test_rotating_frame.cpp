@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <functional>
+#include <random>
 #include <stdexcept>
 
 #include "drycoat/rotating_frame.hpp"
@@ -250,5 +251,46 @@ TEST(RotatingFrame, VerletWithImplicitVelocityTermsIsSecondOrder) {
       EXPECT_LT(e2.x, 1e-5);   // what tests/python/test_frame_fix.py allows LIGGGHTS
       EXPECT_LT(e2.w, 1e-5);
     }
+  }
+}
+
+TEST(RotatingFrame, AxisAlongZFormEqualsTheGeneralForm) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (const Vec3 axis : {Vec3{0, 0, 1}, Vec3{0, 0, -1}}) {
+    for (FrameParams p : {oscillating(30, 2.6, axis, {0.01, -0.02, 0.003}), constant(-500, axis)}) {
+      p.gravity = {3, -9, 1};
+      const RotatingFrame f(p);
+      for (const VelocityTerms mode : {VelocityTerms::Implicit, VelocityTerms::HalfStep}) {
+        const auto step = f.verlet_step(0.0123, 2e-6, mode);
+        ASSERT_TRUE(step.along_z);
+        for (int i = 0; i < 200; ++i) {
+          const Vec3 r{0.03 * u(rng), 0.03 * u(rng), 0.01 * u(rng)}, v{u(rng), u(rng), u(rng)};
+          const Vec3 ao{100 * u(rng), 100 * u(rng), 100 * u(rng)};
+          const Vec3 a = step.acceleration_z(r, v, ao), g = step.acceleration_general(r, v, ao);
+          for (int d = 0; d < 3; ++d) EXPECT_NEAR(a[d], g[d], 1e-12 * (1 + norm(g)));
+          // momentum form (what the fix calls): m a and I alpha without dividing by m or I
+          const double m = 8.4e-8 * (1 + 0.5 * u(rng)), I = 0.4 * m * 4e-8;
+          const Vec3 F = step.force(m, r, v, m * ao);
+          for (int d = 0; d < 3; ++d) EXPECT_NEAR(F[d], m * g[d], 1e-12 * m * (1 + norm(g)));
+          const Vec3 w{300 * u(rng), 300 * u(rng), 300 * u(rng)}, al{1e4 * u(rng), 1e4 * u(rng), 1e4 * u(rng)};
+          const Vec3 T = step.torque(I, w, I * al), Ta = step.spin_acceleration(w, al);
+          for (int d = 0; d < 3; ++d) EXPECT_NEAR(T[d], I * Ta[d], 1e-12 * I * (1 + norm(Ta)));
+        }
+      }
+    }
+  }
+  // and the general axis through the momentum form
+  FrameParams tilted = oscillating(20, 3, {1, 2, 2});
+  tilted.gravity = {0, -9.81, 0};
+  const auto step = RotatingFrame(tilted).verlet_step(0.05, 1e-6, VelocityTerms::Implicit);
+  EXPECT_FALSE(step.along_z);
+  const Vec3 r{0.01, 0.02, -0.01}, v{0.3, -0.2, 0.1}, ao{5, 6, -7}, w{10, 20, 30};
+  const double m = 2.0, I = 0.1;
+  const Vec3 F = step.force(m, r, v, m * ao), a = step.acceleration(r, v, ao);
+  const Vec3 T = step.torque(I, w, I * ao), al = step.spin_acceleration(w, ao);
+  for (int d = 0; d < 3; ++d) {
+    EXPECT_NEAR(F[d], m * a[d], 1e-12 * norm(a));
+    EXPECT_NEAR(T[d], I * al[d], 1e-12 * norm(al));
   }
 }

@@ -92,6 +92,7 @@ class RotatingFrame {
   struct VerletStep {
     FrameState s;
     Vec3 axis;
+    bool along_z = false;        // axis (0, 0, 1) or (0, 0, -1): acceleration_z
     double dt = 0;
     VelocityTerms mode = VelocityTerms::Implicit;
     double c_v = 0, inv_v = 1;   // Coriolis solve: c = dt theta', 1 / (1 + c^2)
@@ -102,11 +103,32 @@ class RotatingFrame {
     // HalfStep: acceleration(s, r, v). Implicit: acceleration(s, r, u) with
     // u = v + dt/2 (a_other + acceleration(s, r, u)), the velocity the step ends with.
     Vec3 acceleration(const Vec3& r, const Vec3& v, const Vec3& a_other) const {
+      return along_z ? acceleration_z(r, v, a_other) : acceleration_general(r, v, a_other);
+    }
+    Vec3 acceleration_general(const Vec3& r, const Vec3& v, const Vec3& a_other) const {
       const Vec3 a_pos = position_acceleration(s, r);
       if (mode == VelocityTerms::HalfStep) return a_pos + coriolis(s, v);
       // u + dt (Omega x u) = v + dt/2 (a_other + a_pos)
       const Vec3 u = solve(v + (0.5 * dt) * (a_other + a_pos), c_v, inv_v);
       return a_pos + coriolis(s, u);
+    }
+    // The same written out for an axis along +z or -z (Omega = (0, 0, w)), a third of the
+    // work of the general form (the LIGGGHTS fix's only case; equal to it to rounding, tested).
+    Vec3 acceleration_z(const Vec3& r, const Vec3& v, const Vec3& a_other) const {
+      const double w = s.Omega[2], wd = s.Omega_dot[2], w2 = w * w;
+      // gravity - Omega_dot x r - Omega x (Omega x r)
+      const double ax = s.gravity[0] + wd * r[1] + w2 * r[0];
+      const double ay = s.gravity[1] - wd * r[0] + w2 * r[1];
+      const double az = s.gravity[2];
+      double ux = v[0], uy = v[1];
+      if (mode == VelocityTerms::Implicit) {
+        const double h = 0.5 * dt, px = v[0] + h * (a_other[0] + ax), py = v[1] + h * (a_other[1] + ay);
+        const double c = dt * w;   // u + c (e_z x u) = p
+        ux = inv_v * (px + c * py);
+        uy = inv_v * (py - c * px);
+      }
+      // - 2 Omega x u
+      return {ax + 2 * w * uy, ay - 2 * w * ux, az};
     }
     // The same for the spin: alpha_other = other torques / moment of inertia;
     // implicit: u = w + dt/2 (alpha_other + spin_acceleration(s, u)).
@@ -115,6 +137,32 @@ class RotatingFrame {
       // u + dt/2 (Omega x u) = w + dt/2 (alpha_other - Omega_dot)
       const Vec3 u = solve(w + (0.5 * dt) * (alpha_other - s.Omega_dot), c_w, inv_w);
       return RotatingFrame::spin_acceleration(s, u);
+    }
+    // The same as force and torque, m acceleration(r, v, f_other / m) and
+    // I spin_acceleration(w, t_other / I), written in momentum form so that no division per
+    // particle is needed (the solves are linear: solve(m p) = m solve(p)). This is what the
+    // LIGGGHTS fix calls for each particle.
+    Vec3 force(double m, const Vec3& r, const Vec3& v, const Vec3& f_other) const {
+      if (!along_z) return m * acceleration_general(r, v, (1.0 / m) * f_other);
+      const double w = s.Omega[2], wd = s.Omega_dot[2], w2 = w * w;
+      const double ax = s.gravity[0] + wd * r[1] + w2 * r[0];
+      const double ay = s.gravity[1] - wd * r[0] + w2 * r[1];
+      const double az = s.gravity[2];
+      double Ux = m * v[0], Uy = m * v[1];   // momentum with which the Coriolis term is evaluated
+      if (mode == VelocityTerms::Implicit) {
+        const double h = 0.5 * dt;
+        const double Px = Ux + h * (f_other[0] + m * ax), Py = Uy + h * (f_other[1] + m * ay);
+        const double c = dt * w;
+        Ux = inv_v * (Px + c * Py);
+        Uy = inv_v * (Py - c * Px);
+      }
+      return {m * ax + 2 * w * Uy, m * ay - 2 * w * Ux, m * az};
+    }
+    Vec3 torque(double I, const Vec3& w, const Vec3& t_other) const {
+      // I alpha = -I Omega_dot - Omega x (I u)
+      if (mode == VelocityTerms::HalfStep) return -1.0 * (I * s.Omega_dot + cross(s.Omega, I * w));
+      const Vec3 L = solve(I * w + (0.5 * dt) * (t_other - I * s.Omega_dot), c_w, inv_w);
+      return -1.0 * (I * s.Omega_dot + cross(s.Omega, L));
     }
     // solves u + c (k x u) = p for u (k the unit axis): u = (p - c k x p + c^2 (k.p) k) / (1 + c^2)
     Vec3 solve(const Vec3& p, double c, double inv) const {
@@ -125,6 +173,7 @@ class RotatingFrame {
     VerletStep v;
     v.s = state(t);
     v.axis = p_.axis;
+    v.along_z = p_.axis[0] == 0 && p_.axis[1] == 0;
     v.dt = dt;
     v.mode = mode;
     v.c_v = dt * v.s.omega;
