@@ -4,7 +4,8 @@
 #   regression   golden outputs of whole scenes (tests/regression/<case>/, regress.py)
 # ctest -L unit runs the fast suite alone.
 add_executable(coupling_unit_tests
-  cpp/test_drag_law.cpp cpp/test_drag_integrator.cpp cpp/test_locator.cpp cpp/test_sampler.cpp)
+  cpp/test_drag_law.cpp cpp/test_drag_integrator.cpp cpp/test_locator.cpp cpp/test_sampler.cpp
+  cpp/test_rotating_frame.cpp)
 target_link_libraries(coupling_unit_tests PRIVATE drycoat_coupling GTest::gtest_main)
 include(GoogleTest)
 gtest_discover_tests(coupling_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
@@ -12,7 +13,7 @@ gtest_discover_tests(coupling_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS 
 # Python tests (Debian's interpreter has gmsh, meshio, numpy, matplotlib)
 set(DRYCOAT_PY /usr/bin/python3)
 set(DRYCOAT_PY_UNIT geometry postprocess allrun regression_runner)
-set(DRYCOAT_PY_INTEGRATION liggghts_drag sector air_smoke paraview)
+set(DRYCOAT_PY_INTEGRATION liggghts_drag sector air_smoke paraview frame_fix)
 foreach(t ${DRYCOAT_PY_UNIT} ${DRYCOAT_PY_INTEGRATION})
   add_test(NAME python_${t}
            COMMAND ${DRYCOAT_PY} -m unittest -v test_${t}
@@ -26,6 +27,8 @@ foreach(t ${DRYCOAT_PY_INTEGRATION})
   set_tests_properties(python_${t} PROPERTIES LABELS integration)
 endforeach()
 set_tests_properties(python_air_smoke PROPERTIES RUN_SERIAL TRUE)
+# fix frame/rotating through LIGGGHTS (a lab-frame moving-mesh run among them, ~1 min)
+set_tests_properties(python_frame_fix PROPERTIES LABELS integration)
 
 # fault injection: bad input table, kill -9 and resume, corrupted outputs, the lock
 add_test(NAME reliability_faults COMMAND ${DRYCOAT_PY} ${CMAKE_CURRENT_SOURCE_DIR}/reliability/faults.py)
