@@ -16,8 +16,8 @@ Definitions (thesis ch. 7; PHYSICS.md section 5):
                      draws a circular arc). A second, sign-free criterion for f_crit.
   fluctuation energy (thesis eq. 7.9): translational per unit mass sum m |v - V|^2 / (2 M),
                      V the mass-centre velocity; rotational per unit moment of inertia
-                     sum I (w - <w>)^2 / (2 sum I), I = 2/5 m r^2 as integrated by LIGGGHTS
-                     (2D discs keep the sphere's inertia there).
+                     sum I (w - <w>)^2 / (2 sum I), I = 1/2 m r^2: the disc's, which is what
+                     LIGGGHTS' nve/sphere integrates in 2D (fix_nve_sphere.cpp).
   mixing (binary)    cells of radial and mid-arc size alpha d0 (alpha = 5),
                      d0 = ((N1 d1^3 + N2 d2^3)/(N1 + N2))^(1/3); per non-empty cell the
                      large-particle concentration c_i = N_large,i / N_i; mean and standard
@@ -121,12 +121,12 @@ def fluctuation_energy(fr):
     """Thesis eq. 7.9: translational fluctuation energy per unit mass,
     sum m |v - V|^2 / (2 sum m) (J/kg), V the mass-centre velocity, and rotational per unit
     moment of inertia, sum I (w - <w>)^2 / (2 sum I) (1/s^2), <w> the inertia-weighted mean
-    spin, I = (2/5) m r^2 as LIGGGHTS integrates it."""
+    spin, I = (1/2) m r^2: discs, as LIGGGHTS' nve/sphere integrates them in 2D."""
     m, vx, vy, w, r = fr["mass"], fr["vx"], fr["vy"], fr["omegaz"], fr["radius"]
     M = m.sum()
     V = (np.dot(m, vx) / M, np.dot(m, vy) / M)
     trans = 0.5 * np.dot(m, (vx - V[0]) ** 2 + (vy - V[1]) ** 2) / M
-    inertia = 0.4 * m * r ** 2
+    inertia = 0.5 * m * r ** 2
     wbar = np.dot(inertia, w) / inertia.sum()
     rot = 0.5 * np.dot(inertia, (w - wbar) ** 2) / inertia.sum()
     return trans, rot
