@@ -18,12 +18,8 @@ if(DRYCOAT_IPO AND CMAKE_BUILD_TYPE STREQUAL "Release")
 endif()
 
 find_package(MPI REQUIRED COMPONENTS CXX)
-# VTK: ParaView's own build (paraview-dev). Debian's python3-paraview (pvpython/pvbatch,
-# which render the scenes' views) conflicts with libvtk9-dev's python3-vtk9, so the
-# coupling library is built against the VTK that ParaView ships (9.2 with 5.11).
-if(NOT VTK_DIR AND EXISTS /usr/lib/x86_64-linux-gnu/cmake/paraview-5.11/vtk/vtk-config.cmake)
-  set(VTK_DIR /usr/lib/x86_64-linux-gnu/cmake/paraview-5.11/vtk)
-endif()
+# VTK: Debian's 9.1 (libvtk9-dev), the one libliggghts links: the drag fix reads the case
+# inside LIGGGHTS, and two VTKs in one process (ParaView's and Debian's) crash at exit.
 find_package(VTK 9 REQUIRED COMPONENTS IOGeometry CommonCore CommonDataModel FiltersCore)
 find_package(GTest REQUIRED)
 find_library(LIGGGHTS_LIBRARY NAMES liggghts REQUIRED)

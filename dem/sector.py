@@ -86,6 +86,8 @@ PARAMS = ParamSet("dem", [
           "presettle: drawn before settling (the oscillation starts from a still bed)", choices=("thesis", "presettle")),
     Param("frame", "lab", "-", "lab: the walls turn (move/mesh riggle); container: the walls stand still and the "
           "particles feel the frame's forces (fix frame/rotating)", choices=("lab", "container")),
+    Param("contacts", "printed", "-", "table 7.1's contact values as printed, or derived consistently the way "
+          "appendix C derives them (one e = 0.5; only the binary bed differs)", choices=("printed", "consistent")),
     Param("restart_every", 100000, "-", "steps between LIGGGHTS restart files (a rerun after a kill continues "
           "from the latest)", (100, 10 ** 9)),
 ])
@@ -105,11 +107,50 @@ def check(p):
     return p
 
 
+def appendix_c_factor(e):
+    """Thesis appendix C: kn = m* (v_max / delta_max)^2 F(e), F = exp((atan(a) - a) / a)^2,
+    a = pi / ln e; and eta_n = 2 sqrt(kn m* / (1 + a^2)). Returns (F, a)."""
+    a = math.pi / math.log(e)
+    return math.exp((math.atan(a) - a) / a) ** 2, a
+
+
+def consistent_contacts(b, mass, e=0.5):
+    """Table 7.1's contacts derived the way appendix C derives them, from one pair the table
+    prints (the largest particles' pair) and one restitution e for every pair:
+      kn = m* (v_max / delta_max)^2 F(e), delta_max proportional to the smaller diameter of
+      the pair (to the particle's for a wall), v_max / (delta_max / d) the reference pair's;
+      eta_n = 2 sqrt(kn m* / (1 + a^2)); m* = m_i m_j / (m_i + m_j), m for a wall.
+    For the unary bed this reproduces the printed table (230.5 / 461.0 N/m, 0.0013 / 0.0027
+    N s/m); for the binary bed it gives small-small 777.9 N/m with 0.0045 N s/m, the printed
+    damping -- the printed 77.79 N/m looks like a misplaced decimal point (PHYSICS.md section 5)."""
+    F, a = appendix_c_factor(e)
+    nt = len(b["types"])
+    d = [t["d"] for t in b["types"]]
+    ref = max(range(nt), key=lambda i: d[i])
+    m_ref = mass[ref] / 2
+    K = b["pp"]["kn"][ref][ref] * d[ref] ** 2 / (m_ref * F)        # (v_max / (delta_max / d))^2
+    kn = [[0.0] * nt for _ in range(nt)]
+    eta = [[0.0] * nt for _ in range(nt)]
+    for i in range(nt):
+        for j in range(nt):
+            ms = mass[i] * mass[j] / (mass[i] + mass[j])
+            kn[i][j] = ms * F * K / min(d[i], d[j]) ** 2
+            eta[i][j] = 2 * math.sqrt(kn[i][j] * ms / (1 + a * a))
+    kn_w = [mass[i] * F * K / d[i] ** 2 for i in range(nt)]
+    eta_w = [2 * math.sqrt(kn_w[i] * mass[i] / (1 + a * a)) for i in range(nt)]
+    return kn, eta, kn_w, eta_w
+
+
 def bed_setup(p):
-    """The bed's table values with the parameter overrides applied (all SI)."""
+    """The bed's table values (printed, or derived consistently: `contacts`) with the
+    parameter overrides applied (all SI)."""
     b = json.loads(json.dumps(BEDS[p["bed"]]))
     nt = len(b["types"])
     ks, es = p["stiffness_scale"], p["damping_scale"]
+    if p.get("contacts", "printed") == "consistent":
+        mass = [p["rho_p"] * math.pi * t["d"] ** 3 / 6 for t in b["types"]]
+        kn, eta, kn_w, eta_w = consistent_contacts(b, mass)
+        b["pp"]["kn"], b["pp"]["eta"], b["pw"]["kn"], b["pw"]["eta"] = kn, eta, kn_w, eta_w
     kn = [[0.0] * nt for _ in range(nt)]
     eta = [[0.0] * nt for _ in range(nt)]
     for i in range(nt):

@@ -2,16 +2,15 @@
 """Write a ParaView view of a run: a Python state (`view.py`) that opens the air field
 (case.foam: a mid-depth slice coloured by |U|), the walls (STL, translucent) and the
 particle series (.pvd: points coloured by speed, with its time steps), and sets the
-camera. Open it with
+camera. With --render, pvbatch runs it headless (postprocess/render_view.py) and it
+writes view.png (the last time step) and view.pvsm, the same view as a ParaView state,
+which the GUI opens:
 
-    paraview --script=RUN/view/view.py
+    paraview --state=RUN/view/view.pvsm
 
-and render it without a display with
-
-    DRYCOAT_SCREENSHOT=out.png xvfb-run -a pvbatch RUN/view/view.py
-
-(the script then saves a PNG of the last time step and prints one line per object it
-loaded, with its number of points and cells).
+(the Python state also opens with `paraview --script=RUN/view/view.py` where ParaView's
+Python modules are installed; the render prints one line per object it loaded, with its
+number of points and cells).
 
 Usage: paraview_view.py --out DIR [--case CASE] [--mesh MESH] [--walls STL ...]
                         [--wall-series PVD ...] [--particles PVD] [--title TEXT] [--render]
@@ -24,7 +23,8 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 STATE = r'''# drycoat ParaView view, written by postprocess/paraview_view.py -- open with
-#   paraview --script=THIS_FILE      (or: DRYCOAT_SCREENSHOT=out.png xvfb-run -a pvbatch THIS_FILE)
+#   paraview --script=THIS_FILE   (or render: postprocess/render_view.py THIS_FILE out.png, which also
+#   writes view.pvsm beside it: paraview --state=view.pvsm)
 import json
 import os
 from paraview.simple import *
@@ -124,6 +124,10 @@ shot = os.environ.get("DRYCOAT_SCREENSHOT")
 if shot:
     SaveScreenshot(shot, view, ImageResolution=[1000, 800])
     print(f"view: screenshot {shot}")
+    # the same view as a ParaView state file, which the GUI opens without Python
+    state = os.path.join(os.path.dirname(os.path.abspath(__file__)), "view.pvsm")
+    SaveState(state)
+    print(f"view: state {state}")
 '''
 
 
@@ -170,7 +174,7 @@ def main(argv=None):
             return 2
     path = write_view(a.out, case, walls, a.particles, slice_origin=origin, title=a.title, point_size=point_size,
                       wall_series=a.wall_series)
-    print(f"paraview_view: open with  paraview --script={path}")
+    print(f"paraview_view: wrote {path}")
     import shutil
     if a.render and shutil.which("pvbatch") and shutil.which("Xvfb"):
         import render_view
@@ -180,6 +184,8 @@ def main(argv=None):
         for line in out.splitlines():
             if line.startswith("view:"):
                 print(line)
+        if rc == 0:
+            print(f"paraview_view: open with  paraview --state={os.path.join(a.out, 'view.pvsm')}")
         if rc != 0:
             print(f"paraview_view: rendering view.png failed (exit {rc}); the view itself is written:\n"
                   + "\n".join(out.splitlines()[:5]), file=sys.stderr)

@@ -13,6 +13,12 @@ import subprocess
 import sys
 
 
+# ParaView's Python modules, unpacked by .ci/setup (python3-paraview conflicts with
+# libvtk9-dev's python3-vtk9 in apt)
+PARAVIEW_PYTHON = os.environ.get("DRYCOAT_PARAVIEW_PYTHON",
+                                 "/opt/drycoat/python3-paraview/usr/lib/python3/dist-packages")
+
+
 def render(view_py, png, timeout=600):
     """Returns (exit code, pvbatch output). Xvfb -displayfd picks a free display and
     writes its number only once it accepts connections."""
@@ -24,6 +30,7 @@ def render(view_py, png, timeout=600):
         if not n.isdigit():
             return 3, f"Xvfb did not start (exit {xvfb.poll()})"
         env = dict(os.environ, DISPLAY=f":{n}", DRYCOAT_SCREENSHOT=os.path.abspath(png))
+        env["PYTHONPATH"] = os.pathsep.join([PARAVIEW_PYTHON] + [p for p in [env.get("PYTHONPATH")] if p])
         r = subprocess.run(["pvbatch", view_py], env=env, capture_output=True, text=True, errors="replace",
                            timeout=timeout, cwd=os.path.dirname(view_py))
         return r.returncode, r.stdout + r.stderr

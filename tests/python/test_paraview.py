@@ -40,7 +40,7 @@ class SectorView(unittest.TestCase):
                                capture_output=True, text=True, timeout=900)
             self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
             run = os.path.join(d, "v")
-            self.assertIn(f"ParaView: paraview --script={run}/view/view.py", r.stdout)
+            self.assertIn(f"ParaView: paraview --state={run}/view/view.pvsm", r.stdout)
             self.assertTrue(os.path.getsize(os.path.join(run, "view", "view.png")) > 10000)
             png = os.path.join(d, "again.png")
             rc, out = render_view.render(os.path.join(run, "view", "view.py"), png)
@@ -53,6 +53,20 @@ class SectorView(unittest.TestCase):
             print(f"\nsector view: {100 * differs:.1f} % of the pixels drawn, {warm} particle-coloured pixels; {lines}")
             self.assertGreater(differs, 0.005)      # not blank
             self.assertGreater(warm, 5 * n)          # the discs, in their colour map (several pixels each)
+            # the state file the README tells users to open loads and shows the same objects
+            loader = os.path.join(d, "load_state.py")
+            open(loader, "w").write(
+                "import os\nfrom paraview.simple import *\n"
+                f"LoadState({os.path.join(run, 'view', 'view.pvsm')!r})\n"
+                "v = GetActiveViewOrCreate('RenderView')\nv.ViewSize = [1000, 800]\n"
+                "print('state sources:', len(GetSources()))\n"
+                "SaveScreenshot(os.environ['DRYCOAT_SCREENSHOT'], v, ImageResolution=[1000, 800])\n")
+            png2 = os.path.join(d, "from_state.png")
+            rc, out2 = render_view.render(loader, png2)
+            self.assertEqual(rc, 0, out2[-2000:])
+            self.assertRegex(out2, r"state sources: [1-9]")
+            differs2, warm2 = image_stats(png2)
+            self.assertGreater(warm2, 5 * n, "the state file's view lacks the particles")
 
 
 if __name__ == "__main__":

@@ -49,6 +49,30 @@ class Parameters(unittest.TestCase):
         tc_pw = sector.contact_time(461.0, 0.0027, m)
         self.assertAlmostEqual(tc, min(tc_pp, tc_pw))
 
+    def test_consistent_contacts_reproduce_the_unary_table_and_fix_the_binary(self):
+        # appendix C applied to one pair reproduces the unary table (printed to 2 digits)
+        b = sector.bed_setup(sector.parse_params(["bed=unary", "contacts=consistent"]))
+        self.assertAlmostEqual(b["kn_pp"][0][0], 230.5, places=6)
+        self.assertAlmostEqual(b["kn_pw"][0], 461.0, places=6)
+        self.assertAlmostEqual(b["eta_pp"][0][0] / 0.0013, 1.0, delta=0.035)
+        self.assertAlmostEqual(b["eta_pw"][0] / 0.0027, 1.0, delta=0.035)
+        # binary: small-small 777.9 N/m with the printed damping 0.0045 N s/m
+        b = sector.bed_setup(sector.parse_params(["bed=binary", "contacts=consistent"]))
+        self.assertAlmostEqual(b["kn_pp"][0][0] / 777.9, 1.0, delta=1e-3)
+        self.assertAlmostEqual(b["eta_pp"][0][0] / 0.0045, 1.0, delta=0.01)
+        self.assertEqual(b["kn_pp"][1][1], 1556.0)
+        # every pair rebounds with e = 0.5 (the spring-dashpot's own restitution formula)
+        m = [t["mass"] for t in b["types"]]
+        for i in range(2):
+            for j in range(2):
+                ms = m[i] * m[j] / (m[i] + m[j])
+                self.assertAlmostEqual(sector.restitution(b["kn_pp"][i][j], b["eta_pp"][i][j], ms), 0.5, places=9)
+            self.assertAlmostEqual(sector.restitution(b["kn_pw"][i], b["eta_pw"][i], m[i]), 0.5, places=9)
+        # the printed binary table: e from 0.055 (small-small) to 0.71 (large-large)
+        b = sector.bed_setup(sector.parse_params(["bed=binary"]))
+        self.assertAlmostEqual(sector.restitution(77.79, 0.0045, m[0] / 2), 0.055, delta=0.002)
+        self.assertAlmostEqual(sector.restitution(1556.0, 0.0090, m[1] / 2), 0.713, delta=0.002)
+
     def test_mass_preserving_2d_density(self):
         b = sector.bed_setup(sector.parse_params(["bed=binary"]))
         for t in b["types"]:
