@@ -57,6 +57,11 @@ def parse_params(pairs):
     return PARAMS.parse(pairs)
 
 
+def caserunner_error():
+    import caserunner
+    return caserunner.FoamError
+
+
 def hertz_contact_time(d, rho, v):
     """Duration of a Hertz impact of a sphere (diameter d, density rho) on a wall of the
     same material at speed v (Johnson 1985): t_c = 2.87 (m*^2 / (R* E*^2 v))^(1/5),
@@ -206,14 +211,26 @@ def prepare(out, p, geo, air, mesh, case, nsteps, every, rho_g=None):
     return os.path.join(out, "in.chamber")
 
 
+def read_json(path, what):
+    """A JSON record another stage wrote; ParamError naming the file if it is missing or
+    not JSON."""
+    try:
+        with open(path) as f:
+            return json.load(f)
+    except OSError as e:
+        raise ParamError(f"{path}: cannot be read ({e.strerror}); {what}")
+    except ValueError as e:
+        raise ParamError(f"{path}: not a JSON record ({e}); {what}")
+
+
 def field_of(case, mesh):
     """The air field's own quantities, and a refusal if it was made on other walls."""
     import airflow
-    geo = json.load(open(os.path.join(mesh, "geometry.json")))
+    geo = read_json(os.path.join(mesh, "geometry.json"), "the mesh stage writes it (meshes/hybridizer.py)")
     rec_path = os.path.join(case, airflow.CASE_RECORD)
     if not os.path.exists(rec_path):
         raise ParamError(f"{rec_path} is missing: {case} is not an air field written by drycoat's air stage")
-    rec = json.load(open(rec_path))
+    rec = read_json(rec_path, "the air stage writes it")
     if rec["geometry_id"] != geo["geometry_id"]:
         diff = [f"{k}: field {rec['geometry'][k]} / walls {geo['params'][k]}" for k in geo["params"]
                 if k != "mesh" and rec["geometry"].get(k) != geo["params"][k]]
@@ -236,7 +253,7 @@ def main(argv=None):
         conv_path = os.path.join(a.case, "convergence.json")
         if not os.path.exists(conv_path):
             raise ParamError(f"{conv_path} is missing: the air field {a.case} has not finished")
-        conv = json.load(open(conv_path))
+        conv = read_json(conv_path, "the air stage writes it")
         if conv.get("status") != "converged":
             raise ParamError(f"the air field {a.case} is {conv.get('status')}: refusing to couple to it")
         geo, air = field_of(a.case, a.mesh)
@@ -244,8 +261,12 @@ def main(argv=None):
         tip = abs(air["omega"]) * geo["scaled"]["blade_tip_radius"]
         check_time_step(p, tip)
         check_start_zone(p, reg)
-    except ParamError as e:
+    except (ParamError, caserunner_error()) as e:    # FoamError: the case's MRF/transport files
         print(f"chamber: {e}", file=sys.stderr)
+        return 2
+    except KeyError as e:
+        print(f"chamber: {os.path.join(a.mesh, 'geometry.json')}: no {e} (not written by this drycoat's mesh stage)",
+              file=sys.stderr)
         return 2
     nsteps = int(round(p["t_end"] / p["dt"]))
     every = max(1, nsteps // p["dumps"])

@@ -114,12 +114,14 @@ def bad_input():
 
 # ----------------------------------------------------------------------------------
 def kill_when(proc, path, pattern, timeout):
-    """SIGKILL the process group of proc once `pattern` appears in the file at `path`."""
+    """SIGKILL the process group of proc once `pattern` (a string, or a function of the
+    file's text) appears in the file at `path`."""
     t0 = time.time()
+    test = pattern if callable(pattern) else (lambda text: pattern in text)
     while time.time() - t0 < timeout:
         if proc.poll() is not None:
             return False
-        if os.path.exists(path) and pattern in open(path, errors="replace").read():
+        if os.path.exists(path) and test(open(path, errors="replace").read()):
             os.killpg(proc.pid, signal.SIGKILL)
             proc.wait()
             return True
@@ -171,8 +173,14 @@ def kill_sector(work):
         return
     proc = subprocess.Popen([ALLRUN, *args, "name=killed", "--runs", runs], stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL, start_new_session=True)
-    log = os.path.join(runs, "killed", "dem", "log.liggghts")
-    hit = kill_when(proc, log, "\nStep Time Atoms", 600)        # in the oscillation's run
+    log = os.path.join(runs, "killed", "dem", "log.liggghts.oscillate")
+    dem = os.path.join(runs, "killed", "dem")
+
+    def mid_oscillation(text):         # a restart file written and the run well past it
+        steps = [int(l.split()[0]) for l in text.splitlines() if l.strip() and l.split()[0].isdigit()]
+        restarts = [f for f in os.listdir(dem) if f.startswith("restart.oscillate.")]
+        return restarts and steps and steps[-1] > 3 * 2000
+    hit = kill_when(proc, log, mid_oscillation, 600)
     time.sleep(0)
     t0 = time.time()
     r2 = allrun(args + ["name=killed"], runs, timeout=900)
