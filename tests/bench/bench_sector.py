@@ -1,7 +1,9 @@
 #!/usr/bin/python3
-"""Particle-steps per second of the unary sector bed (1399 discs) on one core, for the
-settling phase (container still) and the oscillation (moving mesh walls), from
-LIGGGHTS' loop times of one run. Goal: >= 10 M particle-steps/s.
+"""Particle-steps per second of the sector bed on one core: the settling phase (container
+still) and the oscillation, in the lab frame (walls turned by move/mesh riggle) and in
+the container frame (static walls, fix frame/rotating), the same bed, steps and start,
+run one after the other in this invocation; prints each and the ratio container / lab.
+Goal (oscillating): >= 10 M particle-steps/s per core.
 
 Usage: bench_sector.py [cycles=1] [settle=0.05] [bed=unary ...]"""
 import json
@@ -13,17 +15,26 @@ import tempfile
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 
 
-def main():
-    args = sys.argv[1:] or ["cycles=1", "settle=0.05"]
+def run(frame, args):
     with tempfile.TemporaryDirectory() as d:
         subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "dem/sector.py"), "--out", d, "f=2.6",
-                        "dumps_per_cycle=4"] + args, check=True)
-        rec = json.load(open(os.path.join(d, "sector.json")))
-    n = rec["n_particles"]
-    (t_settle, t_osc) = rec["loop_s"][:2]
-    print(f"{rec['params']['bed']} bed, {n} discs, dt = {rec['dt']:.3g} s")
-    print(f"  settling (static walls):   {n * rec['n_settle'] / t_settle / 1e6:6.2f} M particle-steps/s")
-    print(f"  oscillating (moving mesh): {n * rec['n_osc'] / t_osc / 1e6:6.2f} M particle-steps/s  (goal >= 10)")
+                        "dumps_per_cycle=4", f"frame={frame}"] + args, check=True, stdout=subprocess.DEVNULL)
+        return json.load(open(os.path.join(d, "sector.json")))
+
+
+def main():
+    args = sys.argv[1:] or ["cycles=1", "settle=0.05"]
+    rates = {}
+    for frame in ("lab", "container"):
+        rec = run(frame, args)
+        n = rec["n_particles"]
+        t_settle, t_osc = rec["loop_s"][:2]
+        rates[frame] = (n * rec["n_settle"] / t_settle, n * rec["n_osc"] / t_osc)
+    print(f"{rec['params']['bed']} bed, {n} discs, dt = {rec['dt']:.3g} s, {rec['n_settle']} settling + "
+          f"{rec['n_osc']} oscillating steps, one core")
+    for frame, (s, o) in rates.items():
+        print(f"  {frame:9s} frame: settling {s / 1e6:6.2f} M, oscillating {o / 1e6:6.2f} M particle-steps/s")
+    print(f"  oscillating, container / lab: {rates['container'][1] / rates['lab'][1]:.2f}  (goal >= 10 M/s per core)")
 
 
 if __name__ == "__main__":
