@@ -1,0 +1,325 @@
+"""Contact models of the particle scenes: the thesis' Walton-Braun partially latching
+spring (ch. 3, table 3.1) and a linear spring-dashpot alternative, as data, their mapping
+to LIGGGHTS 3.8.0 input lines, their analytic impact (contact time, maximum overlap,
+restitution), the thesis' time step (eq. 3.1) and a time-step guard. No LIGGGHTS run here;
+tests/python/test_contacts.py checks all of it against scripted impacts
+(tests/liggghts/in.impact). PHYSICS.md section 4.
+
+Types: particle types 1..n (one per (d, rho) given), the walls one more type n+1, so that
+particle-particle and particle-wall friction are separate type pairs (mu, mu_wall).
+
+Walton-Braun (thesis: loading k1 = kn, unloading k2 = k1/e^2, e = sqrt(k1/k2), no viscous
+damping). Normal force of an overlap delta with maximum delta_max so far:
+    loading (delta = delta_max):  F = k1 delta
+    un-/reloading:                F = k2 (delta - delta_0),  delta_0 = delta_max (1 - k1/k2)
+    F = 0 below delta_0 (no tension; a new maximum is latched if a reloading passes the line)
+A head-on impact at speed v (reduced mass m*): delta_max = v sqrt(m*/k1); loading lasts
+(pi/2) sqrt(m*/k1), unloading e times that, t_c = (pi/2) sqrt(m*/k1) (1 + e); it leaves
+at e v. The force ends at delta_0 > 0: the surfaces still overlap, force-free, for another
+delta_0 / (e v) = (1 - e^2)/e sqrt(m*/k1).
+
+LIGGGHTS mapping: `gran model edinburgh/stiffness` with `fixKc on` and overlapExponent 1
+is this force law exactly (src/normal_model_edinburgh_stiffness.h, fixKc branch):
+    LoadingStiffness               = k1 (N/m, per type pair)          -> kn
+    UnloadingStiffness             = k2/k1 = 1/e^2 (per type pair)    -> kn2k1, k2 = kn kn2k1
+    overlapExponent                = 1 (linear: delta^dex)
+    coefficientAdhesionStiffness   = 0 (kn2kc: no adhesion branch)
+    adhesionExponent               = 1 (multiplies kc = 0), pullOffForce 0, surfaceEnergy 0
+    coefficientRestitution         = 1: gamma_n = sqrt(4 m* kn / (1 + (pi/ln e)^2)) and
+        ln 1 = +0, pi/0 = +inf, 4 m* kn / inf = 0: no viscous damping, no NaN (IEEE; the
+        property check accepts 0.05 < e <= 1). e = 0.85 lives in UnloadingStiffness.
+    limitForce on (the default): a negative force (below delta_0) is cut to 0.
+    tangential history: kt = kn = k1, Coulomb limit mu |F_n| (coefficientFriction).
+
+`hooke/hysteresis`, the model the issue named, cannot do this. Its unloading stiffness is
+Luding's (src/normal_model_hooke_hysteresis.h): k2 = k1 + (k2Max - k1) delta_max/delta*,
+delta* = k2Max/(k2Max - k1) phiF 2 R*, rising with the overlap reached, and beyond delta*
+the contact is elastic with k2Max (the loading itself follows k2Max there). Its restitution
+therefore depends on the impact speed: e^2 = 1/(1 + (K - 1) s) for s = delta_max/delta* <= 1
+and e^2 = 1 - (1 - 1/K)/s^2 beyond, K = kn2kcMax (`hysteresis_restitution`): 1/sqrt(K) at
+exactly one speed, towards 1 on both sides. "phiF small" makes the contact elastic (e -> 1).
+`hysteresis_lines` writes the mapping the issue asked for (kn from Young's moduli at a
+characteristic velocity, below) so that the test can show this; it is not a choice of
+`contact_model`.
+
+Linear spring-dashpot alternative (`hooke/stiffness`, absolute damping, as dem/sector.py):
+    F = kn delta + eta d(delta)/dt,  eta = 2 sqrt(kn m* / (1 + (pi/ln e)^2))
+so that e = exp(-pi zeta/sqrt(1 - zeta^2)), zeta = eta/(2 sqrt(kn m*)), at every speed;
+t_c = pi/sqrt(kn/m* - (eta/2m*)^2) (to delta = 0; the dashpot pulls in its last part);
+delta_max = (v/w0) exp(-zeta/sqrt(1 - zeta^2) atan(sqrt(1 - zeta^2)/zeta)), w0 = sqrt(kn/m*).
+Properties kn, kt = kn, gamman_abs = eta (per pair: it depends on m*), gammat_abs = 0.
+
+m* = m_i m_j/(m_i + m_j) for two particles, m for a particle and a wall.
+"""
+import math
+import os
+import sys
+from collections import namedtuple
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "postprocess"))
+from params import Param, ParamError, ParamSet  # noqa: E402
+
+MODELS = ("walton-braun", "spring-dashpot")
+
+PARAMS = ParamSet("contacts", [
+    Param("contact_model", "walton-braun", "-", "normal contact law (thesis: walton-braun)", choices=MODELS),
+    Param("kn", 2000.0, "N/m", "normal stiffness of every pair (walton-braun: the loading stiffness k1)",
+          (1e-3, 1e9)),
+    Param("restitution", 0.85, "-", "coefficient of restitution of every pair", (0.3, 1.0)),
+    Param("mu", 0.4, "-", "particle-particle friction coefficient", (0.0, 10.0)),
+    Param("mu_wall", 0.8, "-", "particle-wall friction coefficient", (0.0, 10.0)),
+    Param("steps_per_collision", 40, "-", "n of thesis eq. 3.1: dt = pi e sqrt(m/(2 kn)) / n", (10, 10000)),
+])
+DEFAULTS = PARAMS.defaults()
+
+# The guard's floor: the stiffest spring of any pair gets at least this many steps per
+# half period (walton-braun: pi sqrt(m*/k2), the unloading spring; spring-dashpot: t_c).
+MIN_STEPS = 10
+
+# The wall type's entries of a hooke/hysteresis mapping (not used by the two models).
+POISSON = 0.3
+
+# One pair of types in contact: name "i-j" or "i-wall"; m_star reduced mass (kg); r_star
+# reduced radius (m); kn, e, mu; wall: particle-wall.
+Pair = namedtuple("Pair", "name model m_star r_star kn e mu wall")
+
+
+def sphere_mass(d, rho):
+    return rho * math.pi * d ** 3 / 6
+
+
+def parse_params(pairs):
+    return PARAMS.parse(pairs)
+
+
+def contact_pairs(p, particles):
+    """Every type pair of a scene: particles = [(d, rho), ...] (types 1..n), the walls
+    type n+1. Returns [Pair], particle pairs i <= j first, then each particle-wall."""
+    out = []
+    ms = [sphere_mass(d, rho) for d, rho in particles]
+    rs = [d / 2 for d, _ in particles]
+    n = len(particles)
+    for i in range(n):
+        for j in range(i, n):
+            out.append(Pair(f"{i + 1}-{j + 1}", p["contact_model"], ms[i] * ms[j] / (ms[i] + ms[j]),
+                            rs[i] * rs[j] / (rs[i] + rs[j]), p["kn"], p["restitution"], p["mu"], False))
+    for i in range(n):
+        out.append(Pair(f"{i + 1}-wall", p["contact_model"], ms[i], rs[i], p["kn"], p["restitution"],
+                        p["mu_wall"], True))
+    return out
+
+
+# ---------------------------------------------------------------- analytic impacts
+
+def damping(kn, m_star, e):
+    """Spring-dashpot absolute damping eta (N s/m) giving restitution e."""
+    if e >= 1.0:
+        return 0.0
+    a = math.pi / math.log(e)
+    return 2 * math.sqrt(kn * m_star / (1 + a * a))
+
+
+def _zeta(pair):
+    return damping(pair.kn, pair.m_star, pair.e) / (2 * math.sqrt(pair.kn * pair.m_star))
+
+
+def contact_time(pair):
+    """Duration of the contact force of a head-on impact (independent of the speed):
+    walton-braun (pi/2) sqrt(m*/k1) (1 + e); spring-dashpot pi/w_d (touch to delta = 0)."""
+    if pair.model == "walton-braun":
+        return 0.5 * math.pi * math.sqrt(pair.m_star / pair.kn) * (1 + pair.e)
+    z = _zeta(pair)
+    return math.pi * math.sqrt(pair.m_star / pair.kn) / math.sqrt(1 - z * z)
+
+
+def overlap_time(pair):
+    """Duration of the overlap (touch to delta = 0): walton-braun's force ends at
+    delta_0 = (1 - e^2) delta_max, which the surfaces cross force-free at e v."""
+    if pair.model == "walton-braun":
+        return contact_time(pair) + (1 - pair.e ** 2) / pair.e * math.sqrt(pair.m_star / pair.kn)
+    return contact_time(pair)
+
+
+def max_overlap(pair, v):
+    """Largest overlap of a head-on impact at approach speed v (m)."""
+    w0 = math.sqrt(pair.kn / pair.m_star)
+    if pair.model == "walton-braun":
+        return v / w0
+    z = _zeta(pair)
+    if z == 0.0:
+        return v / w0
+    s = math.sqrt(1 - z * z)
+    return v / w0 * math.exp(-z / s * math.atan(s / z))
+
+
+def restitution(pair):
+    """Separation over approach speed: e for either model, at every speed."""
+    if pair.model == "walton-braun":
+        return math.sqrt(pair.kn / unloading_stiffness(pair))
+    z = _zeta(pair)
+    return math.exp(-math.pi * z / math.sqrt(1 - z * z))
+
+
+def unloading_stiffness(pair):
+    """Walton-Braun k2 = k1/e^2."""
+    return pair.kn / pair.e ** 2
+
+
+def resolution_time(pair):
+    """The time the step must resolve: half a period of the pair's stiffest spring,
+    walton-braun pi sqrt(m*/k2) = 2e/(1+e) t_c (the unloading; 0.92 t_c at e = 0.85),
+    spring-dashpot t_c."""
+    if pair.model == "walton-braun":
+        return math.pi * math.sqrt(pair.m_star / unloading_stiffness(pair))
+    return contact_time(pair)
+
+
+# ---------------------------------------------------------------- time step
+
+def thesis_time_step(m, kn, e, n):
+    """Thesis eq. 3.1 as printed: dt = pi e sqrt(m/(2 kn)) / n, m the particle mass, n the
+    steps per collision. For two equal particles (m* = m/2) this is pi sqrt(m*/k2)/n, the
+    half period of the unloading spring over n; a particle-wall pair (m* = m) is sqrt(2)
+    longer, so it gets sqrt(2) n such steps (walton-braun e = 0.85: a pair's whole contact
+    t_c gets (1+e)/(2e) n = 1.09 n steps, a wall contact 1.54 n)."""
+    return math.pi * e * math.sqrt(m / (2 * kn)) / n
+
+
+def check_time_step(dt, pairs, min_steps=MIN_STEPS):
+    """Refuse a step too long for the stiffest contact: dt <= min over pairs of
+    resolution_time / min_steps. Returns that limit."""
+    worst = min(pairs, key=resolution_time)
+    limit = resolution_time(worst) / min_steps
+    if dt > limit * (1 + 1e-12):
+        what = ("its unloading spring k2 = kn/e^2 rebounds in pi sqrt(m*/k2)" if worst.model == "walton-braun"
+                else "it lasts t_c")
+        raise ParamError(f"dt={dt:.3g}: too long for the stiffest contact, {worst.name} (m* = {worst.m_star:.3g} kg, "
+                         f"kn = {worst.kn:.4g} N/m, e = {worst.e:.3g}): {what} = {resolution_time(worst):.3g} s; "
+                         f"accepted dt <= {limit:.3g} s ({min_steps} steps)")
+    return limit
+
+
+# ---------------------------------------------------------------- LIGGGHTS input
+
+def model_words(p):
+    """(model, settings) words of `pair_style gran` and `fix wall/gran`: a pair style takes
+    them together, a wall fix takes the settings after the wall's own arguments
+    (`wall_fix`)."""
+    if p["contact_model"] == "walton-braun":
+        return ("model edinburgh/stiffness tangential history", "fixKc on limitForce on tangential_damping off")
+    return ("model hooke/stiffness tangential history", "absolute_damping on tangential_damping off")
+
+
+def pair_style(p):
+    model, settings = model_words(p)
+    return f"pair_style      gran {model} {settings}"
+
+
+def wall_fix(p, fix_id, walls, group="all"):
+    """The wall fix of a scene: walls = 'primitive type 2 xplane 0.0' or
+    'mesh n_meshes 2 meshes rotor chamber' (mesh/surface fixes of the wall type)."""
+    model, settings = model_words(p)
+    return f"fix             {fix_id} {group} wall/gran {model} {walls} {settings}"
+
+
+def _matrix(nt, value):
+    """A peratomtypepair matrix, row by row, from value(i, j) (types 1..nt)."""
+    return " ".join(f"{value(i, j):.10g}" for i in range(1, nt + 1) for j in range(1, nt + 1))
+
+
+def property_lines(p, particles):
+    """`fix property/global` lines of a scene with particle types 1..n ([(d, rho), ...])
+    and the walls type n+1. The wall-wall entries are never used (walls do not touch);
+    they repeat the first particle-wall pair's."""
+    n = len(particles)
+    nt = n + 1
+    pairs = {}
+    for pr in contact_pairs(p, particles):
+        a, b = pr.name.split("-")
+        i, j = int(a), (nt if b == "wall" else int(b))
+        pairs[(i, j)] = pairs[(j, i)] = pr
+    pairs[(nt, nt)] = pairs[(1, nt)]
+    mu = "fix c_mu all property/global coefficientFriction peratomtypepair %d %s" % (
+        nt, _matrix(nt, lambda i, j: pairs[(i, j)].mu))
+    if p["contact_model"] == "walton-braun":
+        return [
+            f"fix c_k1 all property/global LoadingStiffness peratomtypepair {nt} "
+            + _matrix(nt, lambda i, j: pairs[(i, j)].kn),
+            f"fix c_k2 all property/global UnloadingStiffness peratomtypepair {nt} "
+            + _matrix(nt, lambda i, j: 1 / pairs[(i, j)].e ** 2),
+            f"fix c_kc all property/global coefficientAdhesionStiffness peratomtypepair {nt} " + _matrix(nt, lambda i, j: 0),
+            f"fix c_e all property/global coefficientRestitution peratomtypepair {nt} " + _matrix(nt, lambda i, j: 1),
+            f"fix c_f0 all property/global pullOffForce peratomtypepair {nt} " + _matrix(nt, lambda i, j: 0),
+            f"fix c_gs all property/global surfaceEnergy peratomtypepair {nt} " + _matrix(nt, lambda i, j: 0),
+            "fix c_dex all property/global overlapExponent scalar 1",
+            "fix c_cex all property/global adhesionExponent scalar 1",
+            mu,
+        ]
+    return [
+        f"fix c_kn all property/global kn peratomtypepair {nt} " + _matrix(nt, lambda i, j: pairs[(i, j)].kn),
+        f"fix c_kt all property/global kt peratomtypepair {nt} " + _matrix(nt, lambda i, j: pairs[(i, j)].kn),
+        f"fix c_gn all property/global gamman_abs peratomtypepair {nt} "
+        + _matrix(nt, lambda i, j: damping(pairs[(i, j)].kn, pairs[(i, j)].m_star, pairs[(i, j)].e)),
+        f"fix c_gt all property/global gammat_abs peratomtypepair {nt} " + _matrix(nt, lambda i, j: 0),
+        mu,
+    ]
+
+
+def input_lines(p, particles):
+    """Properties, pair style and pair coefficients: the particle part of a scene's
+    contacts (the walls: `wall_fix`)."""
+    return property_lines(p, particles) + [pair_style(p), "pair_coeff      * *"]
+
+
+# ---------------------------------------------------------------- hooke/hysteresis (not used)
+
+def hysteresis_youngs(pair_pp, pair_pw, char_vel, poisson=POISSON):
+    """Per-type Young's moduli (particle, wall) for which hooke/hysteresis' loading
+    stiffness kn = 16/15 sqrt(R*) Y* (15 m* V^2/(16 sqrt(R*) Y*))^(1/5) equals each pair's
+    kn at characteristic velocity V. LIGGGHTS combines 1/Y* = (1-nu_i^2)/Y_i + (1-nu_j^2)/Y_j,
+    so one particle type and the wall type fit their two pairs exactly (more particle types
+    cannot: n+1 moduli for 2n + n(n-1)/2 pairs)."""
+    def ystar(pr):
+        return (15 / 16) * pr.kn ** 1.25 / math.sqrt(pr.r_star) / (pr.m_star * char_vel ** 2) ** 0.25
+    ypp, ypw = ystar(pair_pp), ystar(pair_pw)
+    y_p = 2 * (1 - poisson ** 2) * ypp
+    inv_w = 1 / ypw - (1 - poisson ** 2) / y_p
+    if inv_w <= 0:
+        raise ParamError("hooke/hysteresis: no wall Young's modulus gives the particle-wall kn")
+    return y_p, (1 - poisson ** 2) / inv_w
+
+
+def hysteresis_lines(p, particle, char_vel, phi_f, poisson=POISSON):
+    """The hooke/hysteresis mapping the issue asked for, one particle type (d, rho) and the
+    wall type 2: Young's moduli for kn, coefficientMaxElasticStiffness (kn2kcMax) = 1/e^2,
+    coefficientAdhesionStiffness (kn2kc) = 0, coefficientPlasticityDepth (phiF) = phi_f,
+    coefficientRestitution 1 (no damping). Returns (lines, (model, settings) words)."""
+    pp, pw = contact_pairs({**p, "contact_model": "walton-braun"}, [particle])
+    y_p, y_w = hysteresis_youngs(pp, pw, char_vel, poisson)
+    lines = [
+        f"fix h_y all property/global youngsModulus peratomtype {y_p:.10g} {y_w:.10g}",
+        f"fix h_nu all property/global poissonsRatio peratomtype {poisson} {poisson}",
+        f"fix h_v all property/global characteristicVelocity scalar {char_vel:.10g}",
+        "fix h_e all property/global coefficientRestitution peratomtypepair 2 1 1 1 1",
+        "fix h_k2 all property/global coefficientMaxElasticStiffness peratomtypepair 2 " + " ".join(
+            [f"{1 / p['restitution'] ** 2:.10g}"] * 4),
+        "fix h_kc all property/global coefficientAdhesionStiffness peratomtypepair 2 0 0 0 0",
+        "fix h_phi all property/global coefficientPlasticityDepth peratomtypepair 2 " + " ".join(
+            [f"{phi_f:.10g}"] * 4),
+        f"fix h_mu all property/global coefficientFriction peratomtypepair 2 {p['mu']} {p['mu_wall']} "
+        f"{p['mu_wall']} {p['mu_wall']}",
+    ]
+    return lines, ("model hooke/hysteresis tangential history", "tangential_damping off")
+
+
+def hysteresis_restitution(pair, v, k2_ratio, phi_f):
+    """Restitution of hooke/hysteresis (Luding's k2(delta_max)) at approach speed v:
+    delta* = K/(K-1) phiF 2 R*, s = delta_max/delta*, delta_max = v sqrt(m*/k1) while s <= 1;
+    e^2 = 1/(1 + (K-1) s) for s <= 1, else (loading at k2Max beyond delta*, the loop closes
+    at delta*) e^2 = 1 - (1 - 1/K) k1 delta*^2/(m* v^2)."""
+    K = k2_ratio
+    dstar = K / (K - 1) * phi_f * 2 * pair.r_star
+    d1 = v * math.sqrt(pair.m_star / pair.kn)
+    if d1 <= dstar:
+        return 1 / math.sqrt(1 + (K - 1) * d1 / dstar)
+    return math.sqrt(1 - (1 - 1 / K) * (dstar / d1) ** 2)
