@@ -31,17 +31,27 @@ E = 0.85
 # per particle pair, 62 per wall contact) 2 %, 2 % and 1 %
 TOL_RESOLVED = {"e": 0.02, "t": 0.01, "delta": 0.005}
 TOL_EQ31 = {"e": 0.02, "t": 0.02, "delta": 0.01}
+# at the guard's limit (10 steps per half period of the stiffest spring): what it lets through
+TOL_GUARD = {"e": 0.05, "t": 0.1, "delta": 0.05}
 
 TABLE = []      # printed at the end: (model, particles, pair, dt label, v, e, t_c, t_ov, delta_max/d)
 
 
-def impacts(p, particle, wall, dt, words_lines=None, speeds=SPEEDS):
+def write_square_stl(path, half):
+    """The wall plane x = 0 as a mesh: a square |y|, |z| <= half of two triangles."""
+    import meshio
+    pts = [[0.0, -half, -half], [0.0, half, -half], [0.0, half, half], [0.0, -half, half]]
+    meshio.write(path, meshio.Mesh(pts, [("triangle", [[0, 1, 2], [0, 2, 3]])]), file_format="stl", binary=False)
+
+
+def impacts(p, particle, wall, dt, words_lines=None, speeds=SPEEDS, mesh=False):
     """Run one LIGGGHTS batch: one impact per speed, particle pairs (wall False) or onto
-    the wall plane x = 0. words_lines: (property lines, model words) instead of p's
-    model (hooke/hysteresis). Returns [dict(v, e, t_c, t_ov, delta_max, tunnelled)]."""
+    the wall plane x = 0 (a primitive wall, or with mesh a 2-triangle STL of the wall type).
+    words_lines: (property lines, (model, settings) words) instead of p's model
+    (hooke/hysteresis). Returns pair, [dict(v, e, t_c, t_ov, delta_max, tunnelled)]."""
     d, rho = particle
     pair = contacts.contact_pairs(p, [particle])[1 if wall else 0]
-    walls = "primitive type 2 xplane 0.0"
+    walls = "mesh n_meshes 1 meshes plane" if mesh else "primitive type 2 xplane 0.0"
     if words_lines is None:
         lines, wall_line = contacts.input_lines(p, [particle]), contacts.wall_fix(p, "wall", walls)
         t_end = contacts.overlap_time(pair)
@@ -50,7 +60,8 @@ def impacts(p, particle, wall, dt, words_lines=None, speeds=SPEEDS):
         lines = lines + [f"pair_style gran {model} {settings}", "pair_coeff * *"]
         wall_line = f"fix wall all wall/gran {model} {walls} {settings}"
         t_end = 3 * contacts.overlap_time(pair)
-    t0 = 5 * dt                             # free flight before the touch
+    t0 = 5.5 * dt       # free flight before the touch, mid-step (a touch exactly on a step
+                        # would give the dashpot a whole step of v dt at zero overlap or none)
     nsteps = int(math.ceil((t0 + 1.1 * t_end) / dt)) + 10
     spacing = 3 * d
     with tempfile.TemporaryDirectory() as tmp:
@@ -74,6 +85,10 @@ def impacts(p, particle, wall, dt, words_lines=None, speeds=SPEEDS):
                     f.write(f"set atom {ids[k][0]} vx {-v:.17g}\n")
                 else:
                     f.write(f"set atom {ids[k][0]} vx {v / 2:.17g}\nset atom {ids[k][1]} vx {-v / 2:.17g}\n")
+            if wall and mesh:
+                stl = os.path.join(tmp, "plane.stl")
+                write_square_stl(stl, spacing * len(speeds))
+                f.write(f"fix plane all mesh/surface file {stl} type 2 curvature 1e-6\n")
             if wall:
                 f.write(wall_line + "\n")
         reach = max(speeds) * nsteps * dt + 2 * d
@@ -94,7 +109,10 @@ def impacts(p, particle, wall, dt, words_lines=None, speeds=SPEEDS):
             force = b[2]
             v_after = b[1][-1] - a[1][-1]
             tunnelled = b[0][-1] < a[0][-1]
-        res.append(dict(v=v, tunnelled=tunnelled, **measure(delta, force, v_after, v, dt)))
+        r = measure(delta, force, v_after, v, dt)
+        if pair.model == "spring-dashpot":
+            r["t_c"] = r["t_ov"]        # the dashpot pulls in the last part: the contact ends at delta = 0
+        res.append(dict(v=v, tunnelled=tunnelled, **r))
     return pair, res
 
 
@@ -136,41 +154,48 @@ def measure(delta, force, v_after, v, dt):
 
 def record(model, name, pair, label, res, d):
     for r in res:
+        # a tunnelled impact: its measured overlap means nothing, the formula's is shown
+        dd = (contacts.max_overlap(pair, r["v"]) if r["tunnelled"] else r["delta_max"]) / d
         TABLE.append((model, name, "wall" if pair.wall else "pair", label, r["v"], r["e"], r["t_c"], r["t_ov"],
-                      r["delta_max"] / d, r["tunnelled"]))
+                      dd, r["tunnelled"]))
 
 
 def tearDownModule():
     print("\nmeasured head-on impacts (t_c: contact force; t_ov: overlap; delta_max/d)")
-    print(f"{'model':15s} {'particle':8s} {'pair':5s} {'dt':10s} {'v m/s':>6s} {'e':>8s} {'t_c s':>10s} "
+    print(f"{'model':18s} {'particle':8s} {'pair':5s} {'dt':10s} {'v m/s':>6s} {'e':>8s} {'t_c s':>10s} "
           f"{'t_ov s':>10s} {'dmax/d':>8s}")
     for m, n, pr, lab, v, e, tc, tov, dd, tun in TABLE:
-        tov_s = f"{tov:10.4g}" if tov is not None else f"{'-':>10s}"
-        print(f"{m:15s} {n:8s} {pr:5s} {lab:10s} {v:6.3g} {e:8.5f} {tc:10.4g} {tov_s} {dd:8.4f}"
-              + ("  TUNNELLED through the wall" if tun else ""))
+        tc_s, tov_s = (f"{x:10.4g}" if x is not None else f"{'-':>10s}" for x in (tc, tov))
+        if tun:
+            print(f"{m:18s} {n:8s} {pr:5s} {lab:10s} {v:6.3g}  TUNNELLED through the wall (left at {-e:.3f} v "
+                  f"beyond it; the formula's delta_max/d = {dd:.3f})")
+            continue
+        print(f"{m:18s} {n:8s} {pr:5s} {lab:10s} {v:6.3g} {e:8.5f} {tc_s} {tov_s} {dd:8.4f}")
 
 
 class WaltonBraun(unittest.TestCase):
     p = dict(contacts.DEFAULTS)
 
-    def check(self, name, wall, label):
+    def check(self, name, wall, label, mesh=False):
         d, rho = PARTICLES[name]
         pair = contacts.contact_pairs(self.p, [(d, rho)])[1 if wall else 0]
         if label == "t_c/100":
             dt, tol = contacts.contact_time(pair) / 100, TOL_RESOLVED
+        elif label == "guard":
+            dt, tol = contacts.check_time_step(0.0, [pair]), TOL_GUARD
         else:
             dt, tol = contacts.thesis_time_step(contacts.sphere_mass(d, rho), self.p["kn"], self.p["restitution"],
                                                 self.p["steps_per_collision"]), TOL_EQ31
-        pair, res = impacts(self.p, (d, rho), wall, dt)
-        record(self.p["contact_model"], name, pair, label, res, d)
+        pair, res = impacts(self.p, (d, rho), wall, dt, mesh=mesh)
+        record(self.p["contact_model"] + (" mesh" if mesh else ""), name, pair, label, res, d)
         for r in res:
             msg = f"{self.p['contact_model']} {name} {pair.name} v={r['v']} dt={dt:.3g}: {r}"
             if r["tunnelled"]:
                 # the overlap would exceed the radius: the particle's centre crosses the wall
                 self.assertTrue(wall and contacts.max_overlap(pair, r["v"]) > d / 2, msg)
                 continue
-            self.assertAlmostEqual(r["e"] / contacts.restitution(pair), 1, delta=tol["e"], msg=msg)
-            self.assertAlmostEqual(r["e"] / E if self.p["restitution"] == E else 1, 1, delta=tol["e"], msg=msg)
+            self.assertAlmostEqual(contacts.restitution(pair), E, places=12)
+            self.assertAlmostEqual(r["e"] / E, 1, delta=tol["e"], msg=msg)
             self.assertAlmostEqual(r["t_c"] / contacts.contact_time(pair), 1, delta=tol["t"], msg=msg)
             self.assertAlmostEqual(r["t_ov"] / contacts.overlap_time(pair), 1, delta=tol["t"], msg=msg)
             self.assertAlmostEqual(r["delta_max"] / contacts.max_overlap(pair, r["v"]), 1, delta=tol["delta"],
@@ -194,6 +219,147 @@ class WaltonBraun(unittest.TestCase):
         self.check("heavy", True, "eq. 3.1")
         # k_n = 2000 N/m is far too soft for a tip-speed impact of a heavy particle
         self.assertEqual([r["tunnelled"] for r in res], [False, False, False, True])
+
+    def test_mesh_wall(self):
+        """The chamber's walls are meshes: the same impacts on a 2-triangle STL."""
+        self.check("light", True, "t_c/100", mesh=True)
+        res = self.check("heavy", True, "t_c/100", mesh=True)
+        self.assertEqual([r["tunnelled"] for r in res], [False, False, False, True])
+
+
+class SpringDashpot(WaltonBraun):
+    """The linear spring-dashpot alternative, kn = 2000 N/m, eta from e = 0.85 per pair."""
+    p = {**contacts.DEFAULTS, "contact_model": "spring-dashpot"}
+
+    def test_light_pair(self):
+        self.check("light", False, "t_c/100")
+
+    def test_light_wall(self):
+        self.check("light", True, "t_c/100")
+        self.check("light", True, "eq. 3.1")
+
+    def test_heavy_pair(self):
+        self.check("heavy", False, "t_c/100")
+
+    def test_heavy_wall(self):
+        res = self.check("heavy", True, "t_c/100")
+        self.assertEqual([r["tunnelled"] for r in res], [False, False, False, True])
+
+
+class GuardLimit(WaltonBraun):
+    """Walton-Braun at the longest step the guard accepts (light particles)."""
+
+    def test_light_pair(self):
+        self.check("light", False, "guard")
+
+    def test_light_wall(self):
+        self.check("light", True, "guard")
+
+    test_heavy_pair = test_heavy_wall = test_mesh_wall = None
+
+
+class HookeHysteresis(unittest.TestCase):
+    """The mapping the issue asked for: hooke/hysteresis with kn = 2000 N/m from Young's
+    moduli, kn2kcMax = 1/e^2, kn2kc = 0, no damping. Its restitution follows Luding's
+    k2(delta_max) (contacts.hysteresis_restitution), not e = 0.85: with phiF small the contact
+    is elastic at k2Max (e -> 1); with delta* at the 50 m/s overlap e = 0.85 there only."""
+    p = dict(contacts.DEFAULTS)
+
+    def run_phi(self, wall, phi_f):
+        d, rho = PARTICLES["light"]
+        pair = contacts.contact_pairs(self.p, [(d, rho)])[1 if wall else 0]
+        lines, words = contacts.hysteresis_lines(self.p, (d, rho), 50.0, phi_f)
+        pair, res = impacts(self.p, (d, rho), wall, contacts.contact_time(pair) / 100, (lines, words))
+        record(f"hyst. phiF={phi_f:.2g}", "light", pair, "t_c/100", res, d)
+        for r in res:
+            msg = f"phiF {phi_f} {pair.name} v={r['v']}: {r}"
+            self.assertAlmostEqual(r["e"] / contacts.hysteresis_restitution(pair, r["v"], 1 / E ** 2, phi_f), 1,
+                                   delta=0.005, msg=msg)
+        return pair, res
+
+    def test_small_phi_is_elastic(self):
+        for wall in (False, True):
+            pair, res = self.run_phi(wall, 1e-5)
+            for r in res:
+                self.assertGreater(r["e"], 0.99)
+
+    def test_plastic_limit_at_tip_speed(self):
+        d, _ = PARTICLES["light"]
+        for wall in (False, True):
+            pair = contacts.contact_pairs(self.p, [PARTICLES["light"]])[1 if wall else 0]
+            K = 1 / E ** 2
+            phi_f = contacts.max_overlap(pair, 50.0) * (K - 1) / (K * 2 * pair.r_star)
+            pair, res = self.run_phi(wall, phi_f)
+            # below delta*, loading is at kn: the Young's moduli give kn = 2000 N/m
+            for r in res:
+                self.assertAlmostEqual(r["delta_max"] / contacts.max_overlap(pair, r["v"]), 1, delta=0.005)
+            self.assertAlmostEqual(res[-1]["e"], E, delta=0.02 * E)
+            self.assertGreater(res[1]["e"], 0.99)        # 1 m/s: almost elastic
+
+
+class Guard(unittest.TestCase):
+    def test_eq31_accepted_and_limit(self):
+        p = contacts.DEFAULTS
+        for name, (d, rho) in PARTICLES.items():
+            pairs = contacts.contact_pairs(p, [(d, rho)])
+            dt = contacts.thesis_time_step(contacts.sphere_mass(d, rho), p["kn"], p["restitution"],
+                                           p["steps_per_collision"])
+            limit = contacts.check_time_step(dt, pairs)
+            # eq. 3.1 is pi sqrt(m*/k2)/n of the particle pair: the guard's time over n
+            self.assertAlmostEqual(limit / dt, p["steps_per_collision"] / contacts.MIN_STEPS, places=9)
+            print(f"\n{name}: eq. 3.1 dt = {dt:.4g} s, guard limit {limit:.4g} s, "
+                  f"t_c pair {contacts.contact_time(pairs[0]):.4g} s ({contacts.contact_time(pairs[0]) / dt:.1f} "
+                  f"steps), wall {contacts.contact_time(pairs[1]):.4g} s ({contacts.contact_time(pairs[1]) / dt:.1f})")
+            with self.assertRaises(ParamError) as cm:
+                contacts.check_time_step(1.01 * limit, pairs)
+            msg = str(cm.exception)
+            self.assertIn(f"dt={1.01 * limit:.3g}: too long for the stiffest contact, 1-1", msg)
+            self.assertIn(f"accepted dt <= {limit:.3g} s", msg)
+
+    def test_stiffest_of_several_types(self):
+        p = {**contacts.DEFAULTS, "contact_model": "spring-dashpot"}
+        pairs = contacts.contact_pairs(p, [PARTICLES["heavy"], PARTICLES["light"]])
+        self.assertEqual([q.name for q in pairs], ["1-1", "1-2", "2-2", "1-wall", "2-wall"])
+        with self.assertRaises(ParamError) as cm:
+            contacts.check_time_step(2e-7, pairs)
+        self.assertIn("stiffest contact, 2-2", str(cm.exception))
+
+
+class Mapping(unittest.TestCase):
+    def test_params(self):
+        p = contacts.parse_params(["contact_model=spring-dashpot", "mu_wall=0.5"])
+        self.assertEqual((p["contact_model"], p["kn"], p["restitution"], p["mu"], p["mu_wall"],
+                          p["steps_per_collision"]), ("spring-dashpot", 2000.0, 0.85, 0.4, 0.5, 40))
+        with self.assertRaises(ParamError):
+            contacts.parse_params(["contact_model=hooke/hysteresis"])
+
+    def test_property_lines(self):
+        p = contacts.DEFAULTS
+        lines = contacts.property_lines(p, [PARTICLES["light"], PARTICLES["heavy"]])
+        byname = {l.split()[4]: l.split()[5:] for l in lines}
+        self.assertEqual(byname["LoadingStiffness"], ["peratomtypepair", "3"] + ["2000"] * 9)
+        self.assertEqual(byname["UnloadingStiffness"][2:], [f"{1 / 0.85 ** 2:.10g}"] * 9)
+        self.assertEqual(byname["coefficientRestitution"][2:], ["1"] * 9)      # no damping
+        self.assertEqual(byname["coefficientAdhesionStiffness"][2:], ["0"] * 9)
+        # types 1, 2 particles, 3 the walls: 0.4 between particles, 0.8 with a wall
+        self.assertEqual(byname["coefficientFriction"][2:], ["0.4", "0.4", "0.8", "0.4", "0.4", "0.8",
+                                                             "0.8", "0.8", "0.8"])
+        sd = contacts.property_lines({**p, "contact_model": "spring-dashpot"}, [PARTICLES["light"],
+                                                                                  PARTICLES["heavy"]])
+        g = [float(x) for x in {l.split()[4]: l.split()[7:] for l in sd}["gamman_abs"]]
+        self.assertEqual(g[1], g[3])                                      # symmetric
+        m1, m2 = (contacts.sphere_mass(*PARTICLES[k]) for k in ("light", "heavy"))
+        self.assertAlmostEqual(g[1] / contacts.damping(2000, m1 * m2 / (m1 + m2), 0.85), 1, places=8)
+        self.assertAlmostEqual(g[5] / contacts.damping(2000, m2, 0.85), 1, places=8)   # heavy-wall: m* = m
+        self.assertIn("wall/gran model edinburgh/stiffness tangential history mesh n_meshes 1 meshes w fixKc on",
+                      contacts.wall_fix(p, "walls", "mesh n_meshes 1 meshes w"))
+
+    def test_formulas(self):
+        for model in contacts.MODELS:
+            pair = contacts.Pair("1-1", model, 1e-9, 1e-5, 2000.0, 0.85, 0.4, False)
+            self.assertAlmostEqual(contacts.restitution(pair), 0.85, places=12)
+        pair = contacts.Pair("1-1", "walton-braun", 1e-9, 1e-5, 2000.0, 0.85, 0.4, False)
+        self.assertAlmostEqual(contacts.contact_time(pair), math.pi / 2 * math.sqrt(1e-9 / 2000) * 1.85, places=20)
 
 
 if __name__ == "__main__":
