@@ -12,7 +12,8 @@ Walton-Braun (thesis: loading k1 = kn, unloading k2 = k1/e^2, e = sqrt(k1/k2), n
 damping). Normal force of an overlap delta with maximum delta_max so far:
     loading (delta = delta_max):  F = k1 delta
     un-/reloading:                F = k2 (delta - delta_0),  delta_0 = delta_max (1 - k1/k2)
-    F = 0 below delta_0 (no tension; a new maximum is latched if a reloading passes the line)
+    below delta_0: F = 0 (no tension), and delta_max is lowered so that the unloading line
+    passes through the current overlap (a reload climbs at k2 from there)
 A head-on impact at speed v (reduced mass m*): delta_max = v sqrt(m*/k1); loading lasts
 (pi/2) sqrt(m*/k1), unloading e times that, t_c = (pi/2) sqrt(m*/k1) (1 + e); it leaves
 at e v. The force ends at delta_0 > 0: the surfaces still overlap, force-free, for another
@@ -30,17 +31,20 @@ is this force law exactly (src/normal_model_edinburgh_stiffness.h, fixKc branch)
         property check accepts 0.05 < e <= 1). e = 0.85 lives in UnloadingStiffness.
     limitForce on (the default): a negative force (below delta_0) is cut to 0.
     tangential history: kt = kn = k1, Coulomb limit mu |F_n| (coefficientFriction).
+With limitForce on, k_adh = 0 and e = 1 nothing else of the Edinburgh model acts.
 
 `hooke/hysteresis`, the model the issue named, cannot do this. Its unloading stiffness is
-Luding's (src/normal_model_hooke_hysteresis.h): k2 = k1 + (k2Max - k1) delta_max/delta*,
-delta* = k2Max/(k2Max - k1) phiF 2 R*, rising with the overlap reached, and beyond delta*
-the contact is elastic with k2Max (the loading itself follows k2Max there). Its restitution
-therefore depends on the impact speed: e^2 = 1/(1 + (K - 1) s) for s = delta_max/delta* <= 1
-and e^2 = 1 - (1 - 1/K)/s^2 beyond, K = kn2kcMax (`hysteresis_restitution`): 1/sqrt(K) at
-exactly one speed, towards 1 on both sides. "phiF small" makes the contact elastic (e -> 1).
-`hysteresis_lines` writes the mapping the issue asked for (kn from Young's moduli at a
-characteristic velocity, below) so that the test can show this; it is not a choice of
-`contact_model`.
+Luding's (src/normal_model_hooke_hysteresis.h; fix names coefficientMaxElasticStiffness =
+kn2kcMax = K, coefficientAdhesionStiffness = kn2kc, coefficientPlasticityDepth = phiF):
+k2 = k1 + (K k1 - k1) delta_max/delta*, delta* = K/(K - 1) phiF 2 R*, rising with the
+overlap reached; beyond delta* the contact is elastic with K k1 about delta* (the loading
+itself follows K k1 there). Its restitution therefore depends on the impact speed: with
+s = v sqrt(m*/k1)/delta*, e^2 = 1/(1 + (K - 1) s) for s <= 1, e^2 = 1 - (1 - 1/K)/s^2 beyond
+(`hysteresis_restitution`): 1/sqrt(K) at one speed only, towards 1 on both sides. The
+issue's "phiF small enough that k2 reaches k2Max at a negligible overlap" makes the contact
+elastic at K k1 (measured e = 0.9996-1.0000); a constant k2 is not reachable with any phiF.
+`hysteresis_lines` writes the issue's mapping (kn from per-type Young's moduli at a
+characteristic velocity) so that the test can show this; it is not a `contact_model`.
 
 Linear spring-dashpot alternative (`hooke/stiffness`, absolute damping, as dem/sector.py):
     F = kn delta + eta d(delta)/dt,  eta = 2 sqrt(kn m* / (1 + (pi/ln e)^2))
@@ -50,6 +54,11 @@ delta_max = (v/w0) exp(-zeta/sqrt(1 - zeta^2) atan(sqrt(1 - zeta^2)/zeta)), w0 =
 Properties kn, kt = kn, gamman_abs = eta (per pair: it depends on m*), gammat_abs = 0.
 
 m* = m_i m_j/(m_i + m_j) for two particles, m for a particle and a wall.
+
+kn = 2000 N/m is soft for the tip speed: delta_max = v sqrt(m*/k1) at 50 m/s is 0.25 d
+(75 um, 2500 kg/m3, pair), 0.35 d (same, wall), 0.81 d (400 um, 5000 kg/m3, pair) and
+1.14 d (same, wall): beyond d/2 the centre crosses a wall and the particle tunnels (primitive
+and mesh walls alike, tests/python/test_contacts.py).
 """
 import math
 import os
@@ -65,7 +74,7 @@ PARAMS = ParamSet("contacts", [
     Param("contact_model", "walton-braun", "-", "normal contact law (thesis: walton-braun)", choices=MODELS),
     Param("kn", 2000.0, "N/m", "normal stiffness of every pair (walton-braun: the loading stiffness k1)",
           (1e-3, 1e9)),
-    Param("restitution", 0.85, "-", "coefficient of restitution of every pair", (0.3, 1.0)),
+    Param("restitution", 0.85, "-", "coefficient of restitution of every pair", (0.05, 1.0)),
     Param("mu", 0.4, "-", "particle-particle friction coefficient", (0.0, 10.0)),
     Param("mu_wall", 0.8, "-", "particle-wall friction coefficient", (0.0, 10.0)),
     Param("steps_per_collision", 40, "-", "n of thesis eq. 3.1: dt = pi e sqrt(m/(2 kn)) / n", (10, 10000)),
@@ -177,11 +186,11 @@ def resolution_time(pair):
 # ---------------------------------------------------------------- time step
 
 def thesis_time_step(m, kn, e, n):
-    """Thesis eq. 3.1 as printed: dt = pi e sqrt(m/(2 kn)) / n, m the particle mass, n the
-    steps per collision. For two equal particles (m* = m/2) this is pi sqrt(m*/k2)/n, the
-    half period of the unloading spring over n; a particle-wall pair (m* = m) is sqrt(2)
-    longer, so it gets sqrt(2) n such steps (walton-braun e = 0.85: a pair's whole contact
-    t_c gets (1+e)/(2e) n = 1.09 n steps, a wall contact 1.54 n)."""
+    """Thesis eq. 3.1 as printed: dt = pi e sqrt(m/(2 kn)) / n, m the particle mass (with
+    several particle types, the lightest's), n the steps per collision. For two equal
+    particles (m* = m/2) this is pi sqrt(m*/k2)/n, the half period of the unloading spring
+    over n; a particle-wall pair (m* = m) is sqrt(2) longer. Walton-Braun at e = 0.85: a
+    pair's contact t_c gets (1+e)/(2e) n = 1.09 n steps, a wall contact 1.54 n."""
     return math.pi * e * math.sqrt(m / (2 * kn)) / n
 
 
@@ -231,36 +240,36 @@ def property_lines(p, particles):
     """`fix property/global` lines of a scene with particle types 1..n ([(d, rho), ...])
     and the walls type n+1. The wall-wall entries are never used (walls do not touch);
     they repeat the first particle-wall pair's."""
-    n = len(particles)
-    nt = n + 1
+    nt = len(particles) + 1
     pairs = {}
     for pr in contact_pairs(p, particles):
         a, b = pr.name.split("-")
         i, j = int(a), (nt if b == "wall" else int(b))
         pairs[(i, j)] = pairs[(j, i)] = pr
     pairs[(nt, nt)] = pairs[(1, nt)]
-    mu = "fix c_mu all property/global coefficientFriction peratomtypepair %d %s" % (
-        nt, _matrix(nt, lambda i, j: pairs[(i, j)].mu))
+
+    def matrix(fix_id, name, value):
+        return f"fix {fix_id} all property/global {name} peratomtypepair {nt} " + _matrix(
+            nt, lambda i, j: value(pairs[(i, j)]))
+
+    mu = matrix("c_mu", "coefficientFriction", lambda q: q.mu)
     if p["contact_model"] == "walton-braun":
         return [
-            f"fix c_k1 all property/global LoadingStiffness peratomtypepair {nt} "
-            + _matrix(nt, lambda i, j: pairs[(i, j)].kn),
-            f"fix c_k2 all property/global UnloadingStiffness peratomtypepair {nt} "
-            + _matrix(nt, lambda i, j: 1 / pairs[(i, j)].e ** 2),
-            f"fix c_kc all property/global coefficientAdhesionStiffness peratomtypepair {nt} " + _matrix(nt, lambda i, j: 0),
-            f"fix c_e all property/global coefficientRestitution peratomtypepair {nt} " + _matrix(nt, lambda i, j: 1),
-            f"fix c_f0 all property/global pullOffForce peratomtypepair {nt} " + _matrix(nt, lambda i, j: 0),
-            f"fix c_gs all property/global surfaceEnergy peratomtypepair {nt} " + _matrix(nt, lambda i, j: 0),
+            matrix("c_k1", "LoadingStiffness", lambda q: q.kn),
+            matrix("c_k2", "UnloadingStiffness", lambda q: unloading_stiffness(q) / q.kn),
+            matrix("c_kc", "coefficientAdhesionStiffness", lambda q: 0),
+            matrix("c_e", "coefficientRestitution", lambda q: 1),      # no viscous damping
+            matrix("c_f0", "pullOffForce", lambda q: 0),
+            matrix("c_gs", "surfaceEnergy", lambda q: 0),
             "fix c_dex all property/global overlapExponent scalar 1",
             "fix c_cex all property/global adhesionExponent scalar 1",
             mu,
         ]
     return [
-        f"fix c_kn all property/global kn peratomtypepair {nt} " + _matrix(nt, lambda i, j: pairs[(i, j)].kn),
-        f"fix c_kt all property/global kt peratomtypepair {nt} " + _matrix(nt, lambda i, j: pairs[(i, j)].kn),
-        f"fix c_gn all property/global gamman_abs peratomtypepair {nt} "
-        + _matrix(nt, lambda i, j: damping(pairs[(i, j)].kn, pairs[(i, j)].m_star, pairs[(i, j)].e)),
-        f"fix c_gt all property/global gammat_abs peratomtypepair {nt} " + _matrix(nt, lambda i, j: 0),
+        matrix("c_kn", "kn", lambda q: q.kn),
+        matrix("c_kt", "kt", lambda q: q.kn),
+        matrix("c_gn", "gamman_abs", lambda q: damping(q.kn, q.m_star, q.e)),
+        matrix("c_gt", "gammat_abs", lambda q: 0),
         mu,
     ]
 
