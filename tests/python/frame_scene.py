@@ -2,7 +2,8 @@
 dem/sector.py's unary bed (annular sector R1..R2, opening psi, pivot at the origin, symmetric
 about -y; 49 chords per arc, so the bottom of each arc is a flat facet), its particle-wall
 contact (hooke/stiffness, absolute damping) and a bed of discs on arcs from R2 inwards.
-Built here (meshio, numpy) so the tests do not depend on the scene's driver.
+Walls, bed and data file are the scene's own (dem/sector.py); the LIGGGHTS input is the
+test's.
 
 The LIGGGHTS input is tests/liggghts/in.frame_container; `frame=0` runs it in the lab with
 the walls turned by move/mesh riggle and fix gravity, `frame=1` with static walls, fix
@@ -10,14 +11,19 @@ frame/rotating (gravity in it) and the lab velocities converted to the frame, `f
 with the container standing still (settling)."""
 import math
 import os
+import sys
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 INPUT = os.path.join(ROOT, "tests", "liggghts", "in.frame_container")
+sys.path[:0] = [os.path.join(ROOT, "dem"), os.path.join(ROOT, "postprocess")]
+import sector  # noqa: E402
 
-# dem/sector.py's unary bed (SPEC.md section 5)
-UNARY = {"R1": 0.010, "R2": 0.030, "psi_deg": 60.0, "d": 0.4e-3, "kn_pp": 230.5, "eta_pp": 0.0013,
-         "kn_pw": 461.0, "eta_pw": 0.0027, "mu": 0.5, "density": 2500.0}
-NSEG = 49
+# dem/sector.py's unary bed (thesis table 7.1)
+_U = sector.BEDS["unary"]
+UNARY = {"R1": _U["R1"], "R2": _U["R2"], "psi_deg": _U["psi_deg"], "d": _U["types"][0]["d"],
+         "kn_pp": _U["pp"]["kn"][0][0], "eta_pp": _U["pp"]["eta"][0][0], "kn_pw": _U["pw"]["kn"][0],
+         "eta_pw": _U["pw"]["eta"][0], "mu": _U["pp"]["mu"], "density": 2500.0}
+NSEG = sector.WALL_SEGMENTS
 
 
 def polar_to_xy(r, phi):
@@ -44,27 +50,8 @@ def time_step(b, steps_per_contact=20):
 
 
 def write_walls_stl(path, b, zw, nseg=NSEG):
-    """The four walls as a strip extruded in z (|z| <= zw); radial walls cut into elements no
-    longer than the outer chords (LIGGGHTS' mesh binning dislikes long elements)."""
-    import meshio
-    import numpy as np
-    half = math.radians(b["psi_deg"]) / 2
-    pts, tris = [], []
-
-    def quad(a, c):
-        i = len(pts)
-        pts.extend([(a[0], a[1], -zw), (c[0], c[1], -zw), (c[0], c[1], zw), (a[0], a[1], zw)])
-        tris.extend([(i, i + 1, i + 2), (i, i + 2, i + 3)])
-    for R in (b["R1"], b["R2"]):
-        for k in range(nseg):
-            quad(polar_to_xy(R, -half + 2 * half * k / nseg), polar_to_xy(R, -half + 2 * half * (k + 1) / nseg))
-    n = max(2, int(math.ceil((b["R2"] - b["R1"]) / (2 * half * b["R2"] / nseg))))
-    for phi in (-half, half):
-        for k in range(n):
-            r0 = b["R1"] + (b["R2"] - b["R1"]) * k / n
-            r1 = b["R1"] + (b["R2"] - b["R1"]) * (k + 1) / n
-            quad(polar_to_xy(r0, phi), polar_to_xy(r1, phi))
-    meshio.write(path, meshio.Mesh(np.array(pts), [("triangle", np.array(tris))]), file_format="stl", binary=False)
+    """The four walls as a strip extruded in z (|z| <= zw): the scene's own (dem/sector.py)."""
+    sector.write_walls_stl(path, b, zw, nseg)
 
 
 def resting_disc(b, nseg=NSEG):
@@ -78,41 +65,18 @@ def resting_disc(b, nseg=NSEG):
 
 def bed(b, n, rng, v_init=100.0):
     """n discs on arcs from R2 inwards (rows centred on phi = 0), random velocities uniform in
-    +-v_init d per second: (x, y, vx, vy)."""
-    R1, R2, d = b["R1"], b["R2"], b["d"]
-    half = math.radians(b["psi_deg"]) / 2
-    gap = 1.02
-    out, r, first = [], R2, True
-    while len(out) < n:
-        r_c = r - d / 2 * gap if first else r - d * gap * math.sqrt(3) / 2
-        first = False
-        if r_c - d / 2 < R1:
-            raise ValueError("the discs do not fit in the container")
-        dphi = d * gap / r_c
-        phi_max = half - (d * gap / 2) / r_c
-        m = min(n - len(out), int(2 * phi_max / dphi) + 1)
-        for k in range(m):
-            x, y = polar_to_xy(r_c, (k - (m - 1) / 2) * dphi)
-            v = v_init * d
-            out.append((x, y, rng.uniform(-v, v), rng.uniform(-v, v)))
-        r = r_c
-    return out
+    +-v_init d per second, as dem/sector.py places its unary bed: (x, y, vx, vy)."""
+    p = sector.parse_params(["bed=unary", f"n_scale={n / sector.BEDS['unary']['types'][0]['n']!r}",
+                             f"v_init={v_init!r}", f"rho_p={b['density']!r}"])
+    parts = sector.initial_particles(p, sector.bed_setup(p), rng)
+    if len(parts) != n:
+        raise ValueError(f"{n} discs asked, {len(parts)} placed")
+    return [q[3:7] for q in parts]
 
 
 def write_data(path, parts, b, zw):
-    """parts: (x, y, vx, vy) or (x, y, vx, vy, wz) per disc."""
-    R2, d, rho = b["R2"], b["d"], rho2d(b)
-    with open(path, "w") as f:
-        f.write("drycoat frame/rotating container scene\n\n")
-        f.write(f"{len(parts)} atoms\n2 atom types\n\n")
-        f.write(f"{-1.2 * R2:.9g} {1.2 * R2:.9g} xlo xhi\n{-1.2 * R2:.9g} {0.5 * R2:.9g} ylo yhi\n"
-                f"{-zw:.9g} {zw:.9g} zlo zhi\n\nAtoms\n\n")
-        for i, q in enumerate(parts, 1):
-            f.write(f"{i} 1 {d:.9g} {rho:.9g} {q[0]:.17g} {q[1]:.17g} 0\n")
-        f.write("\nVelocities\n\n")
-        for i, q in enumerate(parts, 1):
-            wz = q[4] if len(q) > 4 else 0.0
-            f.write(f"{i} {q[2]:.17g} {q[3]:.17g} 0 0 0 {wz:.17g}\n")
+    """parts: (x, y, vx, vy) or (x, y, vx, vy, wz) per disc; one particle type."""
+    sector.write_data(path, [(1, b["d"], rho2d(b)) + tuple(q) for q in parts], {"R2": b["R2"], "types": [b]}, zw)
 
 
 def prepare(folder, b, parts):
