@@ -1,0 +1,365 @@
+#include "fix_contact_events.h"
+
+#include <liggghts/atom.h>
+#include <liggghts/comm.h>
+#include <liggghts/error.h>
+#include <liggghts/force.h>
+#include <liggghts/memory.h>
+#include <liggghts/modify.h>
+#include <liggghts/neigh_list.h>
+#include <liggghts/pair.h>
+#include <liggghts/update.h>
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+namespace {
+const char *kUsage = "fix ID group contact/events [walls WALL_ID ...] [initial skip|count]";
+constexpr int kMaxWalls = 32;   // one bit per wall in the per-atom state
+}  // namespace
+
+FixContactEvents::FixContactEvents(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) {
+  auto fail = [&](const std::string &m) { error->all(FLERR, ("fix contact/events: " + m).c_str()); };
+  if (!atom->radius_flag) fail("needs per-particle radius (atom_style granular/sphere)");
+  int iarg = 3;
+  bool walls_given = false;
+  while (iarg < narg) {
+    const std::string k = arg[iarg];
+    if (k == "walls") {
+      if (walls_given) fail("keyword walls given twice; list all wall fixes after one 'walls'");
+      walls_given = true;
+      ++iarg;
+      while (iarg < narg && std::strcmp(arg[iarg], "initial") != 0 && std::strcmp(arg[iarg], "walls") != 0)
+        wall_ids_.emplace_back(arg[iarg++]);
+      if (wall_ids_.empty()) fail("keyword walls needs at least one wall/gran fix ID");
+    } else if (k == "initial") {
+      if (iarg + 1 >= narg) fail("keyword initial needs skip or count");
+      const std::string v = arg[iarg + 1];
+      if (v != "skip" && v != "count") fail("initial '" + v + "': accepted values are skip, count");
+      initial_count_ = v == "count";
+      iarg += 2;
+    } else {
+      fail("unknown keyword '" + k + "'. Usage: " + kUsage);
+    }
+  }
+  if (static_cast<int>(wall_ids_.size()) > kMaxWalls)
+    fail("at most " + std::to_string(kMaxWalls) + " wall fixes (got " + std::to_string(wall_ids_.size()) + ")");
+  for (size_t a = 0; a < wall_ids_.size(); ++a)
+    for (size_t b = 0; b < a; ++b)
+      if (wall_ids_[a] == wall_ids_[b]) fail("wall fix " + wall_ids_[a] + " listed twice");
+  find_walls(true);
+
+  vector_flag = 1;
+  size_vector = 8;
+  global_freq = 1;
+  extvector = 0;   // counts, printed as they are (thermo_modify norm does not divide them)
+  peratom_flag = 1;
+  size_peratom_cols = 2;
+  peratom_freq = 1;
+  nevery = 1;
+  create_attribute = 1;   // a new atom starts with no partners and zero counts
+  atom->add_callback(0);
+  grow_arrays(atom->nmax);
+  for (int i = 0; i < atom->nlocal; ++i) set_arrays(i);
+}
+
+FixContactEvents::~FixContactEvents() {
+  atom->delete_callback(id, 0);
+  memory->destroy(counts_);
+}
+
+int FixContactEvents::setmask() { return END_OF_STEP; }
+
+// The walls must be wall/gran fixes with store_force yes: LIGGGHTS (fix_wall_gran.cpp,
+// post_create) then adds a fix property/atom with ID force_<wall ID>, a 3-vector per atom that
+// the wall zeroes in its post_force and into which it adds the force of each of its contacts.
+void FixContactEvents::find_walls(bool constructor) {
+  wall_force_fix_.clear();
+  for (const std::string &w : wall_ids_) {
+    const int iw = modify->find_fix(w.c_str());
+    if (iw < 0)
+      error->all(FLERR, ("fix contact/events: wall fix '" + w + "' not found" +
+                         (constructor ? " (define the wall fixes before contact/events)" : ""))
+                            .c_str());
+    if (std::strncmp(modify->fix[iw]->style, "wall/gran", 9) != 0)
+      error->all(FLERR, ("fix contact/events: fix " + w + " is a " + modify->fix[iw]->style +
+                         ", not a wall/gran fix")
+                            .c_str());
+    const std::string prop = "force_" + w;
+    const int ip = modify->find_fix(prop.c_str());
+    if (ip < 0 || std::strcmp(modify->fix[ip]->style, "property/atom") != 0 || !modify->fix[ip]->peratom_flag ||
+        modify->fix[ip]->size_peratom_cols != 3)
+      error->all(FLERR, ("fix contact/events: wall fix " + w +
+                         " does not store its per-atom force: add 'store_force yes' to it")
+                            .c_str());
+    wall_force_fix_.push_back(ip);
+  }
+}
+
+void FixContactEvents::init() {
+  find_walls(false);   // fix indices change when fixes are deleted
+  have_pairs_ = force->pair != nullptr;
+  if (have_pairs_ && std::strncmp(force->pair_style, "gran", 4) != 0)
+    error->all(FLERR, (std::string("fix contact/events: particle-particle contacts need pair_style gran (this "
+                                   "scene has pair_style ") +
+                       force->pair_style + ")")
+                          .c_str());
+  if (have_pairs_ && force->newton_pair)
+    error->all(FLERR, "fix contact/events: needs newton_pair off (as pair gran with tangential history does): "
+                      "with newton on a pair with a ghost atom is listed once, on one side only");
+}
+
+void FixContactEvents::setup(int) {
+  // at the first setup the state of the previous step does not exist: the contacts found now
+  // become it (they are events only with 'initial count'); later runs continue from the last step
+  if (!primed_) {
+    count(false);
+    primed_ = true;
+  }
+  reduce();
+  std::copy_n(global_, 8, run0_);
+  run_first_step_ = update->ntimestep;
+  fix_time_ = 0;
+  run_start_ = MPI_Wtime();
+  if (comm->me != 0) return;
+  std::string walls;
+  for (const std::string &w : wall_ids_) walls += (walls.empty() ? "" : " ") + w;
+  char buf[1024];
+  std::snprintf(buf, sizeof buf,
+                "fix contact/events: particle-particle contacts %s; particle-wall contacts with %s; "
+                "now %.0f pp and %.0f pw contacts (initial contacts %s)\n",
+                have_pairs_ ? "from pair gran's neighbour list" : "not counted (no pair style)",
+                walls.empty() ? "no wall fixes" : ("wall fixes " + walls + " (stored force non-zero)").c_str(),
+                global_[6], global_[7], initial_count_ ? "counted as events" : "not events");
+  if (screen) fputs(buf, screen);
+  if (logfile) fputs(buf, logfile);
+}
+
+void FixContactEvents::end_of_step() {
+  const double t0 = MPI_Wtime();
+  count(true);
+  fix_time_ += MPI_Wtime() - t0;
+}
+
+void FixContactEvents::widen(int kcap) {
+  std::vector<int> p(static_cast<size_t>(nmax_) * kcap, 0), c(static_cast<size_t>(nmax_) * kcap, 0);
+  for (int i = 0; i < nmax_; ++i)
+    for (int k = 0; k < kcap_; ++k) {
+      p[static_cast<size_t>(i) * kcap + k] = prev_tag_[static_cast<size_t>(i) * kcap_ + k];
+      c[static_cast<size_t>(i) * kcap + k] = cur_tag_[static_cast<size_t>(i) * kcap_ + k];
+    }
+  prev_tag_.swap(p);
+  cur_tag_.swap(c);
+  kcap_ = kcap;
+}
+
+// Atom a (local, in the group) touches the atom with tag other_tag now. Each contact is recorded
+// on both of its sides; a contact between two group atoms thus counts 1/2 at each.
+void FixContactEvents::add_partner(int a, int other_tag, bool other_in_group, double &now, double &fresh) {
+  if (cur_n_[a] == kcap_) widen(2 * kcap_);
+  const int *p = &prev_tag_[static_cast<size_t>(a) * kcap_];
+  const int np = prev_n_[a];
+  bool seen = false;
+  for (int k = 0; k < np; ++k)
+    if (p[k] == other_tag) {
+      seen = true;
+      break;
+    }
+  cur_tag_[static_cast<size_t>(a) * kcap_ + cur_n_[a]++] = other_tag;
+  const double w = other_in_group ? 0.5 : 1.0;
+  now += w;
+  if (!seen && counting_) {
+    fresh += w;
+    counts_[a][0] += 1;
+  }
+}
+
+void FixContactEvents::count(bool is_step) {
+  const int nlocal = atom->nlocal;
+  const int *mask = atom->mask, *tag = atom->tag;
+  double **x = atom->x;
+  const double *radius = atom->radius;
+  std::fill(cur_n_.begin(), cur_n_.begin() + nlocal, 0);
+  double pp_now = 0, pp_new = 0, pw_now = 0, pw_new = 0;
+  counting_ = is_step || initial_count_;   // the first setup's contacts are events only with initial count
+
+  NeighList *list = have_pairs_ ? force->pair->list : nullptr;
+  if (list) {
+    const int inum = list->inum;
+    const int *ilist = list->ilist, *numneigh = list->numneigh;
+    int **firstneigh = list->firstneigh;
+    for (int ii = 0; ii < inum; ++ii) {
+      const int i = ilist[ii];
+      if (i >= nlocal) continue;
+      const bool gi = mask[i] & groupbit;
+      const double xi = x[i][0], yi = x[i][1], zi = x[i][2], ri = radius[i];
+      const int *jlist = firstneigh[i];
+      const int jnum = numneigh[i];
+      for (int jj = 0; jj < jnum; ++jj) {
+        const int j = jlist[jj] & NEIGHMASK;
+        const double dx = xi - x[j][0], dy = yi - x[j][1], dz = zi - x[j][2];
+        const double rs = ri + radius[j];
+        if (dx * dx + dy * dy + dz * dz >= rs * rs) continue;   // pair gran's contact test
+        const bool gj = mask[j] & groupbit;
+        if (!gi && !gj) continue;
+        if (tag[i] == tag[j]) continue;   // an atom's own periodic image
+        // newton off: a pair of two owned atoms is listed once (record both sides); a pair with
+        // a ghost is listed by each owner (record the owned side; the other listing does the rest)
+        if (gi) add_partner(i, tag[j], gj, pp_now, pp_new);
+        if (gj && j < nlocal) add_partner(j, tag[i], gi, pp_now, pp_new);
+      }
+    }
+  }
+  // walls: one pass per wall over its force array (streamed), then the bits per atom. A force
+  // is "non-zero" if any component has a bit set other than the sign (-0.0 is zero)
+  const int nwalls = static_cast<int>(wall_force_fix_.size());
+  if (nwalls > 0) {
+    std::fill(wall_on_.begin(), wall_on_.begin() + nlocal, 0u);
+    for (int k = 0; k < nwalls; ++k) {
+      double **f = modify->fix[wall_force_fix_[k]]->array_atom;
+      const std::uint32_t bit = 1u << k;
+      for (int i = 0; i < nlocal; ++i) {
+        std::uint64_t b[3];
+        std::memcpy(b, f[i], sizeof b);
+        if ((b[0] | b[1] | b[2]) & ~(std::uint64_t{1} << 63)) wall_on_[i] |= bit;
+      }
+    }
+  }
+  int most = max_partners_;
+  for (int i = 0; i < nlocal; ++i) {
+    if (!(mask[i] & groupbit)) {
+      prev_wall_[i] = 0;
+      continue;
+    }
+    most = std::max(most, cur_n_[i]);
+    if (nwalls == 0) continue;
+    const std::uint32_t on = wall_on_[i];
+    const std::uint32_t fresh = counting_ ? on & ~prev_wall_[i] : 0u;
+    prev_wall_[i] = on;
+    if (!on) continue;
+    int n_on = 0, n_new = 0;
+    for (int k = 0; k < nwalls; ++k) {
+      n_on += (on >> k) & 1u;
+      n_new += (fresh >> k) & 1u;
+    }
+    pw_now += n_on;
+    pw_new += n_new;
+    counts_[i][1] += n_new;
+  }
+  max_partners_ = most;
+  prev_tag_.swap(cur_tag_);
+  prev_n_.swap(cur_n_);
+  local_[0] = pp_new;
+  local_[1] = pw_new;
+  local_[2] += pp_new;
+  local_[3] += pw_new;
+  if (is_step) {
+    local_[4] += pp_now;
+    local_[5] += pw_now;
+  }
+  local_[6] = pp_now;
+  local_[7] = pw_now;
+  reduced_ = false;
+}
+
+// Each rank counts the contacts of the atoms it owns (a contact with an atom of another rank
+// counts 1/2 on each, as between two owned atoms): the totals are sums over the ranks.
+void FixContactEvents::reduce() {
+  if (reduced_) return;
+  MPI_Allreduce(local_, global_, 8, MPI_DOUBLE, MPI_SUM, world);
+  reduced_ = true;
+}
+
+double FixContactEvents::compute_vector(int n) {
+  reduce();
+  return n >= 0 && n < 8 ? global_[n] : 0.0;
+}
+
+void FixContactEvents::post_run() {
+  reduce();
+  double ngroup = 0;
+  for (int i = 0; i < atom->nlocal; ++i)
+    if (atom->mask[i] & groupbit) ngroup += 1;
+  double sum_in[1] = {ngroup}, sum_out[1];
+  MPI_Allreduce(sum_in, sum_out, 1, MPI_DOUBLE, MPI_SUM, world);
+  double max_in[2] = {static_cast<double>(max_partners_), fix_time_}, max_out[2];
+  MPI_Allreduce(max_in, max_out, 2, MPI_DOUBLE, MPI_MAX, world);
+  if (comm->me != 0) return;
+  const double *g = global_;
+  const double steps = static_cast<double>(update->ntimestep - run_first_step_);
+  const double epp = g[2] - run0_[2], epw = g[3] - run0_[3];
+  const double cpp = g[4] - run0_[4], cpw = g[5] - run0_[5];
+  const double elapsed = MPI_Wtime() - run_start_;
+  char buf[1024];
+  std::snprintf(buf, sizeof buf,
+                "fix contact/events summary: %.0f steps, %.0f particles in the group; particle-particle: %.0f "
+                "events (%.0f since the fix was defined), %.0f contact-steps, %.4g steps per contact; "
+                "particle-wall: %.0f events (%.0f), %.0f contact-steps, %.4g steps per contact; up to %.0f "
+                "partners of one particle; time in the fix %.4g s of %.4g s (%.3g %%, slowest rank)\n",
+                steps, sum_out[0], epp, g[2], cpp, epp > 0 ? cpp / epp : 0.0, epw, g[3], cpw,
+                epw > 0 ? cpw / epw : 0.0, max_out[0], max_out[1], elapsed,
+                elapsed > 0 ? 100.0 * max_out[1] / elapsed : 0.0);
+  if (screen) fputs(buf, screen);
+  if (logfile) fputs(buf, logfile);
+}
+
+void FixContactEvents::grow_arrays(int nmax) {
+  if (nmax <= nmax_) return;
+  memory->grow(counts_, nmax, 2, "contact/events:counts");
+  for (int i = nmax_; i < nmax; ++i) counts_[i][0] = counts_[i][1] = 0;
+  array_atom = counts_;
+  prev_tag_.resize(static_cast<size_t>(nmax) * kcap_, 0);
+  cur_tag_.resize(static_cast<size_t>(nmax) * kcap_, 0);
+  prev_n_.resize(nmax, 0);
+  cur_n_.resize(nmax, 0);
+  prev_wall_.resize(nmax, 0);
+  wall_on_.resize(nmax, 0);
+  nmax_ = nmax;
+}
+
+void FixContactEvents::copy_arrays(int i, int j, int) {
+  counts_[j][0] = counts_[i][0];
+  counts_[j][1] = counts_[i][1];
+  prev_n_[j] = prev_n_[i];
+  prev_wall_[j] = prev_wall_[i];
+  std::copy_n(&prev_tag_[static_cast<size_t>(i) * kcap_], prev_n_[i], &prev_tag_[static_cast<size_t>(j) * kcap_]);
+}
+
+void FixContactEvents::set_arrays(int i) {
+  counts_[i][0] = counts_[i][1] = 0;
+  prev_n_[i] = 0;
+  prev_wall_[i] = 0;
+}
+
+int FixContactEvents::pack_exchange(int i, double *buf) {
+  int m = 0;
+  buf[m++] = counts_[i][0];
+  buf[m++] = counts_[i][1];
+  buf[m++] = prev_wall_[i];
+  buf[m++] = prev_n_[i];
+  for (int k = 0; k < prev_n_[i]; ++k) buf[m++] = prev_tag_[static_cast<size_t>(i) * kcap_ + k];
+  return m;
+}
+
+int FixContactEvents::unpack_exchange(int nlocal, double *buf) {
+  int m = 0;
+  counts_[nlocal][0] = buf[m++];
+  counts_[nlocal][1] = buf[m++];
+  prev_wall_[nlocal] = static_cast<std::uint32_t>(buf[m++]);
+  const int n = static_cast<int>(buf[m++]);
+  if (n > kcap_) widen(std::max(n, 2 * kcap_));
+  prev_n_[nlocal] = n;
+  for (int k = 0; k < n; ++k) prev_tag_[static_cast<size_t>(nlocal) * kcap_ + k] = static_cast<int>(buf[m++]);
+  return m;
+}
+
+double FixContactEvents::memory_usage() {
+  return static_cast<double>(nmax_) * (2 * sizeof(double) + (2 * kcap_ + 2) * sizeof(int) + sizeof(std::uint32_t));
+}
