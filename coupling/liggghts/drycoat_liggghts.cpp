@@ -2,7 +2,7 @@
 //
 //   mpirun -np N drycoat-liggghts -in in.script [-var name value] [-log file] ...
 //
-// It is LIGGGHTS' own main() plus one step: adding "air/drag", "frame/rotating" and
+// It is LIGGGHTS' own main() plus one step: adding "air/drag", "frame/rotating", "exit/zone" and
 // "contact/events" to the fix registry
 // (Modify::fix_map). That registry is private; a pointer to it is obtained through an
 // explicit template instantiation, where C++ ([temp.explicit]/12) allows naming
@@ -17,6 +17,7 @@
 
 #include "fix_air_drag.h"
 #include "fix_contact_events.h"
+#include "fix_exit_zone.h"
 #include "fix_frame_rotating.h"
 
 namespace {
@@ -44,6 +45,7 @@ int main(int argc, char **argv) {
   auto &fix_map = *(lmp->modify->*fix_map_member(FixMapTag{}));
   fix_map["air/drag"] = &make_fix<LAMMPS_NS::FixAirDrag>;
   fix_map["frame/rotating"] = &make_fix<LAMMPS_NS::FixFrameRotating>;
+  fix_map["exit/zone"] = &make_fix<LAMMPS_NS::FixExitZone>;
   fix_map["contact/events"] = &make_fix<LAMMPS_NS::FixContactEvents>;
   lmp->input->file();
   delete lmp;

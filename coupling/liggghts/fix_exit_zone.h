@@ -1,0 +1,60 @@
+// drycoat: LIGGGHTS fix exit/zone -- the exit of the reduced hybridizer model (thesis ch. 5):
+// a particle that touches an arc of the outer (casing) cylinder leaves the chamber and comes
+// back at a random point on the outer surface of the inner cylinder (the return through the
+// recirculation pipe); the re-entries are counted.
+// Documentation: coupling/liggghts/fix_exit_zone.md
+//
+//   fix ID group exit/zone outer R_OUT arc PHI1_DEG PHI2_DEG inner R_IN zrange Z0 Z1
+//       [frame_omega W] [seed N] [skin S] [gap G] [attempts N]
+//
+// Axis z through the origin. Touches: sqrt(x^2 + y^2) > R_OUT - r - S; lab angle
+// phi = atan2(y, x) + W t inside [PHI1, PHI2] (counter-clockwise). Re-entry at radius
+// R_IN + r + G, a uniform random angle and z in [Z0 + r + G, Z1 - r - G], not overlapping any
+// particle (distance > r + r_j + G), lab velocity and spin zero (v = -W e_z x x, w = -W e_z in
+// a frame turning at W, at the end of the step). Done in post_integrate, with a forced
+// reneighbouring the same step.
+#pragma once
+#include <liggghts/fix.h>
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+namespace LAMMPS_NS {
+
+class FixExitZone : public Fix {
+ public:
+  FixExitZone(class LAMMPS *, int, char **);
+  ~FixExitZone() override;
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void post_integrate() override;
+  void post_run() override;
+  double compute_vector(int) override;
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  double memory_usage() override;
+
+ private:
+  double r_out_ = 0, r_in_ = 0, phi1_deg_ = 0, phi2_deg_ = 0, z0_ = 0, z1_ = 0;
+  double omega_ = 0, skin_ = 0, gap_ = -1;   // gap < 0: 1 % of each particle's radius
+  long long seed_ = 1;
+  int attempts_ = 1000;
+  bool two_d_ = false;
+  std::mt19937_64 rng_;
+  double *count_ = nullptr;   // per atom: re-entries (vector_atom)
+  int nmax_ = 0;
+  double n_step_ = 0, n_cum_ = 0, run_n0_ = 0;
+  bigint run_first_step_ = 0;
+  double fix_time_ = 0, run_start_ = 0, max_attempts_used_ = 0;
+
+  bool in_arc(double x, double y, double t) const;
+  double uniform();   // [0, 1), 53 random bits: the same sequence on every platform for a seed
+  void place(int i);
+};
+
+}  // namespace LAMMPS_NS
