@@ -139,7 +139,7 @@ FixExitZone::FixExitZone(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg
   peratom_freq = 1;
   force_reneighbor = 1;   // a move is followed by a reneighbouring at the same step
   next_reneighbor = -1;
-  time_depend = 1;        // with frame_omega the arc follows the simulation clock
+  time_depend = omega_ != 0;   // the arc follows the simulation clock: reset_timestep would move it
   create_attribute = 1;
   restart_pbc = 1;
   atom->add_callback(0);

@@ -398,6 +398,13 @@ class ExitZone(unittest.TestCase):
         self.assertLess(drift, 1e-3 * D)
         self.assertIn("lab angle = frame angle + 165.347 rad/s * t", r.stdout)
 
+    def test_reset_timestep_only_without_frame(self):
+        extra = [("run             ${nsteps}\n", "run             ${nsteps}\nreset_timestep  0\n")]
+        self.assertEqual(self.run_exit(nsteps=10, check=False, extra=extra).returncode, 0)
+        r = self.run_exit(nsteps=10, omega=5.0, check=False, extra=extra)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("Cannot reset timestep with a time-dependent fix defined", r.stdout + r.stderr)
+
     def test_no_room_stops_the_run(self):
         # a ring of 60 spheres around the hub at z = 0 and a zrange that allows z = 0 only: no room
         ring = [(0.0106 * math.cos(a), 0.0106 * math.sin(a), 0.0, 0.0, 0.0)
