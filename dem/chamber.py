@@ -186,7 +186,7 @@ set             group all diameter {p['d_p']:.9g} density {p['rho_p']:.9g}
 fix             integr all nve/sphere
 {drag}{thermo}
 thermo          {every}
-thermo_modify   lost error
+thermo_modify   lost error flush yes
 dump            out all custom {every} dump.chamber id x y z vx vy vz
 dump_modify     out sort id
 run             {nsteps}

@@ -8,9 +8,16 @@ import time
 PROGRESS_EVERY_S = 10.0
 
 
-def mpirun(nprocs, exe, script, log="log.liggghts"):
-    return ["stdbuf", "-o0", "mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-np",
-            str(nprocs), exe, "-in", script, "-log", log]
+def mpirun(nprocs, exe, script, log="log.liggghts", core=None):
+    """The command that runs LIGGGHTS. Ranks are bound to cores: unbound, a LIGGGHTS run
+    beside other jobs ran 4x slower here (29.2 vs 6.9 s, the same input; the scheduler
+    moves it between cores). core (or $DRYCOAT_CORE): the first core to use, so that
+    concurrent runs (fcrit's jobs) take one core each."""
+    core = os.environ.get("DRYCOAT_CORE") if core is None else core
+    bind = ["--bind-to", "core"] + (["--cpu-set", ",".join(str(int(core) + k) for k in range(nprocs))]
+                                    if core not in (None, "") else [])
+    return ["stdbuf", "-o0", "mpirun", "--allow-run-as-root"] + bind + ["-np", str(nprocs), exe, "-in", script,
+                                                                        "-log", log]
 
 
 def last_step(log_path):

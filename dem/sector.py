@@ -370,7 +370,7 @@ def phase_input(p, b, dt, phase, nsteps, dump_every, theta0, restart_every, star
     body.append("compute         ke all ke\n")
     body.append("thermo_style    custom step time atoms c_ke cpu\n")
     body.append(f"thermo          {max(100, min(10000, nsteps // 100))}\n")
-    body.append("thermo_modify   lost error norm no\n")
+    body.append("thermo_modify   lost error norm no flush yes\n")
     append = " append yes" if resume_file else ""
     if phase == "settle":
         body.append(f"dump            settled all custom {max(1, nsteps)} settled.dump id type radius mass x y vx vy omegaz\n"
@@ -510,6 +510,16 @@ def main(argv=None):
     os.makedirs(a.out, exist_ok=True)
     if a.force:
         os.environ["DRYCOAT_FRESH"] = "1"
+    done = os.path.join(a.out, "sector.json")
+    if os.path.exists(done) and os.environ.get("DRYCOAT_FRESH") != "1" and not a.dry_run:
+        try:
+            finished = json.load(open(done))
+        except ValueError:
+            finished = {}
+        if finished.get("params") == p and finished.get("exit_code") == 0 and \
+                os.path.exists(os.path.join(a.out, "dump.sector" if finished.get("n_osc") else "settled.dump")):
+            print(f"sector: {a.out} holds this run, finished; nothing to do (--force redoes it)")
+            return 0
     # a run of other parameters in this folder is not continued: it is redone
     prev = os.path.join(a.out, "sector-params.json")
     if os.path.exists(prev) and json.load(open(prev)) != p:

@@ -37,7 +37,8 @@ def env():
 
 
 def mpirun_prefix(nprocs):
-    return ["mpirun", "--allow-run-as-root", "--oversubscribe", "--bind-to", "none", "-np", str(nprocs)]
+    """Ranks bound to cores (nprocs is at most the cores: the air stage's check)."""
+    return ["mpirun", "--allow-run-as-root", "--bind-to", "core", "-np", str(nprocs)]
 
 
 def progress(msg):

@@ -61,14 +61,18 @@ def run_many(jobs, tasks):
         while pending and len(running) < jobs:
             out, args = pending.pop(0)
             rec = os.path.join(out, "sector.json")
-            if os.path.exists(os.path.join(out, "report", "summary.json")) and \
-                    json.load(open(rec))["params"] == sector.parse_params(args):
+            if os.path.exists(rec) and json.load(open(rec)).get("params") == sector.parse_params(args) and \
+                    json.load(open(rec)).get("exit_code") == 0:
                 codes[out] = 0          # already computed with these parameters: reuse
                 continue
             log = open(out + ".log", "w")
+            # each concurrent run on a core of its own (a free slot's core)
+            busy = {slot for _, _, slot in running.values()}
+            slot = min(set(range(jobs)) - busy)
+            env = dict(os.environ, DRYCOAT_CORE=str(slot % (os.cpu_count() or 1)))
             running[out] = (subprocess.Popen([PY, os.path.join(ROOT, "dem/sector.py"), "--out", out] + args,
-                                             stdout=log, stderr=subprocess.STDOUT), log)
-        for out, (proc, log) in list(running.items()):
+                                             stdout=log, stderr=subprocess.STDOUT, env=env), log, slot)
+        for out, (proc, log, _) in list(running.items()):
             if proc.poll() is not None:
                 log.close()
                 codes[out] = proc.returncode
@@ -78,7 +82,7 @@ def run_many(jobs, tasks):
             state = []
             for out in running:
                 lines = [l for l in open(out + ".log", errors="replace") if l.startswith("progress:")]
-                state.append(f"{os.path.basename(out)}: " + (lines[-1][len("progress: dem:"):].strip().split(",")[0]
+                state.append(f"{os.path.basename(out)}: " + (lines[-1][len("progress:"):].strip().split(",")[0]
                                                              if lines else "starting"))
             print(f"progress: {len(codes)} of {len(tasks)} runs done; " + "; ".join(state), flush=True)
         time.sleep(0.5)

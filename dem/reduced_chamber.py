@@ -1,0 +1,354 @@
+#!/usr/bin/python3
+"""The thesis' reduced hybridizer model for the DEM (ch. 3, table 3.1; PHYSICS.md section 4):
+an axial slab (periodic front/back) between an inner cylinder (0.015 m) and the outer
+casing (0.075 m), 6 blades each made of three overlapping cylinders along the radius,
+gravity -y, and an exit zone on the casing: a particle that touches it leaves and
+re-enters on the inner cylinder (the return through the recirculation pipe).
+
+frame=rotor (default): the scene runs in the frame turning with the rotor (fix
+frame/rotating omega constant W: centrifugal, Coriolis, Euler and gyroscopic terms, gravity
+turning at -W). The blades and the inner cylinder stand still there; the casing is a
+static mesh whose surface moves at -W (fix mesh/surface surface_ang_vel); the exit arc
+turns at -W. No mesh moves. frame=lab: the blades and the inner cylinder are a mesh turned
+by move/mesh rotate, the casing stands still -- the reference for the rotor frame.
+
+Contacts: dem/contacts.py (the thesis' Walton-Braun spring or the spring-dashpot), the
+walls one atom type; time step from thesis eq. 3.1 with the guard of contacts.py.
+
+Usage: reduced_chamber.py --out DIR [particles=light n=1000 rpm=5000 t_end=0.01 ...]
+Writes walls (rotor.stl, casing.stl), initial.data, in.chamber, dump.chamber, chamber.json.
+"""
+import argparse
+import json
+import math
+import os
+import random
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path[:0] = [HERE, os.path.join(ROOT, "postprocess")]
+from params import Param, ParamError, ParamSet  # noqa: E402
+import contacts  # noqa: E402
+import liggghts_run  # noqa: E402
+
+DRIVER = os.path.join(os.environ.get("DRYCOAT_BUILD", os.path.join(ROOT, "build")), "coupling", "liggghts",
+                      "drycoat-liggghts")
+# thesis text (table 3.1 says "radius" and 3.5 g/cc): light magnesium, heavy titanium
+PARTICLE_SETS = {"light": (75e-6, 2500.0), "heavy": (400e-6, 5000.0)}
+L = (1e-4, 10.0)
+PARAMS = ParamSet("dem", [
+    Param("particles", "light", "-", "particle set: light (75 um, 2500 kg/m3) or heavy (400 um, 5000 kg/m3)",
+          choices=tuple(PARTICLE_SETS)),
+    Param("n", 1000, "-", "number of particles (thesis 500-1500)", (1, 200000)),
+    Param("rpm", 5000.0, "rpm", "rotor speed (positive: about +z)", (100.0, 20000.0)),
+    Param("t_end", 0.005, "s", "simulated time (thesis 1-2 s)", (1e-6, 100.0)),
+    Param("frame", "rotor", "-", "rotor: static walls in the rotor's frame (fix frame/rotating); lab: the rotor "
+          "mesh turns", choices=("rotor", "lab")),
+    Param("walls", "mesh", "-", "rotor frame: blades and inner cylinder as exact cylinders (primitive) or as "
+          "the lab frame's tessellated mesh, static (mesh)", choices=("primitive", "mesh")),
+    Param("outer_radius", 0.075, "m", "casing radius (table 3.1)", L),
+    Param("inner_radius", 0.015, "m", "inner cylinder radius (table 3.1)", L),
+    Param("depth", 0.004, "m", "axial length of the periodic slab", L),
+    Param("n_blades", 6, "-", "number of blades", (1, 24)),
+    Param("blade_tip_gap", 0.003, "m", "gap between the blade tips and the casing", L),
+    Param("blade_cylinder_radius", -1.0, "m", "radius of the three cylinders of a blade (-1: each overlapping the "
+          "next by a third of its diameter over the span)", (-1.0, 10.0)),
+    Param("exit_from_deg", 80.0, "deg", "exit arc on the casing, from (lab angle about +z from +x)", (-360.0, 360.0)),
+    Param("exit_to_deg", 100.0, "deg", "exit arc on the casing, to (lab angle)", (-360.0, 360.0)),
+    Param("v_init", 1.0, "m/s", "half range of the random start velocities (zero net momentum)", (0.0, 1000.0)),
+    Param("seed", 1, "-", "random seed of the start", (1, 2 ** 31 - 1)),
+    Param("dumps", 50, "-", "particle dumps over the run", (1, 100000)),
+])
+DEFAULTS = PARAMS.defaults()
+
+
+def omega(p):
+    return 2 * math.pi * p["rpm"] / 60
+
+
+def cylinder_radius(p):
+    """The blade cylinders' radius: given, or the one at which three cylinders from the
+    inner cylinder to the tip overlap by a third of their diameter (centres 4/3 r apart):
+    r = 3 (r_tip - R_inner) / 14."""
+    if p["blade_cylinder_radius"] > 0:
+        return p["blade_cylinder_radius"]
+    return 3 * (p["outer_radius"] - p["blade_tip_gap"] - p["inner_radius"]) / 14
+
+
+def blade_cylinders(p):
+    """(x, y) of the three overlapping cylinders of each blade at t = 0: blade k along the
+    angle 2 pi k / n, cylinders centred from the inner cylinder to the tip, each
+    overlapping the next by a third of its diameter (thesis: 'three overlapping
+    cylinders along the radius')."""
+    rb = cylinder_radius(p)
+    r_tip = p["outer_radius"] - p["blade_tip_gap"]
+    r0, r1 = p["inner_radius"] + rb, r_tip - rb          # first and last centre
+    out = []
+    for k in range(p["n_blades"]):
+        a = 2 * math.pi * k / p["n_blades"]
+        for j in range(3):
+            r = r0 + (r1 - r0) * j / 2
+            out.append((r * math.cos(a), r * math.sin(a)))
+    return out
+
+
+def check(p):
+    """Geometry that can be built and a time step the contacts resolve."""
+    rb, Ri, Ro = cylinder_radius(p), p["inner_radius"], p["outer_radius"]
+    d = PARTICLE_SETS[p["particles"]][0]
+    if Ri >= Ro - 4 * d:
+        raise ParamError(f"inner_radius={Ri}: must be below outer_radius={Ro} by more than 4 particle diameters")
+    r_tip = Ro - p["blade_tip_gap"]
+    if not Ri + 2 * rb < r_tip:
+        raise ParamError(f"blade_cylinder_radius={rb}: the blade (inner_radius + 2 x radius .. tip at "
+                         f"{r_tip:.4g} m) does not fit; lower it or blade_tip_gap")
+    spacing = (r_tip - Ri - 2 * rb) / 2
+    if spacing > 4 * rb / 3 * 1.000001:
+        raise ParamError(f"blade_cylinder_radius={rb}: three cylinders of this radius do not overlap over the "
+                         f"span (centres {spacing:.4g} m apart); at least {0.75 * spacing:.4g} m")
+    if p["blade_tip_gap"] < 2 * d:
+        raise ParamError(f"blade_tip_gap={p['blade_tip_gap']}: at least two particle diameters ({2 * d:.3g} m)")
+    if p["depth"] < 2 * d:
+        raise ParamError(f"depth={p['depth']}: at least two particle diameters ({2 * d:.3g} m)")
+    if not p["exit_from_deg"] < p["exit_to_deg"] <= p["exit_from_deg"] + 360:
+        raise ParamError(f"exit_to_deg={p['exit_to_deg']}: must lie in (exit_from_deg, exit_from_deg + 360]")
+    # the particles fit: a third of the free area's random packing
+    free = math.pi * (Ro ** 2 - Ri ** 2) - 3 * p["n_blades"] * math.pi * rb ** 2
+    cap = int(0.3 * free * p["depth"] / (math.pi * d ** 3 / 6 * 1.9))
+    if p["n"] > cap:
+        raise ParamError(f"n={p['n']}: {p['n']} particles of {d:.3g} m do not fit the chamber's slab at the start "
+                         f"(room for about {cap}); lower n or raise depth")
+    c = contacts.PARAMS.defaults() | {k: p[k] for k in contacts.PARAMS.names() if k in p}
+    dt = time_step(p, c)
+    pairs = contacts.contact_pairs(c, [PARTICLE_SETS[p["particles"]]])
+    contacts.check_time_step(dt, pairs)
+    ratio, v = tip_overlap(p, c)
+    if ratio > 0.5:
+        wall = [q for q in pairs if q.wall][0]
+        kn_min = wall.m_star * (v / (0.5 * d)) ** 2 if c["contact_model"] == "walton-braun" else None
+        raise ParamError(f"kn={c['kn']:g}: a {d * 1e6:.0f} um particle meeting the casing at {v:.1f} m/s (the "
+                         f"rotor's speed there) would overlap it by {ratio:.2f} d, beyond d/2, and pass through "
+                         "the wall" + (f"; kn >= {kn_min:.0f} N/m keeps it below d/2" if kn_min else "")
+                         + " (the thesis' 2000 N/m is soft for heavy particles at tip speed)")
+    return p
+
+
+def tip_overlap(p, c):
+    """(largest overlap / d, speed): a head-on impact on a wall at the casing's speed in the
+    rotor frame, W R_out, the fastest wall contact of the scene."""
+    d, rho = PARTICLE_SETS[p["particles"]]
+    wall = [q for q in contacts.contact_pairs(c, [(d, rho)]) if q.wall][0]
+    v = omega(p) * p["outer_radius"]
+    return contacts.max_overlap(wall, v) / d, v
+
+
+def time_step(p, c):
+    d, rho = PARTICLE_SETS[p["particles"]]
+    return contacts.thesis_time_step(contacts.sphere_mass(d, rho), c["kn"], c["restitution"], c["steps_per_collision"])
+
+
+def cylinder_strip(cx, cy, r, z0, z1, nseg, outward=True):
+    """Triangles of a cylinder's side (axis z) from z0 to z1: (points, triangles)."""
+    pts, tris = [], []
+    for k in range(nseg):
+        a0, a1 = 2 * math.pi * k / nseg, 2 * math.pi * (k + 1) / nseg
+        i = len(pts)
+        pts += [(cx + r * math.cos(a0), cy + r * math.sin(a0), z0), (cx + r * math.cos(a1), cy + r * math.sin(a1), z0),
+                (cx + r * math.cos(a1), cy + r * math.sin(a1), z1), (cx + r * math.cos(a0), cy + r * math.sin(a0), z1)]
+        tris += [(i, i + 1, i + 2), (i, i + 2, i + 3)] if outward else [(i, i + 2, i + 1), (i, i + 3, i + 2)]
+    return pts, tris
+
+
+def write_walls(out, p):
+    """rotor.stl (inner cylinder + blade cylinders) and casing.stl, spanning the slab's
+    depth exactly (the periodic box's z range): LIGGGHTS keeps a mesh of the full
+    periodic length. Chords short against the particles' paths: 64 segments on the inner
+    cylinder, 48 per blade cylinder (chords 26 um off the 12 mm cylinders), 180 on the casing."""
+    import meshio
+    import numpy as np
+    D = p["depth"]
+    parts = [cylinder_strip(0, 0, p["inner_radius"], 0, D, 48)]
+    parts += [cylinder_strip(x, y, cylinder_radius(p), 0, D, 24) for x, y in blade_cylinders(p)]
+    for name, pieces in (("rotor", parts), ("casing", [cylinder_strip(0, 0, p["outer_radius"], 0, D, 180, False)])):
+        pts, tris = [], []
+        for q, t in pieces:
+            off = len(pts)
+            pts += q
+            tris += [(a + off, b + off, c + off) for a, b, c in t]
+        meshio.write(os.path.join(out, f"{name}.stl"), meshio.Mesh(np.array(pts), [("triangle", np.array(tris))]),
+                     file_format="stl", binary=False)
+
+
+def start_state(p, rng):
+    """Random positions in the slab without overlaps (particles, walls), random velocities
+    uniform in +-v_init with the mean removed (zero net momentum), no spin. Lab frame,
+    t = 0 (the frames coincide)."""
+    d, _ = PARTICLE_SETS[p["particles"]]
+    r = d / 2
+    Ri, Ro, D = p["inner_radius"], p["outer_radius"], p["depth"]
+    blades = blade_cylinders(p)
+    rb = cylinder_radius(p)
+    h = 1.05 * d
+    cells, pts = {}, []
+    tries = 0
+    while len(pts) < p["n"]:
+        tries += 1
+        if tries > 2000 * p["n"]:
+            raise ParamError(f"n={p['n']}: could place only {len(pts)} particles without overlaps")
+        rr = math.sqrt(rng.uniform((Ri + 1.05 * r) ** 2, (Ro - 1.05 * r) ** 2))
+        a = rng.uniform(0, 2 * math.pi)
+        x, y, z = rr * math.cos(a), rr * math.sin(a), rng.uniform(0, D)
+        if any((x - bx) ** 2 + (y - by) ** 2 < (rb + 1.05 * r) ** 2 for bx, by in blades):
+            continue
+        key = (int(x // h), int(y // h), int(z // h))
+        nz = max(1, int(D // h))
+        near = []
+        for i in (-1, 0, 1):
+            for j in (-1, 0, 1):
+                for k in (-1, 0, 1):
+                    near += cells.get((key[0] + i, key[1] + j, (key[2] + k) % nz), [])
+        ok = True
+        for (qx, qy, qz) in near:
+            dz = abs(z - qz)
+            dz = min(dz, D - dz)                       # periodic in z
+            if (x - qx) ** 2 + (y - qy) ** 2 + dz ** 2 < h * h:
+                ok = False
+                break
+        if ok:
+            pts.append((x, y, z))
+            cells.setdefault((key[0], key[1], key[2] % nz), []).append((x, y, z))
+    v = [[rng.uniform(-p["v_init"], p["v_init"]) for _ in range(3)] for _ in pts]
+    mean = [sum(c[i] for c in v) / len(v) for i in range(3)]
+    v = [[c[i] - mean[i] for i in range(3)] for c in v]
+    return pts, v
+
+
+def write_data(path, p, pts, v):
+    """The start state as a LIGGGHTS data file. In the rotor frame the velocities are
+    relative to it: v - W x r, spin -W (the particles do not spin in the lab)."""
+    d, rho = PARTICLE_SETS[p["particles"]]
+    w = omega(p) if p["frame"] == "rotor" else 0.0
+    R = 1.05 * p["outer_radius"]
+    with open(path, "w") as f:
+        f.write(f"drycoat reduced hybridizer start\n\n{len(pts)} atoms\n2 atom types\n\n"
+                f"{-R:.9g} {R:.9g} xlo xhi\n{-R:.9g} {R:.9g} ylo yhi\n0 {p['depth']:.9g} zlo zhi\n\nAtoms\n\n")
+        for i, (x, y, z) in enumerate(pts, 1):
+            f.write(f"{i} 1 {d:.9g} {rho:.9g} {x:.15g} {y:.15g} {z:.15g}\n")
+        f.write("\nVelocities\n\n")
+        for i, ((x, y, _), (vx, vy, vz)) in enumerate(zip(pts, v), 1):
+            f.write(f"{i} {vx + w * y:.15g} {vy - w * x:.15g} {vz:.15g} 0 0 {-w:.15g}\n")
+
+
+def input_script(p, c, dt, nsteps, every):
+    """The LIGGGHTS input. Walls are wall/gran fixes with store_force (fix contact/events
+    tells particle-wall contacts by the stored force): the casing (a mesh, its surface
+    moving at -W in the rotor frame, still in the lab), and the rotor: in the rotor frame
+    one primitive cylinder per blade cylinder and the inner cylinder (walls=primitive) or
+    the static rotor mesh (walls=mesh); in the lab the rotor mesh turned by move/mesh."""
+    d, rho = PARTICLE_SETS[p["particles"]]
+    W = omega(p)
+    rotor_frame = p["frame"] == "rotor"
+
+    def wall(fid, walls):      # store_force before the model's settings (LIGGGHTS' keyword order)
+        return contacts.wall_fix(c, fid, walls + " store_force yes")
+    lines = [f"# drycoat reduced hybridizer (thesis ch. 3), frame {p['frame']}, written by dem/reduced_chamber.py",
+             "atom_style      granular", "atom_modify     map array sort 0 0", "boundary        f f p",
+             "newton          off", "communicate     single vel yes", "units           si",
+             # skin: at tens of m/s past the casing a particle crosses a small skin in ~10^2
+             # steps, and rebuilding the mesh neighbour lists dominates; 2 mm (measured:
+             # 159 builds and 59 % of the time at 0.15 mm, 23 builds and < 1 % at 1 mm)
+             "read_data       initial.data", f"neighbor        {max(2 * d, 0.002):.6g} bin",
+             "neigh_modify    delay 0"]
+    lines += contacts.input_lines(c, [(d, rho)])
+    lines.append(f"timestep        {dt:.9g}")
+    walls = []
+    if rotor_frame:
+        lines.append(f"fix             casing all mesh/surface file casing.stl type 2 surface_ang_vel origin 0 0 0 "
+                     f"axis 0 0 1 omega {-W:.12g}")
+        if p["walls"] == "primitive":
+            lines.append(wall("w_casing", "mesh n_meshes 1 meshes casing"))
+            walls.append("w_casing")
+            lines.append(wall("w_inner", f"primitive type 2 zcylinder {p['inner_radius']:.12g} 0 0"))
+            walls.append("w_inner")
+            rb = cylinder_radius(p)
+            for k, (x, y) in enumerate(blade_cylinders(p)):
+                lines.append(wall(f"w_blade{k}", f"primitive type 2 zcylinder {rb:.12g} {x:.12g} {y:.12g}"))
+                walls.append(f"w_blade{k}")
+        else:                  # LIGGGHTS takes one mesh wall fix: casing and rotor together
+            lines.append("fix             rotor all mesh/surface file rotor.stl type 2")
+            lines.append(wall("w_mesh", "mesh n_meshes 2 meshes casing rotor"))
+            walls.append("w_mesh")
+        lines += ["fix             integr all nve/sphere",
+                  f"fix             frame all frame/rotating omega constant {W:.12g} gravity 9.81 0 -1 0"]
+    else:
+        lines += ["fix             grav all gravity 9.81 vector 0 -1 0",
+                  "fix             casing all mesh/surface file casing.stl type 2",
+                  "fix             rotor all mesh/surface file rotor.stl type 2",
+                  wall("w_mesh", "mesh n_meshes 2 meshes casing rotor"),
+                  f"fix             spin all move/mesh mesh rotor rotate origin 0 0 0 axis 0 0 1 period {2 * math.pi / W:.12g}",
+                  "fix             integr all nve/sphere"]
+        walls += ["w_mesh"]
+    lines += [f"fix             exit all exit/zone outer {p['outer_radius']:.12g} arc {p['exit_from_deg']:.9g} "
+              f"{p['exit_to_deg']:.9g} inner {p['inner_radius']:.12g} zrange 0 {p['depth']:.12g} "
+              f"frame_omega {W if rotor_frame else 0.0:.12g} seed {p['seed']}",
+              f"fix             events all contact/events walls {' '.join(walls)}",
+              "compute         ke all ke",
+              "thermo_style    custom step time atoms c_ke f_exit[2] f_events[3] f_events[4] f_events[7] f_events[8] cpu",
+              f"thermo          {max(100, min(10000, nsteps // 100))}", "thermo_modify   lost error norm no flush yes",
+              f"dump            out all custom {every} dump.chamber id type radius mass x y z vx vy vz "
+              "omegax omegay omegaz f_events[1] f_events[2] f_exit",
+              "dump_modify     out sort id", f"run             {nsteps}"]
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("params", nargs="*")
+    a = ap.parse_args(argv)
+    mine = [x for x in a.params if x.partition("=")[0] in PARAMS]
+    theirs = [x for x in a.params if x.partition("=")[0] not in PARAMS]
+    try:
+        p = PARAMS.parse(mine)
+        c = contacts.PARAMS.parse(theirs)
+        check(dict(p, **c))
+    except ParamError as e:
+        print(f"reduced_chamber: {e}", file=sys.stderr)
+        return 2
+    os.makedirs(a.out, exist_ok=True)
+    dt = time_step(p, c)
+    nsteps = max(1, int(round(p["t_end"] / dt)))
+    every = max(1, nsteps // p["dumps"])
+    write_walls(a.out, p)
+    pts, v = start_state(p, random.Random(p["seed"]))
+    write_data(os.path.join(a.out, "initial.data"), p, pts, v)
+    with open(os.path.join(a.out, "in.chamber"), "w") as f:
+        f.write(input_script(p, c, dt, nsteps, every))
+    d = PARTICLE_SETS[p["particles"]][0]
+    ov, vc = tip_overlap(p, c)
+    print(f"reduced_chamber: {p['n']} {p['particles']} particles ({d:.3g} m), {p['rpm']:g} rpm, frame {p['frame']}, "
+          f"dt = {dt:.3g} s (thesis eq. 3.1, n = {c['steps_per_collision']}), {nsteps} steps; an impact on a wall at "
+          f"{vc:.1f} m/s overlaps by {ov:.3f} d", flush=True)
+    exe = DRIVER
+    rc, wall, out = liggghts_run.run(liggghts_run.mpirun(1, exe, "in.chamber"), a.out, [nsteps], p["n"], dt,
+                                     label="dem")
+    log = open(os.path.join(a.out, "log.liggghts"), errors="replace").read()
+    loops = [float(l.split()[3]) for l in log.splitlines() if l.startswith("Loop time of")]
+    rec = {"params": p, "contacts": c, "dt": dt, "nsteps": nsteps, "dump_every": every, "wall_s": wall,
+           "loop_s": loops, "omega_rad_per_s": omega(p), "exit_code": rc,
+           "particle_steps_per_s": p["n"] * nsteps / sum(loops) if loops and sum(loops) > 0 else None,
+           "blade_cylinders": blade_cylinders(p), "blade_cylinder_radius": cylinder_radius(p),
+           "tip_speed_overlap_over_d": tip_overlap(p, c)[0], "casing_speed_m_per_s": tip_overlap(p, c)[1]}
+    json.dump(rec, open(os.path.join(a.out, "chamber.json"), "w"), indent=1)
+    if rc != 0 or "ERROR" in log:
+        err = [l for l in (log + out).splitlines() if "ERROR" in l][:3]
+        print(f"reduced_chamber: LIGGGHTS failed (exit {rc}): {' '.join(err)}; see {a.out}/log.liggghts",
+              file=sys.stderr)
+        return 3
+    print(f"reduced_chamber: done in {wall:.0f} s ({rec['particle_steps_per_s']:.3g} particle-steps/s)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

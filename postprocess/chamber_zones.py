@@ -1,0 +1,220 @@
+#!/usr/bin/python3
+"""Diagnostics of the reduced hybridizer DEM (dem/reduced_chamber.py; thesis 3.4-3.5, 5.2;
+PHYSICS.md section 4):
+
+  zones        N concentric annuli of equal volume between the inner cylinder and the
+               casing (thesis: 7), each at least a particle diameter wide; a particle
+               that straddles the circle r_k is split by the spherical cap beyond it:
+               with a = l - r_k (l: its centre's distance from the axis), the part on the
+               far side of the circle from the centre has V(a) = 2 pi r^3/3 - pi a (r^2 - a^2/3)
+               (|a| < r; the circle taken as a plane), so a particle is counted in both
+               zones with volume fractions V(a)/V_p and 1 - V(a)/V_p
+  per zone and dump interval: number density (particles / m^3), rotational kinetic energy
+               density E_r = (1/2V_k) sum I (w_x^2 + w_y^2 + (w_z - W)^2), I = (2/5) m r^2,
+               the spin relative to the rotor (the thesis prints w_z^2 - W^2); kinetic
+               granular pressure P_kin = (1/3V_k) sum m |v - <v>_k|^2, <v>_k the zone's mean
+               velocity (the contact virial needs the pair forces: not in the dumps)
+  regions      number density in Inner / Middle / Blade: thirds of the blade span (the
+               thesis separates them by the air-velocity profile; there is no air here)
+  collisions   contact events (a contact that begins: fix contact/events) particle-particle
+               and particle-wall, cumulative over time, per particle and per second; and
+               contact-steps (a contact lasting n steps counts n) separately -- "collisions
+               per particle" in drycoat are events
+  exit         re-entries through the exit zone (fix exit/zone) over time
+
+Writes zones.csv, regions.csv, collisions.csv, summary.json and zones.png, collisions.png.
+Usage: chamber_zones.py RUN_DIR --out DIR [--zones 7]
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from liggghts_dump import DumpError, read_dump  # noqa: E402
+from particle_series import ParticleSeries  # noqa: E402
+
+
+def zone_radii(r_in, r_out, n):
+    """Boundaries r_0 = r_in < r_1 < ... < r_n = r_out of n annuli of equal area (equal
+    volume in the axial slab): r_k^2 = r_in^2 + k (r_out^2 - r_in^2) / n."""
+    return [math.sqrt(r_in ** 2 + k * (r_out ** 2 - r_in ** 2) / n) for k in range(n + 1)]
+
+
+def cap_fraction(a, r):
+    """V(a) / (4/3 pi r^3), V(a) = 2 pi r^3/3 - pi a (r^2 - a^2/3): the volume fraction of a
+    sphere of radius r on the far side of a plane at distance a from its centre (a > 0:
+    the small cap beyond the plane; a < 0: the plane passes the centre's other side and
+    the fraction exceeds one half; a <= -r: 1, a >= r: 0)."""
+    a = np.clip(a, -r, r)
+    return (2 * np.pi * r ** 3 / 3 - np.pi * a * (r ** 2 - a ** 2 / 3)) / (4 * np.pi * r ** 3 / 3)
+
+
+def zone_weights(l, rad, radii):
+    """(n_particles, n_zones) volume fractions of each particle in each zone: a particle
+    whose sphere crosses a boundary r_k gives the cap beyond it to the zone on the other
+    side (the circle taken as a plane; a particle larger than a zone is split the same way
+    at each boundary it crosses)."""
+    n = len(radii) - 1
+    w = np.zeros((len(l), n))
+    # fraction of each particle inside radius r_k: the cap beyond r_k seen from outside
+    inside = np.empty((len(l), n + 1))
+    for k, rk in enumerate(radii):
+        a = l - rk                       # > 0: centre outside the circle
+        inside[:, k] = cap_fraction(a, rad)   # the part on the far (inner) side of r_k
+    # inside[:, k] with a < -r is 1 (whole sphere inside), a > r gives 0
+    for k in range(n):
+        w[:, k] = inside[:, k + 1] - inside[:, k]
+    return np.clip(w, 0.0, 1.0)
+
+
+def analyse(run, out, n_zones=7):
+    rec = json.load(open(os.path.join(run, "chamber.json")))
+    p = rec["params"]
+    W = rec["omega_rad_per_s"]
+    frames = read_dump(os.path.join(run, "dump.chamber"))
+    os.makedirs(out, exist_ok=True)
+    r_in, r_out, D = p["inner_radius"], p["outer_radius"], p["depth"]
+    d = 2 * frames[0][1]["radius"][0]
+    radii = zone_radii(r_in, r_out, n_zones)
+    narrow = min(b - a for a, b in zip(radii, radii[1:]))
+    if narrow < d:
+        raise ValueError(f"zones={n_zones}: the narrowest zone ({narrow:.3g} m) is below a particle diameter "
+                         f"({d:.3g} m); use fewer zones")
+    vol = [np.pi * (b * b - a * a) * D for a, b in zip(radii, radii[1:])]
+    span = r_out - p["blade_tip_gap"] - r_in
+    region_edges = [r_in + span / 3, r_in + 2 * span / 3]
+    dt = rec["dt"]
+    zrows, rrows, crows = [], [], []
+    lab_spin = 0.0 if p["frame"] == "rotor" else W      # the rotor's spin, subtracted from w_z
+    series = ParticleSeries(os.path.join(out, "particles"))
+    for step, fr in frames:
+        t = step * dt
+        l = np.hypot(fr["x"], fr["y"])
+        rad, m = fr["radius"], fr["mass"]
+        wgt = zone_weights(l, rad, radii)
+        inertia = 0.4 * m * rad ** 2
+        erot = 0.5 * inertia * (fr["omegax"] ** 2 + fr["omegay"] ** 2 + (fr["omegaz"] - lab_spin) ** 2)
+        v = np.column_stack([fr["vx"], fr["vy"], fr["vz"]])
+        for k in range(n_zones):
+            wk = wgt[:, k]
+            nk = wk.sum()
+            vbar = (wk * m) @ v / max((wk * m).sum(), 1e-300)
+            pk = (wk * m) @ ((v - vbar) ** 2).sum(axis=1) / (3 * vol[k])
+            zrows.append({"t": t, "zone": k + 1, "r_lo": radii[k], "r_hi": radii[k + 1], "particles": nk,
+                          "number_density": nk / vol[k], "rot_energy_density": (wk @ erot) / vol[k],
+                          "kinetic_pressure": pk})
+        reg = np.digitize(l, region_edges)
+        rrows.append({"t": t, "n": len(l), "inner": int((reg == 0).sum()), "middle": int((reg == 1).sum()),
+                      "blade": int((reg == 2).sum())})
+        pp = fr.get("f_events[1]")
+        pw = fr.get("f_events[2]")
+        if pp is not None:
+            crows.append({"t": t, "pp_events": float(pp.sum() / 2), "pw_events": float(pw.sum()),
+                          "reentries": float(fr["f_exit"].sum()) if "f_exit" in fr else 0.0})
+        series.add(t, np.column_stack([fr["x"], fr["y"], fr["z"]]),
+                   {"velocity": v, "speed": np.linalg.norm(v, axis=1), "id": fr["id"].astype(float),
+                    "radius": rad})
+    series.close()
+    # contact-steps and totals from the fix's summary line (the whole run)
+    log = open(os.path.join(run, "log.liggghts"), errors="replace").read()
+    summary = {"particles": p["particles"], "n": p["n"], "rpm": p["rpm"], "frame": p["frame"],
+               "t_end": frames[-1][0] * dt, "zones": n_zones, "zone_radii_m": radii, "dt": dt,
+               "particle_steps_per_s": rec.get("particle_steps_per_s")}
+    for line in log.splitlines():
+        if line.startswith("fix contact/events summary:"):
+            import re
+            m = re.search(r"particle-particle: (\d+) events.*?, (\d+) contact-steps.*particle-wall: (\d+) events"
+                          r".*?, (\d+) contact-steps", line)
+            if m:
+                summary.update(pp_events=int(m.group(1)), pp_contact_steps=int(m.group(2)),
+                               pw_events=int(m.group(3)), pw_contact_steps=int(m.group(4)))
+        if line.startswith("fix exit/zone summary:"):
+            summary["reentries"] = int(line.split(":")[1].split()[0])
+    T = summary["t_end"]
+    if "pp_events" in summary and T > 0:
+        summary["pp_events_per_particle_per_s"] = summary["pp_events"] * 2 / p["n"] / T
+        summary["pw_events_per_particle_per_s"] = summary["pw_events"] / p["n"] / T
+    last = [r for r in zrows if r["t"] == zrows[-1]["t"]]
+    summary["number_density_last"] = [r["number_density"] for r in last]
+    summary["regions_last"] = rrows[-1]
+    summary["blade_region_share_last"] = rrows[-1]["blade"] / max(rrows[-1]["n"], 1)
+    n0, n1 = len(frames[0][1]["x"]), len(frames[-1][1]["x"])
+    summary["lost"] = n0 - n1
+    for name, rows in (("zones", zrows), ("regions", rrows), ("collisions", crows)):
+        if rows:
+            with open(os.path.join(out, f"{name}.csv"), "w", newline="") as f:
+                w = csv.DictWriter(f, fieldnames=list(rows[0]))
+                w.writeheader()
+                w.writerows(rows)
+    json.dump(summary, open(os.path.join(out, "summary.json"), "w"), indent=1)
+    plots(zrows, rrows, crows, out, n_zones, p)
+    return summary
+
+
+def plots(zrows, rrows, crows, out, n_zones, p):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(1, 3, figsize=(14, 4))
+    for k in range(1, n_zones + 1):
+        rows = [r for r in zrows if r["zone"] == k]
+        ax[0].plot([r["t"] for r in rows], [r["number_density"] for r in rows], label=f"zone {k}")
+        ax[1].semilogy([r["t"] for r in rows], [max(r["rot_energy_density"], 1e-12) for r in rows])
+        ax[2].semilogy([r["t"] for r in rows], [max(r["kinetic_pressure"], 1e-12) for r in rows])
+    ax[0].set_ylabel("number density (1/m³)")
+    ax[1].set_ylabel("rotational energy density (J/m³)")
+    ax[2].set_ylabel("kinetic granular pressure (Pa)")
+    for a in ax:
+        a.set_xlabel("t (s)")
+    ax[0].legend(fontsize=6)
+    fig.suptitle(f"reduced hybridizer, {p['n']} {p['particles']} particles, {p['rpm']:g} rpm: equal-volume zones "
+                 "(1 = innermost)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "zones.png"), dpi=100)
+    plt.close(fig)
+    if crows:
+        fig, ax = plt.subplots(figsize=(5.5, 4))
+        t = [r["t"] for r in crows]
+        ax.plot(t, [r["pp_events"] for r in crows], label="particle-particle events")
+        ax.plot(t, [r["pw_events"] for r in crows], label="particle-wall events")
+        ax.plot(t, [r["reentries"] for r in crows], label="exit-zone re-entries")
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel("cumulative count")
+        ax.legend(fontsize=7)
+        fig.tight_layout()
+        fig.savefig(os.path.join(out, "collisions.png"), dpi=100)
+        plt.close(fig)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("run")
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--zones", type=int, default=7)
+    a = ap.parse_args(argv)
+    try:
+        s = analyse(a.run, a.out, a.zones)
+    except DumpError as e:
+        print(f"chamber_zones: FAILED: {e}", file=sys.stderr)
+        return 3
+    except (OSError, KeyError) as e:
+        print(f"chamber_zones: FAILED: {os.path.join(a.run, 'chamber.json')}: {e}", file=sys.stderr)
+        return 3
+    except ValueError as e:
+        print(f"chamber_zones: {e}", file=sys.stderr)
+        return 2
+    if s["lost"]:
+        print(f"chamber_zones: FAILED: {s['lost']} particles lost", file=sys.stderr)
+        return 3
+    print("chamber_zones: " + ", ".join(f"{k}={v:.4g}" if isinstance(v, float) else f"{k}={v}" for k, v in s.items()
+                                        if not isinstance(v, (list, dict))))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

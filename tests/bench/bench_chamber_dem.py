@@ -1,0 +1,45 @@
+#!/usr/bin/python3
+"""The reduced hybridizer DEM in the rotor frame (static walls, fix frame/rotating)
+against the lab frame (the rotor mesh turned by move/mesh rotate): the same particles,
+start and steps, run one after the other in this invocation on one core; prints the
+particle-steps per second of each, the ratio, and where the time goes (LIGGGHTS' timer
+breakdown). Goal: rotor frame >= 10x the lab frame and >= 5 M particle-steps/s per core.
+
+Usage: bench_chamber_dem.py [n=1000 particles=light t_end=0.0005 ...]"""
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+
+
+def run(args):
+    with tempfile.TemporaryDirectory() as d:
+        subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "dem/reduced_chamber.py"), "--out", d] + args,
+                       check=True, stdout=subprocess.DEVNULL)
+        rec = json.load(open(os.path.join(d, "chamber.json")))
+        log = open(os.path.join(d, "log.liggghts")).read()
+    parts = dict(re.findall(r"^(Pair|Neigh|Comm|Outpt|Other)\s+time \(%\) = \S+ \((\S+)\)", log, re.M))
+    return rec, parts
+
+
+def main():
+    args = sys.argv[1:] or ["n=1000", "particles=light", "t_end=0.0005"]
+    res = {}
+    for frame, extra in (("lab", ["frame=lab"]), ("rotor", ["frame=rotor"])):
+        res[frame] = run(args + extra)
+    rec = res["lab"][0]
+    print(f"reduced hybridizer, {rec['params']['n']} {rec['params']['particles']} particles, "
+          f"{rec['params']['rpm']:g} rpm, {rec['nsteps']} steps of {rec['dt']:.3g} s, one core")
+    for frame, (r, parts) in res.items():
+        print(f"  {frame:5s} frame: {r['particle_steps_per_s'] / 1e6:6.2f} M particle-steps/s; time: "
+              + ", ".join(f"{k} {float(v):.0f} %" for k, v in parts.items()))
+    ratio = res["rotor"][0]["particle_steps_per_s"] / res["lab"][0]["particle_steps_per_s"]
+    print(f"  rotor / lab: {ratio:.2f}  (goal >= 10, and >= 5 M particle-steps/s)")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,123 @@
+"""The reduced hybridizer DEM (dem/reduced_chamber.py, postprocess/chamber_zones.py):
+equal-volume zones and the spherical-cap split against a direct volume count, the
+scene's checks, and one particle struck by a blade in the rotor frame against the same
+particle in the lab frame with the rotor mesh turning."""
+import json
+import math
+import os
+import random
+import tempfile
+import unittest
+
+import numpy as np
+
+from common import ROOT, liggghts
+
+import chamber_zones as cz
+import contacts
+import reduced_chamber as rc
+from params import ParamError
+
+
+class Zones(unittest.TestCase):
+    def test_equal_volumes(self):
+        r = cz.zone_radii(0.015, 0.075, 7)
+        areas = [math.pi * (b * b - a * a) for a, b in zip(r, r[1:])]
+        for a in areas:
+            self.assertAlmostEqual(a / areas[0], 1.0, places=12)
+        self.assertAlmostEqual(sum(areas), math.pi * (0.075 ** 2 - 0.015 ** 2), places=12)
+
+    def test_cap_split_against_a_volume_count(self):
+        # a sphere straddling the circle r_k (a cylinder of radius r_k about z): the share
+        # inside, counted with random points in the sphere, against the cap formula (which
+        # takes the circle as a plane: exact as r / r_k -> 0)
+        rng = np.random.default_rng(5)
+        rs, rk = 0.2e-3, 0.03
+        pts = rng.uniform(-1, 1, (400000, 3))
+        pts = pts[(pts ** 2).sum(axis=1) <= 1] * rs
+        for a in (-0.15e-3, -0.05e-3, 0.0, 0.07e-3, 0.18e-3):
+            l = rk + a
+            inside = np.mean(np.hypot(pts[:, 0] + l, pts[:, 1]) < rk)
+            self.assertAlmostEqual(float(cz.cap_fraction(np.array([a]), rs)[0]), inside, delta=0.004, msg=f"a={a}")
+        self.assertAlmostEqual(float(cz.cap_fraction(np.array([-rs]), rs)[0]), 1.0, places=12)
+        self.assertAlmostEqual(float(cz.cap_fraction(np.array([rs]), rs)[0]), 0.0, places=12)
+
+    def test_a_straddling_particle_sums_to_one(self):
+        radii = cz.zone_radii(0.015, 0.075, 7)
+        rs = 0.2e-3
+        l = np.array([radii[3] - 0.1e-3, radii[3], radii[3] + 0.19e-3, 0.5 * (radii[1] + radii[2]), 0.015 + rs])
+        w = cz.zone_weights(l, np.full(len(l), rs), radii)
+        for row in w:
+            self.assertAlmostEqual(row.sum(), 1.0, places=12)
+        self.assertAlmostEqual(w[1][2] + w[1][3], 1.0, places=12)      # on the boundary: half and half
+        self.assertAlmostEqual(w[1][2], 0.5, places=12)
+        self.assertAlmostEqual(w[3][1], 1.0, places=12)                # inside one zone
+
+
+class Checks(unittest.TestCase):
+    def params(self, *pairs):
+        p = rc.PARAMS.parse([x for x in pairs if x.split("=")[0] in rc.PARAMS])
+        c = contacts.PARAMS.parse([x for x in pairs if x.split("=")[0] not in rc.PARAMS])
+        return dict(p, **c)
+
+    def test_heavy_particles_at_the_thesis_stiffness_are_refused(self):
+        with self.assertRaises(ParamError) as cm:
+            rc.check(self.params("particles=heavy"))
+        self.assertIn("pass through", str(cm.exception))
+        self.assertIn("kn >= ", str(cm.exception))
+        rc.check(self.params("particles=heavy", "kn=20000"))
+
+    def test_blade_cylinders_overlap_by_a_third(self):
+        p = self.params()
+        cyl = rc.blade_cylinders(p)
+        r = rc.cylinder_radius(p)
+        d01 = math.dist(cyl[0], cyl[1])
+        self.assertAlmostEqual(d01, 4 * r / 3, places=12)
+        self.assertAlmostEqual(math.hypot(*cyl[0]) - r, p["inner_radius"], places=12)
+        self.assertAlmostEqual(math.hypot(*cyl[2]) + r, p["outer_radius"] - p["blade_tip_gap"], places=12)
+
+
+class FrameAgainstLab(unittest.TestCase):
+    def struck(self, frame, tmp):
+        """One light particle at rest in the lab at 20 deg in front of blade 0 (which turns
+        towards it); 0.5 ms: the blade strikes it. Returns lab positions at the dumps."""
+        pairs = ["particles=light", "n=1", "t_end=0.0005", f"frame={frame}", "dumps=50", "rpm=5000"]
+        p = rc.PARAMS.parse(pairs)
+        c = contacts.PARAMS.parse([])
+        out = os.path.join(tmp, frame)
+        os.makedirs(out)
+        rc.write_walls(out, p)
+        a = math.radians(20)
+        rc.write_data(os.path.join(out, "initial.data"), p, [(0.05 * math.cos(a), 0.05 * math.sin(a), 0.002)],
+                      [(0.0, 0.0, 0.0)])
+        dt = rc.time_step(p, c)
+        nsteps = int(round(p["t_end"] / dt))
+        every = nsteps // p["dumps"]
+        with open(os.path.join(out, "in.chamber"), "w") as f:
+            f.write(rc.input_script(p, c, dt, nsteps, every))
+        liggghts(os.path.join(out, "in.chamber"), {}, cwd=out)
+        import liggghts_dump
+        W = rc.omega(p)
+        lab = []
+        for step, fr in liggghts_dump.read_dump(os.path.join(out, "dump.chamber")):
+            x, y = fr["x"][0], fr["y"][0]
+            if frame == "rotor":
+                th = W * step * dt
+                x, y = x * math.cos(th) - y * math.sin(th), x * math.sin(th) + y * math.cos(th)
+            lab.append((step * dt, x, y))
+        return lab
+
+    def test_one_particle_struck_by_a_blade(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            lab = self.struck("lab", tmp)
+            rot = self.struck("rotor", tmp)
+        moved = math.dist(lab[0][1:], lab[-1][1:])
+        worst = max(math.dist(a[1:], b[1:]) for a, b in zip(lab, rot))
+        print(f"\nparticle struck by a blade: moved {moved * 1e3:.2f} mm in the lab; rotor frame mapped to the lab "
+              f"differs by at most {worst * 1e6:.1f} um")
+        self.assertGreater(moved, 2e-3)                  # the blade did strike it (it was at rest)
+        self.assertLess(worst, 0.02 * moved)
+
+
+if __name__ == "__main__":
+    unittest.main()
