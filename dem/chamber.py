@@ -45,6 +45,8 @@ PARAMS = ParamSet("dem", [
     Param("dem_nprocs", 1, "-", "MPI ranks of LIGGGHTS (at most the cores)", (1, CORES)),
     Param("dumps", 20, "-", "number of particle dumps over the run", (1, 10000)),
     Param("start", "hub", "-", "start zone of the geometry record (regions.dem_start)", choices=("hub", "front_gap")),
+    Param("restart_every", 100000, "-", "steps between LIGGGHTS restart files (a rerun after a kill continues "
+          "from the latest)", (100, 10 ** 9)),
 ])
 DEFAULTS = PARAMS.defaults()
 
@@ -141,11 +143,22 @@ def write_start_positions(path, n, d, seed, zone):
             f.write(f"create_atoms 1 single {x:.12g} {y:.12g} {z:.12g} units box\n")
 
 
-def input_script(p, box, skin, rotor_period, case, rotor_stl, chamber_stl, nsteps, every, rho_g=None):
+def input_script(p, box, skin, rotor_period, case, rotor_stl, chamber_stl, nsteps, every, rho_g=None, resume=None):
     """The LIGGGHTS input of the chamber scene. skin: neighbour-list skin (m);
     rotor_period: signed period (s) of the rotor's rotation about +z (LIGGGHTS turns a mesh
     positively for a positive period); rho_g: overrides the case's air density in the drag
-    fix (benchmarks)."""
+    fix (benchmarks); resume: a restart file to continue from (the box, the particles and
+    the rotor's angle come from it; the dump is appended to)."""
+    if resume:
+        start = f"read_restart    {resume}\n"
+        atoms = ""
+    else:
+        x0, x1, y0, y1, z0, z1 = box
+        start = (f"region          box block {x0:.9g} {x1:.9g} {y0:.9g} {y1:.9g} {z0:.9g} {z1:.9g} units box\n"
+                 "create_box      1 box\n")
+        atoms = ("# particles start at rest in the start zone (create_atoms lines of dem/chamber.py): the\n"
+                 "# same start on any number of MPI ranks, unlike insert/pack\n"
+                 f"include         atoms.in\nset             group all diameter {p['d_p']:.9g} density {p['rho_p']:.9g}\n")
     drag = ""
     thermo = "thermo_style    custom step time atoms cpu"
     if p["drag"]:
@@ -154,7 +167,6 @@ def input_script(p, box, skin, rotor_period, case, rotor_stl, chamber_stl, nstep
                 f"fix             drag all air/drag field {case} interpolation {p['interpolation']} "
                 f"frame {p['frame']}{extra}\n")
         thermo = "thermo_style    custom step time atoms f_drag[1] f_drag[2] f_drag[3] f_drag[4] cpu"
-    x0, x1, y0, y1, z0, z1 = box
     return f"""# drycoat: particles in the hybridizer chamber (written by dem/chamber.py)
 atom_style      granular
 atom_modify     map array sort 0 0
@@ -162,9 +174,7 @@ boundary        f f f
 newton          off
 communicate     single vel yes
 units           si
-region          box block {x0:.9g} {x1:.9g} {y0:.9g} {y1:.9g} {z0:.9g} {z1:.9g} units box
-create_box      1 box
-neighbor        {skin:.6g} bin
+{start}neighbor        {skin:.6g} bin
 neigh_modify    delay 0
 fix m1 all property/global youngsModulus peratomtype {YOUNG:.9g}
 fix m2 all property/global poissonsRatio peratomtype {POISSON:.9g}
@@ -179,21 +189,18 @@ fix             rotor all mesh/surface file {rotor_stl} type 1 curvature 1e-6
 fix             chamber all mesh/surface file {chamber_stl} type 1 curvature 1e-6
 fix             walls all wall/gran model hertz tangential history mesh n_meshes 2 meshes rotor chamber
 fix             spin all move/mesh mesh rotor rotate origin 0 0 0 axis 0 0 1 period {rotor_period:.12g}
-# particles start at rest in the start zone (create_atoms lines of dem/chamber.py): the
-# same start on any number of MPI ranks, unlike insert/pack
-include         atoms.in
-set             group all diameter {p['d_p']:.9g} density {p['rho_p']:.9g}
-fix             integr all nve/sphere
+{atoms}fix             integr all nve/sphere
 {drag}{thermo}
 thermo          {every}
 thermo_modify   lost error flush yes
 dump            out all custom {every} dump.chamber id x y z vx vy vz
-dump_modify     out sort id
-run             {nsteps}
+dump_modify     out sort id{" append yes" if resume else ""}
+restart         {p["restart_every"]} restart.run.*
+run             {nsteps} upto
 """
 
 
-def prepare(out, p, geo, air, mesh, case, nsteps, every, rho_g=None):
+def prepare(out, p, geo, air, mesh, case, nsteps, every, rho_g=None, resume=None):
     """Write the scene's input (in.chamber) and start positions (atoms.in) into `out`:
     walls of `mesh`, box and start zone of its geometry record, the rotor turning at the
     field's omega (signed: the DEM rotor turns the way the MRF zone does)."""
@@ -204,7 +211,7 @@ def prepare(out, p, geo, air, mesh, case, nsteps, every, rho_g=None):
     skin = max(4 * p["d_p"], 0.02 * reg["casing_radius"])
     script = input_script(p, reg["dem_box"], skin, 2 * math.pi / air["omega"], os.path.abspath(case),
                           os.path.abspath(os.path.join(mesh, "rotor.stl")),
-                          os.path.abspath(os.path.join(mesh, "chamber.stl")), nsteps, every, rho_g)
+                          os.path.abspath(os.path.join(mesh, "chamber.stl")), nsteps, every, rho_g, resume)
     with open(os.path.join(out, "in.chamber"), "w") as f:
         f.write(script)
     write_start_positions(os.path.join(out, "atoms.in"), p["n"], p["d_p"], p["seed"], reg["dem_start"][p["start"]])
@@ -270,17 +277,22 @@ def main(argv=None):
         return 2
     nsteps = int(round(p["t_end"] / p["dt"]))
     every = max(1, nsteps // p["dumps"])
-    prepare(a.out, p, geo, air, a.mesh, a.case, nsteps, every, a.rho_g)
-    cmd = liggghts_run.mpirun(p["dem_nprocs"], DRIVER, "in.chamber")
-    r_code, wall, out = liggghts_run.run(cmd, a.out, [nsteps], p["n"], p["dt"], label="dem")
+    prepare(a.out, p, geo, air, a.mesh, a.case, nsteps, every, a.rho_g)       # atoms.in, in.chamber (fresh)
+
+    def make_input(resume):
+        prepare(a.out, p, geo, air, a.mesh, a.case, nsteps, every, a.rho_g, resume)
+        return open(os.path.join(a.out, "in.chamber")).read()
+    r_code, wall, restarted = liggghts_run.run_phase(a.out, "run", make_input, ["dump.chamber"], nsteps, p["n"], p["dt"],
+                                                     p["dem_nprocs"], DRIVER)
+    out = open(os.path.join(a.out, "log.liggghts.run"), errors="replace").read()
     loops = [float(x) for x in re.findall(r"Loop time of ([0-9.eE+-]+)", out)]
     rec = {"params": p, "rpm": air["rpm"], "omega_rad_per_s": air["omega"], "rho_g": air["rho"], "mu_g": air["mu"],
            "tip_speed_m_per_s": tip, "nsteps": nsteps, "wall_s": wall, "loop_s": loops, "exit_code": r_code,
-           "geometry_id": geo["geometry_id"], "radial_zones": reg["radial_zones"]}
+           "geometry_id": geo["geometry_id"], "radial_zones": reg["radial_zones"], "restarted_from_step": restarted}
     json.dump(rec, open(os.path.join(a.out, "chamber.json"), "w"), indent=1)
     if r_code != 0:
         err = [l for l in out.splitlines() if "ERROR" in l][:3]
-        print(f"chamber: LIGGGHTS failed (exit {r_code}): {' '.join(err)}; see {a.out}/log.liggghts",
+        print(f"chamber: LIGGGHTS failed (exit {r_code}): {' '.join(err)}; see {a.out}/log.liggghts.run",
               file=sys.stderr)
         return 3
     print(f"chamber: {p['n']} particles, {nsteps} steps in {wall:.0f} s ({'with' if p['drag'] else 'without'} air "

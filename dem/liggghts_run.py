@@ -75,3 +75,80 @@ def run(cmd, cwd, segments, n_particles, dt, label="liggghts", log="log.liggghts
     wall = time.time() - t0
     text = open(out_path, errors="replace").read()
     return rc, wall, text
+
+
+# ----------------------------------------------------------------------------------
+# restart files: a run that is killed continues from the latest one
+# ----------------------------------------------------------------------------------
+def restart_files(out, phase):
+    """The phase's restart files, newest first: [(step, path)]."""
+    pre = f"restart.{phase}."
+    found = [(int(f[len(pre):]), os.path.join(out, f)) for f in os.listdir(out)
+             if f.startswith(pre) and f[len(pre):].isdigit()]
+    return sorted(found, reverse=True)
+
+
+def keep_last_restarts(out, phase, keep=2):
+    for _, path in restart_files(out, phase)[keep:]:
+        try:
+            os.remove(path)
+        except OSError:
+            pass
+
+
+def truncate_dump(path, before_step):
+    """Drop the frames of a dump from `before_step` on (a resumed run writes them again)."""
+    if not os.path.exists(path):
+        return
+    text = open(path).read()
+    blocks = text.split("ITEM: TIMESTEP\n")
+    kept = [b for b in blocks[1:] if int(b.split("\n", 1)[0]) < before_step]
+    with open(path, "w") as f:
+        f.write("".join("ITEM: TIMESTEP\n" + b for b in kept))
+
+
+def dump_frames_steps(path):
+    if not os.path.exists(path):
+        return []
+    return [int(b.split("\n", 1)[0]) for b in open(path).read().split("ITEM: TIMESTEP\n")[1:] if b.strip()]
+
+
+def run_phase(out, phase, make_input, dumps, nsteps, n_particles, dt, nprocs, exe):
+    """Run one LIGGGHTS run (`phase`) of a stage, continuing from its newest readable
+    restart file restart.<phase>.<step> if there is one (and $DRYCOAT_FRESH is not 1).
+    make_input(resume_file or None) -> the input text: it reads the start state, or the
+    restart file, writes `restart N restart.<phase>.*` and ends with `run nsteps upto`.
+    dumps: the dump files of the run (the frames from the restart step on are dropped:
+    the resumed run writes them again). Returns (exit code, wall s, restarted-from step or
+    None); the log is log.liggghts.<phase> (an interrupted one is kept as ...interruptedN)."""
+    tries = restart_files(out, phase) if os.environ.get("DRYCOAT_FRESH") != "1" else []
+    rc, wall = 1, 0.0
+    for step, path in tries + [(None, None)]:
+        for dump in dumps:
+            if step is None:
+                if os.path.exists(os.path.join(out, dump)):
+                    os.remove(os.path.join(out, dump))
+            else:
+                truncate_dump(os.path.join(out, dump), step)
+        if step is None:
+            for _, f in restart_files(out, phase):
+                os.remove(f)
+        script = f"in.{phase}"
+        with open(os.path.join(out, script), "w") as f:
+            f.write(make_input(os.path.basename(path) if path else None))
+        log = f"log.liggghts.{phase}"
+        if os.path.exists(os.path.join(out, log)):
+            n = 1
+            while os.path.exists(os.path.join(out, f"{log}.interrupted{n}")):
+                n += 1
+            os.replace(os.path.join(out, log), os.path.join(out, f"{log}.interrupted{n}"))
+        if step is not None:
+            print(f"progress: dem: {phase}: continuing from the restart file of step {step}", flush=True)
+        rc, wall, _ = run(mpirun(nprocs, exe, script, log=log), out, [nsteps], n_particles, dt,
+                          label=f"dem {phase}", log=log, on_poll=lambda: keep_last_restarts(out, phase))
+        text = open(os.path.join(out, log), errors="replace").read()
+        if rc != 0 and step is not None and "Setting up run" not in text:
+            continue                      # an unreadable restart file (killed while writing): the older one
+        keep_last_restarts(out, phase)
+        return rc, wall, step
+    return rc, wall, None

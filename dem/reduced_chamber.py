@@ -59,6 +59,8 @@ PARAMS = ParamSet("dem", [
     Param("v_init", 1.0, "m/s", "half range of the random start velocities (zero net momentum)", (0.0, 1000.0)),
     Param("seed", 1, "-", "random seed of the start", (1, 2 ** 31 - 1)),
     Param("dumps", 50, "-", "particle dumps over the run", (1, 100000)),
+    Param("restart_every", 100000, "-", "steps between LIGGGHTS restart files (a rerun after a kill continues "
+          "from the latest)", (100, 10 ** 9)),
 ])
 DEFAULTS = PARAMS.defaults()
 
@@ -240,7 +242,7 @@ def write_data(path, p, pts, v):
             f.write(f"{i} {vx + w * y:.15g} {vy - w * x:.15g} {vz:.15g} 0 0 {-w:.15g}\n")
 
 
-def input_script(p, c, dt, nsteps, every):
+def input_script(p, c, dt, nsteps, every, resume=None):
     """The LIGGGHTS input. Walls are wall/gran fixes with store_force (fix contact/events
     tells particle-wall contacts by the stored force): the casing (a mesh, its surface
     moving at -W in the rotor frame, still in the lab), and the rotor: in the rotor frame
@@ -258,7 +260,8 @@ def input_script(p, c, dt, nsteps, every):
              # skin: at tens of m/s past the casing a particle crosses a small skin in ~10^2
              # steps, and rebuilding the mesh neighbour lists dominates; 2 mm (measured:
              # 159 builds and 59 % of the time at 0.15 mm, 23 builds and < 1 % at 1 mm)
-             "read_data       initial.data", f"neighbor        {max(2 * d, 0.002):.6g} bin",
+             f"read_restart    {resume}" if resume else "read_data       initial.data",
+             f"neighbor        {max(2 * d, 0.002):.6g} bin",
              "neigh_modify    delay 0"]
     lines += contacts.input_lines(c, [(d, rho)])
     lines.append(f"timestep        {dt:.9g}")
@@ -298,7 +301,8 @@ def input_script(p, c, dt, nsteps, every):
               f"thermo          {max(100, min(10000, nsteps // 100))}", "thermo_modify   lost error norm no flush yes",
               f"dump            out all custom {every} dump.chamber id type radius mass x y z vx vy vz "
               "omegax omegay omegaz f_events[1] f_events[2] f_exit",
-              "dump_modify     out sort id", f"run             {nsteps}"]
+              "dump_modify     out sort id" + (" append yes" if resume else ""),
+              f"restart         {p['restart_every']} restart.run.*", f"run             {nsteps} upto"]
     return "\n".join(lines) + "\n"
 
 
@@ -330,20 +334,21 @@ def main(argv=None):
     print(f"reduced_chamber: {p['n']} {p['particles']} particles ({d:.3g} m), {p['rpm']:g} rpm, frame {p['frame']}, "
           f"dt = {dt:.3g} s (thesis eq. 3.1, n = {c['steps_per_collision']}), {nsteps} steps; an impact on a wall at "
           f"{vc:.1f} m/s overlaps by {ov:.3f} d", flush=True)
-    exe = DRIVER
-    rc, wall, out = liggghts_run.run(liggghts_run.mpirun(1, exe, "in.chamber"), a.out, [nsteps], p["n"], dt,
-                                     label="dem")
-    log = open(os.path.join(a.out, "log.liggghts"), errors="replace").read()
+    rc, wall, restarted = liggghts_run.run_phase(a.out, "run", lambda resume: input_script(p, c, dt, nsteps, every,
+                                                                                        resume),
+                                                 ["dump.chamber"], nsteps, p["n"], dt, 1, DRIVER)
+    log = open(os.path.join(a.out, "log.liggghts.run"), errors="replace").read()
+    out = ""
     loops = [float(l.split()[3]) for l in log.splitlines() if l.startswith("Loop time of")]
     rec = {"params": p, "contacts": c, "dt": dt, "nsteps": nsteps, "dump_every": every, "wall_s": wall,
-           "loop_s": loops, "omega_rad_per_s": omega(p), "exit_code": rc,
+           "loop_s": loops, "omega_rad_per_s": omega(p), "exit_code": rc, "restarted_from_step": restarted,
            "particle_steps_per_s": p["n"] * nsteps / sum(loops) if loops and sum(loops) > 0 else None,
            "blade_cylinders": blade_cylinders(p), "blade_cylinder_radius": cylinder_radius(p),
            "tip_speed_overlap_over_d": tip_overlap(p, c)[0], "casing_speed_m_per_s": tip_overlap(p, c)[1]}
     json.dump(rec, open(os.path.join(a.out, "chamber.json"), "w"), indent=1)
     if rc != 0 or "ERROR" in log:
         err = [l for l in (log + out).splitlines() if "ERROR" in l][:3]
-        print(f"reduced_chamber: LIGGGHTS failed (exit {rc}): {' '.join(err)}; see {a.out}/log.liggghts",
+        print(f"reduced_chamber: LIGGGHTS failed (exit {rc}): {' '.join(err)}; see {a.out}/log.liggghts.run",
               file=sys.stderr)
         return 3
     print(f"reduced_chamber: done in {wall:.0f} s ({rec['particle_steps_per_s']:.3g} particle-steps/s)")

@@ -385,39 +385,6 @@ def phase_input(p, b, dt, phase, nsteps, dump_every, theta0, restart_every, star
     return "".join(body)
 
 
-def restart_files(out, phase):
-    """The phase's restart files, newest first: [(step, path)]."""
-    pre = f"restart.{phase}."
-    found = [(int(f[len(pre):]), os.path.join(out, f)) for f in os.listdir(out)
-             if f.startswith(pre) and f[len(pre):].isdigit()]
-    return sorted(found, reverse=True)
-
-
-def keep_last_restarts(out, phase, keep=2):
-    for _, path in restart_files(out, phase)[keep:]:
-        try:
-            os.remove(path)
-        except OSError:
-            pass
-
-
-def truncate_dump(path, before_step):
-    """Drop the frames of a dump from `before_step` on (a resumed run writes them again)."""
-    if not os.path.exists(path):
-        return
-    text = open(path).read()
-    blocks = text.split("ITEM: TIMESTEP\n")
-    kept = [b for b in blocks[1:] if int(b.split("\n", 1)[0]) < before_step]
-    with open(path, "w") as f:
-        f.write("".join("ITEM: TIMESTEP\n" + b for b in kept))
-
-
-def dump_frames_steps(path):
-    if not os.path.exists(path):
-        return []
-    return [int(b.split("\n", 1)[0]) for b in open(path).read().split("ITEM: TIMESTEP\n")[1:] if b.strip()]
-
-
 def oscillation_start(p, b, settled, zw, path, rng):
     """The data file the oscillation starts from: the settled bed; start=thesis gives it
     random velocities, uniform in +-v_init particle diameters per second, and no spin
@@ -445,37 +412,11 @@ def oscillation_start(p, b, settled, zw, path, rng):
 def run_phase(out, p, b, dt, phase, nsteps, dump_every, theta0, start_file, n_particles, exe):
     """Run one phase, continuing from its newest readable restart file if there is one.
     Returns (exit code, wall s, restarted-from step or None)."""
-    dump = os.path.join(out, "settled.dump" if phase == "settle" else "dump.sector")
-    tries = restart_files(out, phase) if os.environ.get("DRYCOAT_FRESH") != "1" else []
-    for step, path in tries + [(None, None)]:
-        if step is None:
-            for _, f in restart_files(out, phase):
-                os.remove(f)
-            if os.path.exists(dump):
-                os.remove(dump)
-        else:
-            truncate_dump(dump, step)
-        script = f"in.{phase}"
-        with open(os.path.join(out, script), "w") as f:
-            f.write(phase_input(p, b, dt, phase, nsteps, dump_every, theta0, p["restart_every"], start_file,
-                                os.path.basename(path) if path else None))
-        log = f"log.liggghts.{phase}"
-        if os.path.exists(os.path.join(out, log)):
-            n = 1
-            while os.path.exists(os.path.join(out, f"{log}.interrupted{n}")):
-                n += 1
-            os.replace(os.path.join(out, log), os.path.join(out, f"{log}.interrupted{n}"))
-        cmd = liggghts_run.mpirun(p["nprocs"], exe, script, log=log)
-        if step is not None:
-            print(f"progress: dem: {phase}: continuing from the restart file of step {step}", flush=True)
-        rc, wall, _ = liggghts_run.run(cmd, out, [nsteps], n_particles, dt, label=f"dem {phase}", log=log,
-                                       on_poll=lambda: keep_last_restarts(out, phase))
-        text = open(os.path.join(out, log), errors="replace").read()
-        if rc != 0 and step is not None and "Setting up run" not in text:
-            continue                      # an unreadable restart file (killed while writing): the older one
-        keep_last_restarts(out, phase)
-        return rc, wall, step
-    return rc, wall, None
+    dump = "settled.dump" if phase == "settle" else "dump.sector"
+    return liggghts_run.run_phase(
+        out, phase, lambda resume: phase_input(p, b, dt, phase, nsteps, dump_every, theta0, p["restart_every"],
+                                               start_file, resume),
+        [dump], nsteps, n_particles, dt, p["nprocs"], exe)
 
 
 def check_log(out, phase):
@@ -565,7 +506,7 @@ def main(argv=None):
         return 0
     exe = "liggghts" if p["frame"] == "lab" else DRIVER
     walls, restarted = 0.0, {}
-    settled_ok = dump_frames_steps(os.path.join(a.out, "settled.dump"))[-1:] == [n_settle] and \
+    settled_ok = liggghts_run.dump_frames_steps(os.path.join(a.out, "settled.dump"))[-1:] == [n_settle] and \
         os.environ.get("DRYCOAT_FRESH") != "1" and n_settle > 0
     if not settled_ok:
         rc, wall, restarted["settle"] = run_phase(a.out, p, b, dt, "settle", n_settle, dump_every, theta0,
@@ -597,7 +538,7 @@ def main(argv=None):
     rec["particle_steps_per_s"] = len(parts) * steps / sum(loops) if loops and sum(loops) > 0 else None
     json.dump(rec, open(os.path.join(a.out, "sector.json"), "w"), indent=1)
     for phase in ("settle", "oscillate"):           # a finished run needs no restart files
-        for _, f in restart_files(a.out, phase):
+        for _, f in liggghts_run.restart_files(a.out, phase):
             os.remove(f)
     print(f"sector: done in {walls:.0f} s"
           + (f" ({rec['particle_steps_per_s']:.3g} particle-steps/s)" if rec["particle_steps_per_s"] else "")

@@ -121,7 +121,7 @@ def analyse(run, out, n_zones=7):
                     "radius": rad})
     series.close()
     # contact-steps and totals from the fix's summary line (the whole run)
-    log = open(os.path.join(run, "log.liggghts"), errors="replace").read()
+    log = open(os.path.join(run, "log.liggghts.run"), errors="replace").read()
     summary = {"particles": p["particles"], "n": p["n"], "rpm": p["rpm"], "frame": p["frame"],
                "t_end": frames[-1][0] * dt, "zones": n_zones, "zone_radii_m": radii, "dt": dt,
                "particle_steps_per_s": rec.get("particle_steps_per_s")}

@@ -21,7 +21,7 @@ def run(args):
         subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "dem/reduced_chamber.py"), "--out", d] + args,
                        check=True, stdout=subprocess.DEVNULL)
         rec = json.load(open(os.path.join(d, "chamber.json")))
-        log = open(os.path.join(d, "log.liggghts")).read()
+        log = open(os.path.join(d, "log.liggghts.run")).read()
     parts = dict(re.findall(r"^(Pair|Neigh|Comm|Outpt|Other)\s+time \(%\) = \S+ \((\S+)\)", log, re.M))
     return rec, parts
 
