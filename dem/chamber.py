@@ -286,7 +286,7 @@ def main(argv=None):
                                                      p["dem_nprocs"], DRIVER)
     out = open(os.path.join(a.out, "log.liggghts.run"), errors="replace").read()
     loops = [float(x) for x in re.findall(r"Loop time of ([0-9.eE+-]+)", out)]
-    rec = {"params": p, "rpm": air["rpm"], "omega_rad_per_s": air["omega"], "rho_g": air["rho"], "mu_g": air["mu"],
+    rec = {"params": p, "rpm": air["rpm"], "steps_in_last_run": nsteps - (restarted or 0), "omega_rad_per_s": air["omega"], "rho_g": air["rho"], "mu_g": air["mu"],
            "tip_speed_m_per_s": tip, "nsteps": nsteps, "wall_s": wall, "loop_s": loops, "exit_code": r_code,
            "geometry_id": geo["geometry_id"], "radial_zones": reg["radial_zones"], "restarted_from_step": restarted}
     json.dump(rec, open(os.path.join(a.out, "chamber.json"), "w"), indent=1)

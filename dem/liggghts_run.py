@@ -102,7 +102,13 @@ def truncate_dump(path, before_step):
         return
     text = open(path).read()
     blocks = text.split("ITEM: TIMESTEP\n")
-    kept = [b for b in blocks[1:] if int(b.split("\n", 1)[0]) < before_step]
+
+    def step_of(b):
+        try:
+            return int(b.split("\n", 1)[0])
+        except ValueError:
+            return None        # a frame cut off by a kill: dropped
+    kept = [b for b in blocks[1:] if step_of(b) is not None and step_of(b) < before_step]
     with open(path, "w") as f:
         f.write("".join("ITEM: TIMESTEP\n" + b for b in kept))
 
@@ -110,7 +116,13 @@ def truncate_dump(path, before_step):
 def dump_frames_steps(path):
     if not os.path.exists(path):
         return []
-    return [int(b.split("\n", 1)[0]) for b in open(path).read().split("ITEM: TIMESTEP\n")[1:] if b.strip()]
+    steps = []
+    for b in open(path).read().split("ITEM: TIMESTEP\n")[1:]:
+        try:
+            steps.append(int(b.split("\n", 1)[0]))
+        except ValueError:
+            pass
+    return steps
 
 
 def run_phase(out, phase, make_input, dumps, nsteps, n_particles, dt, nprocs, exe):

@@ -170,8 +170,8 @@ def write_walls(out, p):
     import meshio
     import numpy as np
     D = p["depth"]
-    parts = [cylinder_strip(0, 0, p["inner_radius"], 0, D, 48)]
-    parts += [cylinder_strip(x, y, cylinder_radius(p), 0, D, 24) for x, y in blade_cylinders(p)]
+    parts = [cylinder_strip(0, 0, p["inner_radius"], 0, D, 64)]
+    parts += [cylinder_strip(x, y, cylinder_radius(p), 0, D, 48) for x, y in blade_cylinders(p)]
     for name, pieces in (("rotor", parts), ("casing", [cylinder_strip(0, 0, p["outer_radius"], 0, D, 180, False)])):
         pts, tris = [], []
         for q, t in pieces:
@@ -342,7 +342,9 @@ def main(argv=None):
     loops = [float(l.split()[3]) for l in log.splitlines() if l.startswith("Loop time of")]
     rec = {"params": p, "contacts": c, "dt": dt, "nsteps": nsteps, "dump_every": every, "wall_s": wall,
            "loop_s": loops, "omega_rad_per_s": omega(p), "exit_code": rc, "restarted_from_step": restarted,
-           "particle_steps_per_s": p["n"] * nsteps / sum(loops) if loops and sum(loops) > 0 else None,
+           # the steps of the last LIGGGHTS run (from its restart step, if it continued one)
+           "particle_steps_per_s": p["n"] * (nsteps - (restarted or 0)) / sum(loops) if loops and sum(loops) > 0
+           else None,
            "blade_cylinders": blade_cylinders(p), "blade_cylinder_radius": cylinder_radius(p),
            "tip_speed_overlap_over_d": tip_overlap(p, c)[0], "casing_speed_m_per_s": tip_overlap(p, c)[1]}
     json.dump(rec, open(os.path.join(a.out, "chamber.json"), "w"), indent=1)

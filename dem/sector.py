@@ -121,8 +121,9 @@ def consistent_contacts(b, mass, e=0.5):
       the pair (to the particle's for a wall), v_max / (delta_max / d) the reference pair's;
       eta_n = 2 sqrt(kn m* / (1 + a^2)); m* = m_i m_j / (m_i + m_j), m for a wall.
     For the unary bed this reproduces the printed table (230.5 / 461.0 N/m, 0.0013 / 0.0027
-    N s/m); for the binary bed it gives small-small 777.9 N/m with 0.0045 N s/m, the printed
-    damping -- the printed 77.79 N/m looks like a misplaced decimal point (PHYSICS.md section 5)."""
+    N s/m); for the binary bed small-small 778.0 N/m (half the printed large-large 1556) with
+    0.00452 N s/m, the printed damping -- the printed 77.79 N/m looks like a misplaced decimal
+    point -- and new large-large damping and wall pairs (PHYSICS.md section 5)."""
     F, a = appendix_c_factor(e)
     nt = len(b["types"])
     d = [t["d"] for t in b["types"]]
@@ -534,7 +535,9 @@ def main(argv=None):
             loops += [float(l.split()[3]) for l in open(log, errors="replace") if l.startswith("Loop time of")]
     rec.update(wall_s=walls, loop_s=loops, exit_code=0, restarted_from_step=restarted.get("oscillate"),
                restarted={k: v for k, v in restarted.items() if v is not None})
-    steps = (0 if settled_ok else n_settle) + n_osc
+    # the steps the logs' loops ran: each phase from its restart step if it continued one
+    steps = (0 if settled_ok else n_settle - (restarted.get("settle") or 0)) + \
+        (n_osc - (restarted.get("oscillate") or 0) if n_osc else 0)
     rec["particle_steps_per_s"] = len(parts) * steps / sum(loops) if loops and sum(loops) > 0 else None
     json.dump(rec, open(os.path.join(a.out, "sector.json"), "w"), indent=1)
     for phase in ("settle", "oscillate"):           # a finished run needs no restart files

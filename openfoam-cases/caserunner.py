@@ -271,12 +271,17 @@ def read_probes(case, field="U", name="probes"):
         path = os.path.join(base, start, field)
         if not os.path.exists(path):
             continue
+        new = {}
         for line in open(path):
             if line.startswith("#") or not line.strip():
                 continue
             nums = [float(x) for x in line.replace("(", " ").replace(")", " ").split()]
             row = nums[1:]
-            rows[nums[0]] = [row[i:i + 3] for i in range(0, len(row), 3)] if field == "U" else row
+            new[nums[0]] = [row[i:i + 3] for i in range(0, len(row), 3)] if field == "U" else row
+        if new:               # the interrupted run's rows from here on are replaced, not mixed in
+            first = min(new)
+            rows = {k: v for k, v in rows.items() if k < first}
+            rows.update(new)
     its = sorted(rows)
     return its, [rows[i] for i in its]
 

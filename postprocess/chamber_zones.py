@@ -12,8 +12,10 @@ PHYSICS.md section 4):
   per zone and dump interval: number density (particles / m^3), rotational kinetic energy
                density E_r = (1/2V_k) sum I (w_x^2 + w_y^2 + (w_z - W)^2), I = (2/5) m r^2,
                the spin relative to the rotor (the thesis prints w_z^2 - W^2); kinetic
-               granular pressure P_kin = (1/3V_k) sum m |v - <v>_k|^2, <v>_k the zone's mean
-               velocity (the contact virial needs the pair forces: not in the dumps)
+               granular pressure P_kin = (1/3V_k) sum m |v' |^2, v' the velocity about the
+               zone's mean radial and axial velocity and its azimuthal velocity fitted
+               linearly in the radius (so the rotor frame's -W x r drops out: the same in
+               both frames; the contact virial needs the pair forces, not in the dumps)
   regions      number density in Inner / Middle / Blade: thirds of the blade span (the
                thesis separates them by the air-velocity profile; there is no air here)
   collisions   contact events (a contact that begins: fix contact/events) particle-particle
@@ -72,6 +74,26 @@ def zone_weights(l, rad, radii):
     return np.clip(w, 0.0, 1.0)
 
 
+def kinetic_pressure(x, y, v, wm, volume):
+    """Kinetic granular pressure (1/3V) sum w m |v'|^2 of particles of weight x mass wm:
+    v' about the mean radial and axial velocity and about the azimuthal velocity fitted
+    linearly in the radius l. The zone's mean flow is a swirl: about a Cartesian mean (near
+    zero for an annulus) the swirl itself would count as agitation, and the linear part in
+    l is where the rotor frame's -W x r enters, so both frames give the same pressure."""
+    l = np.hypot(x, y)
+    er = np.column_stack([x, y]) / np.maximum(l, 1e-300)[:, None]
+    dv = np.column_stack([v[:, 0] * er[:, 0] + v[:, 1] * er[:, 1], -v[:, 0] * er[:, 1] + v[:, 1] * er[:, 0], v[:, 2]])
+    tot = wm.sum()
+    if tot <= 0:
+        return 0.0
+    dv -= wm @ dv / tot
+    lbar = wm @ l / tot
+    var = wm @ (l - lbar) ** 2
+    if var > 0:
+        dv[:, 1] -= (wm @ ((l - lbar) * dv[:, 1]) / var) * (l - lbar)
+    return float(wm @ (dv ** 2).sum(axis=1) / (3 * volume))
+
+
 def analyse(run, out, n_zones=7):
     rec = json.load(open(os.path.join(run, "chamber.json")))
     p = rec["params"]
@@ -103,8 +125,7 @@ def analyse(run, out, n_zones=7):
         for k in range(n_zones):
             wk = wgt[:, k]
             nk = wk.sum()
-            vbar = (wk * m) @ v / max((wk * m).sum(), 1e-300)
-            pk = (wk * m) @ ((v - vbar) ** 2).sum(axis=1) / (3 * vol[k])
+            pk = kinetic_pressure(fr["x"], fr["y"], v, m * wk, vol[k])
             zrows.append({"t": t, "zone": k + 1, "r_lo": radii[k], "r_hi": radii[k + 1], "particles": nk,
                           "number_density": nk / vol[k], "rot_energy_density": (wk @ erot) / vol[k],
                           "kinetic_pressure": pk})

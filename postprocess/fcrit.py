@@ -157,12 +157,12 @@ def main(argv=None):
     with open(os.path.join(a.out, "fcrit_sweep.csv"), "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["f_Hz", "asymmetry_deg", "asymmetry_sem_deg", "swing_deg", "mean_e_trans", "wall_s",
-                    "particle_steps_per_s", "r_mass_centre_m", "f_rigid_bed_hz"])
+                    "particle_steps_per_s", "pendulum_length_m", "f_rigid_bed_hz"])
         for f in fs:
             s = points[f]
             w.writerow([f"{f:.5g}", f"{s['asymmetry_deg']:.4f}", f"{s['asymmetry_sem_deg']:.4f}", f"{s['swing_deg']:.4f}",
                         f"{s['mean_e_trans']:.4g}", f"{s['wall_s']:.1f}", f"{s['particle_steps_per_s']:.4g}",
-                        f"{s['r_mass_centre_m']:.6g}", f"{s['f_rigid_bed_hz']:.4g}"])
+                        f"{s['pendulum_length_m']:.6g}", f"{s['f_rigid_bed_hz']:.4g}"])
     swing = [points[f]["swing_deg"] for f in fs]
     f_still = fs[min(range(len(fs)), key=lambda i: swing[i])]
     result = {"params": a.params, "freqs": fs, "asymmetry_deg": [points[f]["asymmetry_deg"] for f in fs],
@@ -176,13 +176,14 @@ def main(argv=None):
     else:
         lo, hi = br
         fz = zero_crossing(lo, points[lo]["asymmetry_deg"], hi, points[hi]["asymmetry_deg"])
-        # the rigid-bed estimate from the bracketing runs' own mass-centre radius
-        r_cm = 0.5 * (points[lo]["r_mass_centre_m"] + points[hi]["r_mass_centre_m"])
-        f_rigid = sector_diagnostics.rigid_bed_frequency(points[lo].get("theta0_deg", theta0(o, sector_args)), r_cm)
-        result.update(f_crit=fz, bracket=[lo, hi], uncertainty=0.5 * (hi - lo), r_mass_centre_m=r_cm,
-                      f_rigid_bed_hz=f_rigid)
+        # the rigid-bed estimate from the bracketing runs' own beds (their pendulum length)
+        L = 0.5 * (points[lo]["pendulum_length_m"] + points[hi]["pendulum_length_m"])
+        f_rigid = sector_diagnostics.rigid_bed_frequency(theta0(o, sector_args), L)
+        result.update(f_crit=fz, bracket=[lo, hi], uncertainty=0.5 * (hi - lo), pendulum_length_m=L,
+                      f_rigid_bed_hz=f_rigid, f_rigid_bed_lower_bound_hz=points[lo]["f_rigid_bed_lower_bound_hz"])
         print(f"fcrit: f_crit = {fz:.3f} Hz (bracket {lo:.3f}-{hi:.3f} Hz, +- {0.5 * (hi - lo):.3f}); "
-              f"rigid-bed estimate {f_rigid:.3f} Hz (mass-centre radius {1e3 * r_cm:.2f} mm); "
+              f"rigid-bed estimate {f_rigid:.3f} Hz (pendulum length {1e3 * L:.2f} mm; no bed in the container "
+              f"below {points[lo]['f_rigid_bed_lower_bound_hz']:.3f} Hz); "
               f"most stagnant heap (smallest swing, {min(swing):.3g} deg) at {f_still:.3f} Hz; "
               f"{len(fs)} runs in {wall:.0f} s ({result['runs_wall_s_sum']:.0f} core-s of LIGGGHTS)")
     json.dump(result, open(os.path.join(a.out, "fcrit.json"), "w"), indent=1)

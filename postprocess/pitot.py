@@ -8,8 +8,8 @@ full size). At another rotor speed or size the bands are scaled with the blade t
 the velocity profiles barely change at constant tip speed (PHYSICS.md section 6).
 
   quantity            computed as
-  max_air_speed       the 99th volume percentile of |U| over the air (the speed exceeded in
-                      1 % of the volume): the thesis' "maximum about 50 m/s" is read from
+  max_air_speed       the 99th volume percentile of |U| over the chamber's air (the speed
+                      exceeded in 1 % of its volume; the pipe left out): the thesis' "maximum about 50 m/s" is read from
                       contours, and the single largest cell value (reported beside it) is a
                       corner of the outlet port or a blade edge that does not converge with
                       the mesh
@@ -79,10 +79,14 @@ def read_internal(case):
     return P[T].mean(axis=1), vol, U
 
 
-def speed_percentiles(case, qs=PERCENTILES, internal=None):
-    """Volume-weighted percentiles of |U| over the cells."""
+def speed_percentiles(case, qs=PERCENTILES, internal=None, chamber=None):
+    """Volume-weighted percentiles of |U| over the cells; chamber = (casing radius, depth):
+    over the chamber's cells only (the pipe is ~14 % of the air's volume)."""
     import numpy as np
-    _, vol, U = internal or read_internal(case)
+    c, vol, U = internal or read_internal(case)
+    if chamber:
+        sel = (np.hypot(c[:, 0], c[:, 1]) < chamber[0]) & (c[:, 2] > 0) & (c[:, 2] < chamber[1])
+        vol, U = vol[sel], U[sel]
     speed = np.linalg.norm(U, axis=1)
     order = np.argsort(speed)
     cum = np.cumsum(vol[order]) / vol.sum()
@@ -154,8 +158,8 @@ def evaluate(case, ref=None):
     blade = [mag(U[n]) for n in names if n.startswith("blade_region")]
     umax, where = read_max_speed(case)
     internal = read_internal(case)
-    pct = speed_percentiles(case, internal=internal)
     reg = rec["regions"]
+    pct = speed_percentiles(case, internal=internal, chamber=(reg["casing_radius"], reg["chamber_depth"]))
     bulk, n_bulk = pipe_bulk_velocity(internal, reg["probes"]["pipe_mid"], reg["pipe_mid_direction"],
                                       reg["pipe_exit"]["radius"])
     computed = {
@@ -164,7 +168,7 @@ def evaluate(case, ref=None):
         ("mean_air_speed", "recirculation pipe (pitot)"): bulk,
         ("air_speed", "near pipe exit into chamber"): mag(U["chamber_centre"]),
     }
-    how = {"max_air_speed": "99th volume percentile of |U|",
+    how = {"max_air_speed": "99th volume percentile of |U| over the chamber",
            "mean_air_speed": "mean axial velocity over the pipe's section at mid return leg"}
     rows = []
     for r in ref:

@@ -87,16 +87,32 @@ def bessel_j1(x, terms=30):
     return s
 
 
-def rigid_bed_frequency(theta0_deg, r, g=9.81):
-    """The frequency at which a bed moving rigidly with the container, its mass centre at
-    radius r from the pivot, feels no net tangential load over a cycle (PHYSICS.md
-    section 5): along the container the load per unit mass is r theta'' + g sin(theta +
-    phi); with theta = theta0 sin(w t) its fundamental is (2 g J1(theta0) - r theta0 w^2)
-    sin(w t) (Jacobi-Anger: sin(theta0 sin wt) = 2 sum J_2k+1(theta0) sin((2k+1) wt)), which
-    changes sign at w^2 = 2 g J1(theta0) / (theta0 r): below it gravity drives the heap
-    down the container, above it the bed's inertia does, the other way."""
+def rigid_bed_frequency(theta0_deg, L, g=9.81):
+    """The frequency at which a bed moving rigidly with the container feels no net torque
+    about the pivot at the oscillation's frequency (PHYSICS.md section 5). The walls must
+    supply sum_i m_i r_i (r_i theta'' + g sin(theta + phi_i)) (r_i, phi_i: a disc's radius
+    and angle in the container); with theta = theta0 sin(w t), sin(theta0 sin wt) = 2 sum
+    J_2k+1(theta0) sin((2k+1) wt) and cos(theta0 sin wt) has no odd harmonics, so its
+    fundamental is (2 g J1(theta0) M y_c - I_p theta0 w^2) sin(w t), I_p = sum m r^2 the
+    moment of inertia about the pivot, y_c = sum m r cos(phi) / M the mass centre's depth
+    below it along the container's symmetry line. It changes sign at
+        w^2 = 2 g J1(theta0) / (theta0 L),   L = I_p / (M y_c),
+    the length of the equivalent physical pendulum: below gravity drives the heap down the
+    container, above the bed's inertia does, the other way."""
     th0 = math.radians(theta0_deg)
-    return math.sqrt(2 * g * bessel_j1(th0) / (th0 * r)) / (2 * math.pi)
+    return math.sqrt(2 * g * bessel_j1(th0) / (th0 * L)) / (2 * math.pi)
+
+
+def pendulum_length(r, phi, m):
+    """L = sum m r^2 / sum m r cos(phi) (container polar coordinates of the discs)."""
+    return float(np.dot(m, r * r) / np.dot(m, r * np.cos(phi)))
+
+
+def rigid_bed_lower_bound(theta0_deg, R2, psi_deg, g=9.81):
+    """The smallest rigid-bed frequency of any bed inside the sector: L is largest for a
+    bed on the outer arc spread over the whole opening, L = R2 (psi/2) / sin(psi/2)."""
+    h = math.radians(psi_deg) / 2
+    return rigid_bed_frequency(theta0_deg, R2 * h / math.sin(h), g)
 
 
 class SectorRunError(RuntimeError):
@@ -198,7 +214,8 @@ def analyse(run, out=None, skip_cycles=2, plots=True):
         xcc, ycc = to_container(xc, yc, th)
         trans, rot = fluctuation_energy(fr)
         row = {"t": t, "cycle": t * f, "theta": th, "xc": xc, "yc": yc,
-               "phi_rel": mass_centre_angle(xcc, ycc), "e_trans": trans, "e_rot": rot}
+               "phi_rel": mass_centre_angle(xcc, ycc), "e_trans": trans, "e_rot": rot,
+               "pendulum_length": pendulum_length(rr, ph, m)}
         if binary:
             mean, std, nc = mixing_cells(rr, ph, fr["type"] == 2, R1, R2, psi, d0)
             row.update(conc_mean=mean, conc_std=std, cells=nc)
@@ -234,12 +251,14 @@ def analyse(run, out=None, skip_cycles=2, plots=True):
                "mean_e_trans": float(np.mean([c["e_trans"] for c in per])) if per else None,
                "particle_steps_per_s": rec.get("particle_steps_per_s"), "wall_s": rec.get("wall_s"),
                "escaped_max": escaped_max}
-    # the rigid-bed estimate of f_crit from this run's own mass-centre radius
+    # the rigid-bed estimate of f_crit from this run's own bed (its pendulum length over the
+    # analysed cycles)
     skip_t = skip_cycles / f
-    r_cm = [math.hypot(r["xc"], r["yc"]) for r in rows if r["t"] >= skip_t] or [math.hypot(r["xc"], r["yc"]) for r in rows]
-    summary["r_mass_centre_m"] = float(np.mean(r_cm))
-    summary["f_rigid_bed_hz"] = rigid_bed_frequency(th0, summary["r_mass_centre_m"], p["g"]) if p["g"] > 0 else None
-    summary["f_rigid_bed_at_R2_hz"] = rigid_bed_frequency(th0, R2, p["g"]) if p["g"] > 0 else None
+    used_rows = [r for r in rows if r["t"] >= skip_t] or rows
+    summary["r_mass_centre_m"] = float(np.mean([math.hypot(r["xc"], r["yc"]) for r in used_rows]))
+    summary["pendulum_length_m"] = float(np.mean([r["pendulum_length"] for r in used_rows]))
+    summary["f_rigid_bed_hz"] = rigid_bed_frequency(th0, summary["pendulum_length_m"], p["g"]) if p["g"] > 0 else None
+    summary["f_rigid_bed_lower_bound_hz"] = rigid_bed_lower_bound(th0, R2, bed["psi_deg"], p["g"]) if p["g"] > 0 else None
     if binary:
         c = [r["cycle"] for r in rows]
         first5 = [i for i, x in enumerate(c) if x <= 5]
@@ -284,7 +303,8 @@ def write_wall_series(run, dt, base):
 
 
 def write_series(frames, dt, base):
-    """The discs as a ParaView time series (lab frame, z = 0): speed, type, spin."""
+    """The discs as a ParaView time series (z = 0; the frames as dumped: lab or container
+    coordinates): speed, type, spin."""
     series = ParticleSeries(base)
     for step, fr in frames:
         n = len(fr["x"])

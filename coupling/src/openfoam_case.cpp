@@ -113,7 +113,8 @@ bool parse_transport_properties(const std::string& text, Gas* gas) {
   std::string v_rho, v_nu;
   if (!entry(t, "rho", v_rho) || !entry(t, "nu", v_nu)) return false;
   // the value is the last word: "1.2" or "[1 -3 0 0 0 0 0] 1.2" (with dimensions)
-  auto last_number = [](const std::string& v, const char* what) {
+  auto last_number = [](std::string v, const char* what) {
+    v.erase(v.find_last_not_of(" \t\r\n") + 1);       // "nu 1.5e-05 ;": blanks before the ';'
     std::istringstream in(v.substr(v.find_last_of(" ]\t") == std::string::npos ? 0 : v.find_last_of(" ]\t") + 1));
     double x;
     if (!(in >> x)) throw std::runtime_error(std::string("transportProperties: cannot read ") + what + " '" + v + "'");

@@ -93,10 +93,17 @@ Sample MeshFieldSampler::sample(const Vec3& x, double t, SampleState& st) const 
     s.U = rotate_cs(s.U, zone_.axis, c, sn);
     return s;
   }
+  const bool was_in_zone = st.in_zone;
   st.in_zone = false;
   if (s.inside) return at(x, st.lab_tet);   // left the zone (or its boundary layer): the lab field
-  // the rotor-frame position is in no cell: inside a (rotating) blade or out of the mesh.
-  // There is no air there; the lab-frame value would be the frozen field of another place.
+  // the rotor-frame position is in no cell: inside a (rotating) blade or out of the mesh --
+  // or the particle has just left the zone for a stator cell (the zone's faceted boundary,
+  // the pipe), which only the lab position shows; a stator cell there gives its field
+  if (was_in_zone) {
+    Sample lab = at(x, st.lab_tet);
+    if (lab.inside && !lab.in_zone) return lab;
+  }
+  // no air here: the lab-frame value would be the frozen field of another place
   s.inside = false;
   s.U = Vec3{0, 0, 0};
   return s;

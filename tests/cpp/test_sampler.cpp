@@ -156,6 +156,30 @@ TEST(Frame, ParticleInsideTheTurningBladeIsOutsideTheField) {
   }
 }
 
+TEST(Frame, LeavingTheZoneForAStatorCellKeepsTheDrag) {
+  // zone: the cells within r < 0.7 (a body of revolution); the blade hole reaches beyond
+  // it. A particle cached in the zone now sits at (0, 0.8) at a = 90 deg: a stator cell in
+  // the lab, while its rotor-frame place (0.8, 0) is the blade hole. It must get the
+  // stator field at its lab position, not "outside".
+  auto m = mesh_with_blade_hole();
+  auto fld = sample_field(*m, swirl_field, false);
+  for (size_t t = 0; t < m->tets.size(); ++t) {
+    Vec3 c{0, 0, 0};
+    for (int k = 0; k < 4; ++k) c = c + 0.25 * m->points[m->tets[t][k]];
+    if (std::hypot(c[0], c[1]) < 0.7) fld->cell_in_zone[m->tet_cell[t]] = 1;
+  }
+  MrfZone z;
+  z.present = true;
+  z.omega = 100;
+  MeshFieldSampler smp(m, fld, z, Interpolation::Linear, FrameOptions{});
+  SampleState st;
+  st.in_zone = true;
+  const Sample s = smp.sample({0.0, 0.8, 0.1}, M_PI / 2 / z.omega, st);
+  ASSERT_TRUE(s.inside);
+  EXPECT_FALSE(s.in_zone);
+  EXPECT_NEAR(norm(s.U - swirl_field({0.0, 0.8, 0.1})), 0.0, 0.02);
+}
+
 TEST(Frame, StationaryIgnoresRotation) {
   auto m = std::make_shared<TetMesh>(make_box_mesh({-1, -1, 0}, {1, 1, 0.2}, 10, 10, 1));
   MrfZone z;
@@ -233,7 +257,7 @@ TEST(OpenFoamParsers, TransportPropertiesGiveRhoAndMu) {
                                          "nu              1.5e-05;\nrho             1.2;\n", &g));
   EXPECT_DOUBLE_EQ(g.rho, 1.2);
   EXPECT_NEAR(g.mu, 1.8e-5, 1e-18);
-  ASSERT_TRUE(parse_transport_properties("nu [0 2 -1 0 0 0 0] 1e-6;\nrho [1 -3 0 0 0 0 0] 1000;\n", &g));
+  ASSERT_TRUE(parse_transport_properties("nu [0 2 -1 0 0 0 0] 1e-6 ;\nrho [1 -3 0 0 0 0 0] 1000\t;\n", &g));
   EXPECT_NEAR(g.mu, 1e-3, 1e-15);
   EXPECT_FALSE(parse_transport_properties("transportModel Newtonian;\nnu 1.5e-05;\n", &g));
 }

@@ -54,6 +54,25 @@ class Zones(unittest.TestCase):
         self.assertAlmostEqual(w[3][1], 1.0, places=12)                # inside one zone
 
 
+class KineticPressure(unittest.TestCase):
+    def test_the_same_in_the_lab_and_the_rotor_frame_and_blind_to_the_swirl(self):
+        # particles swirling with a radial profile plus random agitation of known variance
+        rng = np.random.default_rng(3)
+        n, s = 20000, 0.7
+        l = np.sqrt(rng.uniform(0.030 ** 2, 0.036 ** 2, n))
+        a = rng.uniform(0, 2 * np.pi, n)
+        x, y = l * np.cos(a), l * np.sin(a)
+        vr, vt, vz = rng.normal(0, s, n), 15 + 300 * l + rng.normal(0, s, n), rng.normal(0, s, n)
+        v = np.column_stack([vr * np.cos(a) - vt * np.sin(a), vr * np.sin(a) + vt * np.cos(a), vz])
+        m = np.full(n, 1e-9)
+        p_lab = cz.kinetic_pressure(x, y, v, m, 1e-6)
+        W = 523.6
+        v_rot = v - np.column_stack([-W * y, W * x, np.zeros(n)])
+        self.assertAlmostEqual(cz.kinetic_pressure(x, y, v_rot, m, 1e-6) / p_lab, 1.0, places=9)
+        # = n m (3 s^2) / (3 V): the agitation only, not the swirl
+        self.assertAlmostEqual(p_lab / (n * 1e-9 * s * s / 1e-6), 1.0, delta=0.03)
+
+
 class Checks(unittest.TestCase):
     def params(self, *pairs):
         p = rc.PARAMS.parse([x for x in pairs if x.split("=")[0] in rc.PARAMS])

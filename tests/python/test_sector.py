@@ -56,9 +56,9 @@ class Parameters(unittest.TestCase):
         self.assertAlmostEqual(b["kn_pw"][0], 461.0, places=6)
         self.assertAlmostEqual(b["eta_pp"][0][0] / 0.0013, 1.0, delta=0.035)
         self.assertAlmostEqual(b["eta_pw"][0] / 0.0027, 1.0, delta=0.035)
-        # binary: small-small 777.9 N/m with the printed damping 0.0045 N s/m
+        # binary: small-small 778.0 N/m (= 1556 / 2: kn ~ m* / d^2) with the printed damping 0.0045
         b = sector.bed_setup(sector.parse_params(["bed=binary", "contacts=consistent"]))
-        self.assertAlmostEqual(b["kn_pp"][0][0] / 777.9, 1.0, delta=1e-3)
+        self.assertAlmostEqual(b["kn_pp"][0][0], 1556.0 / 2, places=9)
         self.assertAlmostEqual(b["eta_pp"][0][0] / 0.0045, 1.0, delta=0.01)
         self.assertEqual(b["kn_pp"][1][1], 1556.0)
         # every pair rebounds with e = 0.5 (the spring-dashpot's own restitution formula)
@@ -240,32 +240,42 @@ class HeapMeasures(unittest.TestCase):
             self.assertAlmostEqual(s["swing_deg"], abs(shift), delta=0.05)   # dump sampling of the extremes
 
 
-    def test_rigid_bed_estimate_against_the_load_of_a_rigid_bed(self):
-        # the stagnant synthetic bed moves rigidly with the container; its mass-centre
-        # radius is known, and the frequency at which the fundamental of the tangential
-        # load r theta'' + g sin(theta) changes sign is found here by numerical Fourier
-        # projection and bisection -- independent of the Bessel formula of the diagnostics
+    def test_rigid_bed_estimate_against_the_torque_of_a_rigid_bed(self):
+        # the stagnant synthetic bed moves rigidly with the container. The torque the
+        # walls must give it about the pivot, summed disc by disc,
+        #   tau(t) = sum m r (r theta'' + g sin(theta + phi)),
+        # is projected numerically on sin(w t) and the frequency where that changes sign is
+        # found by bisection -- independent of the Bessel formula and pendulum length the
+        # diagnostics use
         with tempfile.TemporaryDirectory() as tmp:
             s = self.make_run(tmp, 0.0)
             rec = json.load(open(os.path.join(tmp, "sector.json")))
             fr = sd.read_dump(os.path.join(tmp, "dump.sector"))[0][1]
-        r_cm = math.hypot(fr["x"].mean(), fr["y"].mean())      # equal masses
-        self.assertAlmostEqual(s["r_mass_centre_m"], r_cm, delta=1e-9)
+        r = np.hypot(fr["x"], fr["y"])
+        phi = np.arctan2(fr["x"], -fr["y"])               # at t = 0 container = lab
+        m = fr["mass"]
         th0 = math.radians(rec["bed"]["theta0_deg"])
 
         def fundamental(f):
-            w, n = 2 * math.pi * f, 4000
+            w, n = 2 * math.pi * f, 2000
             tt = np.arange(n) / n / f
-            load = -r_cm * th0 * w * w * np.sin(w * tt) + 9.81 * np.sin(th0 * np.sin(w * tt))
-            return float(np.mean(load * np.sin(w * tt)))
+            th, thdd = th0 * np.sin(w * tt), -th0 * w * w * np.sin(w * tt)
+            tau = np.sum(m * r * r) * thdd + 9.81 * np.sin(th[:, None] + phi[None, :]) @ (m * r)
+            return float(np.mean(tau * np.sin(w * tt)))
         lo, hi = 0.5, 10.0
         for _ in range(60):
             mid = 0.5 * (lo + hi)
             lo, hi = (mid, hi) if fundamental(mid) > 0 else (lo, mid)
         self.assertAlmostEqual(s["f_rigid_bed_hz"], 0.5 * (lo + hi), delta=1e-6)
-        # the unary bed's bound for any bed inside the container (mass centre at most R2)
-        self.assertAlmostEqual(sd.rigid_bed_frequency(30.0, 0.030), 2.829, delta=1e-3)
-        self.assertAlmostEqual(sd.rigid_bed_frequency(45.0, 0.060), 1.957, delta=1e-3)
+        # the point-mass version (the mass centre's radius instead of the pendulum length)
+        # would be off: L > r_cm for any spread-out bed
+        self.assertGreater(s["pendulum_length_m"], s["r_mass_centre_m"])
+        # any bed inside the unary container: at least the frequency of a bed spread over
+        # the whole outer arc, L = R2 (psi/2) / sin(psi/2) -- checked against a dense arc
+        arc = np.linspace(-math.pi / 6, math.pi / 6, 2001)
+        L_arc = sd.pendulum_length(np.full_like(arc, 0.030), arc, np.ones_like(arc))
+        self.assertAlmostEqual(sd.rigid_bed_lower_bound(30.0, 0.030, 60.0), sd.rigid_bed_frequency(30.0, L_arc),
+                               delta=1e-4)
 
     def test_particle_through_a_wall_is_an_error(self):
         with tempfile.TemporaryDirectory() as tmp:
