@@ -17,12 +17,19 @@
 #include <cstring>
 #include <string>
 
+#include "restart_blob.h"
+
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
 namespace {
 const char *kUsage = "fix ID group contact/events [walls WALL_ID ...] [initial skip|count]";
 constexpr int kMaxWalls = 32;   // one bit per wall in the per-atom state
+constexpr std::uint32_t kRestartMagic = drycoat_restart::magic("dcCE");
+constexpr std::uint32_t kRestartVersion = 1;
+constexpr int kRestartValues = 10;   // the 8 output values, the most partners, primed
+// per atom: [size, pp events, pw events, wall bits, partners n, n partner tags]
+constexpr int kRestartAtomFixed = 5;
 }  // namespace
 
 FixContactEvents::FixContactEvents(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) {
@@ -65,13 +72,17 @@ FixContactEvents::FixContactEvents(LAMMPS *lmp, int narg, char **arg) : Fix(lmp,
   peratom_freq = 1;
   nevery = 1;
   create_attribute = 1;   // a new atom starts with no partners and zero counts
+  restart_global = 1;
+  restart_peratom = 1;
   atom->add_callback(0);
+  atom->add_callback(1);
   grow_arrays(atom->nmax);
   for (int i = 0; i < atom->nlocal; ++i) set_arrays(i);
 }
 
 FixContactEvents::~FixContactEvents() {
   atom->delete_callback(id, 0);
+  atom->delete_callback(id, 1);
   memory->destroy(counts_);
 }
 
@@ -358,6 +369,92 @@ int FixContactEvents::unpack_exchange(int nlocal, double *buf) {
   prev_n_[nlocal] = n;
   for (int k = 0; k < n; ++k) prev_tag_[static_cast<size_t>(nlocal) * kcap_ + k] = static_cast<int>(buf[m++]);
   return m;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Restart files. Global: the 8 output values summed over the ranks, the most partners of one
+// atom, whether the previous-step state exists, and the wall list (the per-atom wall bits
+// are positions in it). Restored on rank 0 (the others start from 0): the totals are sums
+// over the ranks, so they continue on any number of ranks. Per atom: its counts, its wall
+// bits and its partners' tags of the step the file was written at; with them the first step
+// after read_restart tells a contact that goes on from one that begins, as the uninterrupted
+// run does, and the setup does not take the contacts found then as the previous step's.
+
+std::string FixContactEvents::wall_list() const {
+  std::string w;
+  for (const std::string &s : wall_ids_) w += (w.empty() ? "" : " ") + s;
+  return w;
+}
+
+void FixContactEvents::write_restart(FILE *fp) {
+  reduce();   // collective: Modify::write_restart calls this on every rank
+  int most = 0;
+  MPI_Allreduce(&max_partners_, &most, 1, MPI_INT, MPI_MAX, world);
+  drycoat_restart::Writer w(kRestartMagic, kRestartVersion);
+  for (double g : global_) w.add(g);
+  w.add(most);
+  w.add(primed_ ? 1.0 : 0.0);
+  w.text(wall_list());
+  w.write(fp, comm->me == 0);
+}
+
+void FixContactEvents::restart(char *buf) {
+  const drycoat_restart::Reader r(buf, kRestartMagic, kRestartVersion);
+  if (!r.ok() || r.values().size() != static_cast<size_t>(kRestartValues))
+    error->all(FLERR, ("fix contact/events: cannot continue fix " + std::string(id) + " from the restart file: " +
+                       (r.ok() ? std::string("unexpected size") : r.error()))
+                          .c_str());
+  if (r.text() != wall_list())
+    error->all(FLERR, ("fix contact/events: fix " + std::string(id) + " is redefined with walls '" + wall_list() +
+                       "' but the restart file's fix " + id + " counted walls '" + r.text() +
+                       "' (its per-particle wall contacts refer to those): list the same walls in the same order, "
+                       "or give the fix another ID to count afresh")
+                          .c_str());
+  const std::vector<double> &v = r.values();
+  for (int k = 0; k < 8; ++k) {
+    local_[k] = comm->me == 0 ? v[k] : 0.0;
+    global_[k] = v[k];
+  }
+  reduced_ = true;
+  max_partners_ = static_cast<int>(v[8]);
+  primed_ = v[9] != 0;
+}
+
+int FixContactEvents::pack_restart(int i, double *buf) {
+  int m = 1;
+  buf[m++] = counts_[i][0];
+  buf[m++] = counts_[i][1];
+  buf[m++] = prev_wall_[i];
+  buf[m++] = prev_n_[i];
+  for (int k = 0; k < prev_n_[i]; ++k) buf[m++] = prev_tag_[static_cast<size_t>(i) * kcap_ + k];
+  buf[0] = m;
+  return m;
+}
+
+void FixContactEvents::unpack_restart(int nlocal, int nth) {
+  double **extra = atom->extra;
+  int m = 0;   // skip the data of the fixes before this one in the atom's extra values
+  for (int k = 0; k < nth; ++k) m += static_cast<int>(extra[nlocal][m]);
+  const double *b = &extra[nlocal][m];
+  counts_[nlocal][0] = b[1];
+  counts_[nlocal][1] = b[2];
+  prev_wall_[nlocal] = static_cast<std::uint32_t>(b[3]);
+  const int n = static_cast<int>(b[4]);
+  if (n > kcap_) widen(std::max(n, 2 * kcap_));
+  prev_n_[nlocal] = n;
+  for (int k = 0; k < n; ++k) prev_tag_[static_cast<size_t>(nlocal) * kcap_ + k] = static_cast<int>(b[5 + k]);
+}
+
+int FixContactEvents::size_restart(int i) { return kRestartAtomFixed + prev_n_[i]; }
+
+// the width of every atom's slot in atom->extra when the file is read: the largest over all
+// ranks (Modify::write_restart stores rank 0's answer)
+int FixContactEvents::maxsize_restart() {
+  int most = 0;
+  for (int i = 0; i < atom->nlocal; ++i) most = std::max(most, prev_n_[i]);
+  int all = 0;
+  MPI_Allreduce(&most, &all, 1, MPI_INT, MPI_MAX, world);
+  return kRestartAtomFixed + all;
 }
 
 double FixContactEvents::memory_usage() {

@@ -33,6 +33,14 @@ class FixContactEvents : public Fix {
   void set_arrays(int) override;
   int pack_exchange(int, double *) override;
   int unpack_exchange(int, double *) override;
+  // restart files: the counters and the previous step's contacts (global and per atom), so
+  // that a run continued with read_restart counts as the uninterrupted one
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
   double memory_usage() override;
 
  private:
@@ -63,6 +71,7 @@ class FixContactEvents : public Fix {
   int max_partners_ = 0;
 
   void reduce();
+  std::string wall_list() const;
 
   void find_walls(bool constructor);
   void count(bool is_step);
