@@ -16,9 +16,12 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <sstream>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include "restart_blob.h"
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -43,6 +46,11 @@ long long integer(Error *error, const std::string &key, const char *text) {
     error->all(FLERR, ("fix exit/zone: " + key + " expects an integer, got '" + text + "'").c_str());
   return v;
 }
+
+constexpr std::uint32_t kRestartMagic = drycoat_restart::magic("dcEZ");
+constexpr std::uint32_t kRestartVersion = 1;
+// re-entries this step and cumulative, most attempts; text: seed, state
+constexpr int kRestartValues = 3;
 
 std::string fmt(double v) {
   char b[64];
@@ -142,13 +150,17 @@ FixExitZone::FixExitZone(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg
   time_depend = omega_ != 0;   // the arc follows the simulation clock: reset_timestep would move it
   create_attribute = 1;
   restart_pbc = 1;
+  restart_global = 1;
+  restart_peratom = 1;
   atom->add_callback(0);
+  atom->add_callback(1);
   grow_arrays(atom->nmax);
   for (int i = 0; i < atom->nlocal; ++i) set_arrays(i);
 }
 
 FixExitZone::~FixExitZone() {
   atom->delete_callback(id, 0);
+  atom->delete_callback(id, 1);
   memory->destroy(count_);
 }
 
@@ -344,5 +356,70 @@ int FixExitZone::unpack_exchange(int nlocal, double *buf) {
   count_[nlocal] = buf[0];
   return 1;
 }
+
+// ---------------------------------------------------------------------------------------------
+// Restart files. Global: the counts, the seed and the generator's
+// whole state as the text std::mt19937_64's operator<< writes (its 312 words and position,
+// decimal: the standard specifies that text, so it reads back on any platform), so that the
+// re-entry points after read_restart are those of the uninterrupted run. (Re-seeding from (seed, step) at every
+// step with re-entries would need no restart data, but would change every re-entry point of
+// the runs made so far, and a sequence per step rather than one stream.) Per atom: its count.
+
+void FixExitZone::write_restart(FILE *fp) {
+  drycoat_restart::Writer w(kRestartMagic, kRestartVersion);
+  w.add(n_step_);
+  w.add(n_cum_);
+  w.add(max_attempts_used_);
+  std::ostringstream state;
+  state << seed_ << ' ' << rng_;
+  w.text(state.str());
+  w.write(fp, comm->me == 0);
+}
+
+void FixExitZone::restart(char *buf) {
+  const drycoat_restart::Reader r(buf, kRestartMagic, kRestartVersion);
+  if (!r.ok() || r.values().size() != static_cast<size_t>(kRestartValues))
+    error->all(FLERR, ("fix exit/zone: cannot continue fix " + std::string(id) + " from the restart file: " +
+                       (r.ok() ? std::string("unexpected size") : r.error()))
+                          .c_str());
+  const std::vector<double> &v = r.values();
+  n_step_ = v[0];
+  n_cum_ = v[1];
+  max_attempts_used_ = v[2];
+  std::istringstream state(r.text());
+  long long seed = 0;
+  std::mt19937_64 g;
+  state >> seed >> g;
+  if (state.fail())
+    error->all(FLERR, ("fix exit/zone: the random generator's state of fix " + std::string(id) +
+                       " in the restart file does not read")
+                          .c_str());
+  if (seed != seed_) {   // another seed asked for: its stream from the start, as a fresh fix would
+    if (comm->me == 0)
+      error->warning(FLERR, ("fix exit/zone: fix " + std::string(id) + " is redefined with seed " +
+                             std::to_string(seed_) + ", the restart file's with seed " + std::to_string(seed) +
+                             ": the re-entry points follow seed " + std::to_string(seed_) + " from its start")
+                                .c_str());
+    return;
+  }
+  rng_ = g;
+}
+
+int FixExitZone::pack_restart(int i, double *buf) {
+  buf[0] = 2;
+  buf[1] = count_[i];
+  return 2;
+}
+
+void FixExitZone::unpack_restart(int nlocal, int nth) {
+  double **extra = atom->extra;
+  int m = 0;   // skip the data of the fixes before this one in the atom's extra values
+  for (int k = 0; k < nth; ++k) m += static_cast<int>(extra[nlocal][m]);
+  count_[nlocal] = extra[nlocal][m + 1];
+}
+
+int FixExitZone::size_restart(int) { return 2; }
+
+int FixExitZone::maxsize_restart() { return 2; }
 
 double FixExitZone::memory_usage() { return static_cast<double>(nmax_) * sizeof(double); }
