@@ -16,6 +16,7 @@
 #include <string>
 
 #include "drycoat/openfoam_case.hpp"
+#include "restart_sync.h"
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -168,6 +169,7 @@ void FixAirDrag::post_force(int) {
   cum_implicit_ += n_implicit_;
   cum_re_ += sum_re_;
   if (max_re_ > run_max_re_) run_max_re_ = max_re_;
+  drycoat_restart::sync_pair_history(lmp);   // a restart file is written after this step
   fix_time_ += MPI_Wtime() - wall0;
   if (outside_is_error_ && n_outside_ > 0)
     error->one(FLERR, "fix air/drag: a particle lies outside the air field (outside error)");

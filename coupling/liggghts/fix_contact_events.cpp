@@ -18,6 +18,7 @@
 #include <string>
 
 #include "restart_blob.h"
+#include "restart_sync.h"
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -156,6 +157,7 @@ void FixContactEvents::setup(int) {
 void FixContactEvents::end_of_step() {
   const double t0 = MPI_Wtime();
   count(true);
+  drycoat_restart::sync_pair_history(lmp);   // a restart file is written after this step
   fix_time_ += MPI_Wtime() - t0;
 }
 

@@ -16,6 +16,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "restart_sync.h"
+
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
@@ -203,7 +205,10 @@ void FixFrameRotating::setup(int) {
   if (logfile) fputs(msg.c_str(), logfile);
 }
 
-void FixFrameRotating::post_force(int) { add_fictitious(true); }
+void FixFrameRotating::post_force(int) {
+  add_fictitious(true);
+  drycoat_restart::sync_pair_history(lmp);   // a restart file is written after this step
+}
 
 void FixFrameRotating::add_fictitious(bool half_step_velocities) {
   const drycoat::VelocityTerms mode = half_step_velocities ? velocity_terms_ : drycoat::VelocityTerms::HalfStep;
