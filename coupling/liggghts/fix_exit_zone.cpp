@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "restart_blob.h"
+#include "restart_sync.h"
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -49,8 +50,8 @@ long long integer(Error *error, const std::string &key, const char *text) {
 
 constexpr std::uint32_t kRestartMagic = drycoat_restart::magic("dcEZ");
 constexpr std::uint32_t kRestartVersion = 1;
-// re-entries this step and cumulative, most attempts; text: seed, state
-constexpr int kRestartValues = 3;
+// re-entries this step and cumulative, most attempts, step and LIGGGHTS' time; text: seed, state
+constexpr int kRestartValues = 5;
 
 std::string fmt(double v) {
   char b[64];
@@ -358,7 +359,7 @@ int FixExitZone::unpack_exchange(int nlocal, double *buf) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Restart files. Global: the counts, the seed and the generator's
+// Restart files. Global: the counts, the clock (restart_sync.h), the seed and the generator's
 // whole state as the text std::mt19937_64's operator<< writes (its 312 words and position,
 // decimal: the standard specifies that text, so it reads back on any platform), so that the
 // re-entry points after read_restart are those of the uninterrupted run. (Re-seeding from (seed, step) at every
@@ -370,6 +371,8 @@ void FixExitZone::write_restart(FILE *fp) {
   w.add(n_step_);
   w.add(n_cum_);
   w.add(max_attempts_used_);
+  w.add(static_cast<double>(update->ntimestep));
+  w.add(update->get_cur_time());
   std::ostringstream state;
   state << seed_ << ' ' << rng_;
   w.text(state.str());
@@ -386,6 +389,7 @@ void FixExitZone::restart(char *buf) {
   n_step_ = v[0];
   n_cum_ = v[1];
   max_attempts_used_ = v[2];
+  drycoat_restart::restore_clock(lmp, v[3], v[4], id, style);   // the arc turns with it (frame_omega)
   std::istringstream state(r.text());
   long long seed = 0;
   std::mt19937_64 g;

@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "restart_blob.h"
 #include "restart_sync.h"
 
 using namespace LAMMPS_NS;
@@ -36,6 +37,10 @@ double number(Error *error, const std::string &key, const char *text) {
   }
   return v;
 }
+
+constexpr std::uint32_t kRestartMagic = drycoat_restart::magic("dcFR");
+constexpr std::uint32_t kRestartVersion = 1;
+constexpr int kRestartValues = 3;   // velocities are frame ones; step and LIGGGHTS' time
 
 std::string vec_text(const drycoat::Vec3 &a) {
   char buf[128];
@@ -127,6 +132,7 @@ FixFrameRotating::FixFrameRotating(LAMMPS *lmp, int narg, char **arg) : Fix(lmp,
   global_freq = 1;
   extvector = 0;
   time_depend = 1;   // the angle follows the simulation clock: reset_timestep would make it jump
+  restart_global = 1;
 }
 
 int FixFrameRotating::setmask() { return POST_FORCE | PRE_EXCHANGE; }
@@ -239,6 +245,31 @@ void FixFrameRotating::add_fictitious(bool half_step_velocities) {
       torque[i][d] += T[d];
     }
   }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Restart files: the fix's only state is whether the particles' velocities are frame ones
+// (converted at the first setup with velocities lab, or given so): a scene continued with
+// read_restart has the velocities of the file, which must not be converted again, whatever
+// the redefined fix says. The frame's clock is LIGGGHTS' time, which LIGGGHTS does not save
+// (after read_restart it starts again at 0): saved here, and set back (restart_sync.h).
+
+void FixFrameRotating::write_restart(FILE *fp) {
+  drycoat_restart::Writer w(kRestartMagic, kRestartVersion);
+  w.add(converted_ || !convert_from_lab_ ? 1.0 : 0.0);
+  w.add(static_cast<double>(update->ntimestep));
+  w.add(update->get_cur_time());
+  w.write(fp, comm->me == 0);
+}
+
+void FixFrameRotating::restart(char *buf) {
+  const drycoat_restart::Reader r(buf, kRestartMagic, kRestartVersion);
+  if (!r.ok() || r.values().size() != static_cast<size_t>(kRestartValues))
+    error->all(FLERR, ("fix frame/rotating: cannot continue fix " + std::string(id) + " from the restart file: " +
+                       (r.ok() ? std::string("unexpected size") : r.error()))
+                          .c_str());
+  converted_ = r.values()[0] != 0;
+  drycoat_restart::restore_clock(lmp, r.values()[1], r.values()[2], id, style);
 }
 
 double FixFrameRotating::compute_vector(int n) {

@@ -40,6 +40,9 @@ class FixFrameRotating : public Fix {
   void setup(int) override;
   void post_force(int) override;
   double compute_vector(int) override;
+  // restart files: whether the velocities are frame ones; the clock
+  void write_restart(FILE *) override;
+  void restart(char *) override;
 
  private:
   std::unique_ptr<drycoat::RotatingFrame> frame_;

@@ -1,6 +1,6 @@
-// drycoat: make LIGGGHTS 3.8.0's periodic restart files carry the pair contact histories of
-// the step they are written at.
+// drycoat: two things LIGGGHTS 3.8.0's restart files miss, made good by our fixes.
 //
+// 1. The pair contact histories of the step the file is written at.
 // pair gran keeps the tangential history of each contact in its neighbour list
 // (listgranhistory); fix contact/history (ID and style "contacthistory") copies it into its
 // per-atom partner arrays -- what pack_restart writes -- only in pre_exchange, i.e. when the
@@ -18,6 +18,17 @@
 // WriteRestart::write leaves out, as the write_restart command does
 // (setup_pre_exchange -> pre_exchange). The run itself is not changed: the per-atom arrays
 // are rebuilt from the (unchanged) list at the next rebuild anyway.
+//
+// 2. The simulation time. Restart files do not carry it (Update::atime), and
+// Integrate::init() sets Update::atimestep to the current step at every run, so after
+// read_restart `time` = Update::get_cur_time() starts again at 0 at the restart step --
+// whereas fix move/mesh keeps its own clock in its restart data and goes on. Every fix that
+// reads the clock (frame/rotating: the frame's angle and the turned gravity; exit/zone with
+// frame_omega: the exit arc in the lab; air/drag: the rotor angle of an MRF field) would
+// jump back to t = 0. restore_clock(): those fixes save the step and the time with their
+// restart data and, given them back at the same step, set the clock to that time (the
+// first of them; the others find it set). After reset_timestep (another step) the clock
+// is left as the input made it.
 #pragma once
 #include <liggghts/fix.h>
 #include <liggghts/lammps.h>
@@ -25,6 +36,9 @@
 #include <liggghts/output.h>
 #include <liggghts/update.h>
 
+#include <liggghts/comm.h>
+
+#include <cstdio>
 #include <cstring>
 
 namespace drycoat_restart {
@@ -42,6 +56,27 @@ inline void sync_pair_history(LAMMPS_NS::LAMMPS *lmp) {
     LAMMPS_NS::Fix *f = modify->fix[i];
     if (f && std::strcmp(f->style, "contacthistory") == 0) f->pre_exchange();
   }
+}
+
+// at Fix::restart: step and time as saved by write_restart (LIGGGHTS' clock, update->get_cur_time())
+inline void restore_clock(LAMMPS_NS::LAMMPS *lmp, double saved_step, double saved_time, const char *fix_id,
+                          const char *fix_style) {
+  LAMMPS_NS::Update *update = lmp->update;
+  if (static_cast<double>(update->ntimestep) != saved_step) return;
+  // get_cur_time() = atime + (ntimestep - atimestep) dt, and the run's Integrate::init() sets
+  // atimestep = ntimestep: the run starts at atime (0 after read_restart)
+  const double was = update->atime;
+  if (was == saved_time) return;   // another fix has set it
+  update->atime = saved_time;
+  update->atimestep = update->ntimestep;
+  if (lmp->comm->me != 0) return;
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "fix %s %s: simulation time set to %.17g s at step " BIGINT_FORMAT
+                " as when the restart file was written (it was %.17g s: LIGGGHTS 3.8.0 does not save it)\n",
+                fix_style, fix_id, saved_time, update->ntimestep, was);
+  if (lmp->screen) std::fputs(buf, lmp->screen);
+  if (lmp->logfile) std::fputs(buf, lmp->logfile);
 }
 
 }  // namespace drycoat_restart
