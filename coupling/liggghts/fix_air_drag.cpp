@@ -16,12 +16,18 @@
 #include <string>
 
 #include "drycoat/openfoam_case.hpp"
+#include "restart_blob.h"
 #include "restart_sync.h"
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
 namespace {
+constexpr std::uint32_t kRestartMagic = drycoat_restart::magic("dcAD");
+constexpr std::uint32_t kRestartVersion = 1;
+// particle-steps sampled, outside, implicit; sum of Re; max Re; step and LIGGGHTS' time
+constexpr int kRestartValues = 7;
+
 double number(Error *error, const char *key, const char *text) {
   char *end = nullptr;
   const double v = std::strtod(text, &end);
@@ -121,17 +127,25 @@ FixAirDrag::FixAirDrag(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) 
   size_vector = 7;
   global_freq = 1;
   extvector = 0;
+  restart_global = 1;
+  restart_peratom = 1;
   atom->add_callback(0);
+  atom->add_callback(1);
   grow_arrays(atom->nmax);
 }
 
-FixAirDrag::~FixAirDrag() { atom->delete_callback(id, 0); }
+FixAirDrag::~FixAirDrag() {
+  atom->delete_callback(id, 0);
+  atom->delete_callback(id, 1);
+}
 
 int FixAirDrag::setmask() { return POST_FORCE; }
 
 void FixAirDrag::init() {}
 
 void FixAirDrag::setup(int vflag) {
+  count_setup_ = !setup_counted_;
+  setup_counted_ = true;
   post_force(vflag);
   run_start_ = MPI_Wtime();   // the fix's own time is counted from here to post_run()
   fix_time_ = 0;
@@ -164,18 +178,21 @@ void FixAirDrag::post_force(int) {
     if (st.re > max_re_) max_re_ = st.re;
     if (st.implicit) n_implicit_ += 1;
   }
-  cum_outside_ += n_outside_;
-  cum_sampled_ += n_sampled_;
-  cum_implicit_ += n_implicit_;
-  cum_re_ += sum_re_;
-  if (max_re_ > run_max_re_) run_max_re_ = max_re_;
+  if (!update->setupflag || count_setup_) {   // each state once: a run continued from a restart
+    cum_outside_ += n_outside_;                // file then sums as the uninterrupted one
+    cum_sampled_ += n_sampled_;
+    cum_implicit_ += n_implicit_;
+    cum_re_ += sum_re_;
+    if (max_re_ > run_max_re_) run_max_re_ = max_re_;
+  }
   drycoat_restart::sync_pair_history(lmp);   // a restart file is written after this step
   fix_time_ += MPI_Wtime() - wall0;
   if (outside_is_error_ && n_outside_ > 0)
     error->one(FLERR, "fix air/drag: a particle lies outside the air field (outside error)");
 }
 
-// End-of-run summary in the log: what the statistics vector says, over the whole run.
+// End-of-run summary in the log: what the statistics vector says, over the steps since the fix
+// was defined (continued across read_restart).
 void FixAirDrag::post_run() {
   double loc[4] = {cum_sampled_, cum_outside_, cum_implicit_, cum_re_}, glob[4];
   MPI_Allreduce(loc, glob, 4, MPI_DOUBLE, MPI_SUM, world);
@@ -237,5 +254,68 @@ int FixAirDrag::unpack_exchange(int nlocal, double *buf) {
   state_[nlocal].in_zone = buf[2] != 0.0;
   return 3;
 }
+
+// ---------------------------------------------------------------------------------------------
+// Restart files. Global: the cumulative statistics (summed over the ranks, restored on rank
+// 0: the totals continue on any number of ranks; the largest Re), the clock (restart_sync.h:
+// LIGGGHTS does not save it; the field's rotor angle follows it). Per atom: the sampling
+// cache. It is only where the search for the particle's cell starts, but a point within the
+// locator's tolerance of a face is found in the cell the walk reaches first, and in the MRF
+// zone's boundary layer the frame tried first (in_zone) decides which field is taken: with
+// the cache the air velocities after read_restart are those of the uninterrupted run. The
+// cell numbers refer to the field the fix reads; a cache from another mesh is only slower
+// (the locator checks the hint and searches globally when it misses).
+
+void FixAirDrag::write_restart(FILE *fp) {
+  double loc[4] = {cum_sampled_, cum_outside_, cum_implicit_, cum_re_}, glob[4];
+  MPI_Allreduce(loc, glob, 4, MPI_DOUBLE, MPI_SUM, world);
+  double mx = 0;
+  MPI_Allreduce(&run_max_re_, &mx, 1, MPI_DOUBLE, MPI_MAX, world);
+  drycoat_restart::Writer w(kRestartMagic, kRestartVersion);
+  for (double g : glob) w.add(g);
+  w.add(mx);
+  w.add(static_cast<double>(update->ntimestep));
+  w.add(update->get_cur_time());
+  w.write(fp, comm->me == 0);
+}
+
+void FixAirDrag::restart(char *buf) {
+  const drycoat_restart::Reader r(buf, kRestartMagic, kRestartVersion);
+  if (!r.ok() || r.values().size() != static_cast<size_t>(kRestartValues))
+    error->all(FLERR, ("fix air/drag: cannot continue fix " + std::string(id) + " from the restart file: " +
+                       (r.ok() ? std::string("unexpected size") : r.error()))
+                          .c_str());
+  const std::vector<double> &v = r.values();
+  const bool me0 = comm->me == 0;
+  cum_sampled_ = me0 ? v[0] : 0;
+  cum_outside_ = me0 ? v[1] : 0;
+  cum_implicit_ = me0 ? v[2] : 0;
+  cum_re_ = me0 ? v[3] : 0;
+  run_max_re_ = v[4];
+  setup_counted_ = true;   // the state of the restart step was counted by the run that wrote it
+  drycoat_restart::restore_clock(lmp, v[5], v[6], id, style);   // the rotor angle of an MRF field turns with it
+}
+
+int FixAirDrag::pack_restart(int i, double *buf) {
+  buf[0] = 4;
+  buf[1] = state_[i].lab_tet;
+  buf[2] = state_[i].rotor_tet;
+  buf[3] = state_[i].in_zone ? 1.0 : 0.0;
+  return 4;
+}
+
+void FixAirDrag::unpack_restart(int nlocal, int nth) {
+  double **extra = atom->extra;
+  int m = 0;   // skip the data of the fixes before this one in the atom's extra values
+  for (int k = 0; k < nth; ++k) m += static_cast<int>(extra[nlocal][m]);
+  if (static_cast<int>(state_.size()) <= nlocal) state_.resize(nlocal + 1);
+  state_[nlocal].lab_tet = static_cast<int>(extra[nlocal][m + 1]);
+  state_[nlocal].rotor_tet = static_cast<int>(extra[nlocal][m + 2]);
+  state_[nlocal].in_zone = extra[nlocal][m + 3] != 0.0;
+}
+
+int FixAirDrag::size_restart(int) { return 4; }
+
+int FixAirDrag::maxsize_restart() { return 4; }
 
 double FixAirDrag::memory_usage() { return static_cast<double>(state_.size() * sizeof(drycoat::SampleState)); }

@@ -26,6 +26,13 @@ class FixAirDrag : public Fix {
   void copy_arrays(int, int, int) override;
   int pack_exchange(int, double *) override;
   int unpack_exchange(int, double *) override;
+  // restart files: the cumulative statistics and the sampling cache
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
   double memory_usage() override;
 
  private:
@@ -36,10 +43,13 @@ class FixAirDrag : public Fix {
   bool outside_is_error_ = false;
   double time_offset_ = 0;
   std::vector<drycoat::SampleState> state_;
-  // statistics of the last step (local) and cumulative (local)
+  // statistics of the last step (local) and cumulative since the fix was defined (local):
+  // over the first run's setup (the state of its first step) and the steps; a later setup
+  // (another run, or a run continued from a restart file) evaluates a state counted already
   double n_sampled_ = 0, n_outside_ = 0, n_implicit_ = 0, sum_re_ = 0, max_re_ = 0;
   double cum_outside_ = 0, cum_sampled_ = 0, cum_implicit_ = 0, cum_re_ = 0, run_max_re_ = 0;
   double fix_time_ = 0, run_start_ = 0;   // wall time in post_force since setup(), MPI_Wtime at setup()
+  bool setup_counted_ = false, count_setup_ = false;
   double stats_[7] = {0, 0, 0, 0, 0, 0, 0};
   bigint stats_step_ = -1;
   void reduce_stats();
