@@ -13,7 +13,8 @@ gtest_discover_tests(coupling_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS 
 # Python tests (Debian's interpreter has gmsh, meshio, numpy, matplotlib)
 set(DRYCOAT_PY /usr/bin/python3)
 set(DRYCOAT_PY_UNIT geometry postprocess allrun regression_runner)
-set(DRYCOAT_PY_INTEGRATION liggghts_drag sector air_smoke paraview frame_fix contacts events_fixes chamber_dem)
+set(DRYCOAT_PY_INTEGRATION liggghts_drag sector air_smoke paraview frame_fix contacts events_fixes chamber_dem
+    fix_restart)
 foreach(t ${DRYCOAT_PY_UNIT} ${DRYCOAT_PY_INTEGRATION})
   add_test(NAME python_${t}
            COMMAND ${DRYCOAT_PY} -m unittest -v test_${t}
@@ -31,6 +32,7 @@ set_tests_properties(python_air_smoke PROPERTIES RUN_SERIAL TRUE)
 set_tests_properties(python_frame_fix PROPERTIES LABELS integration)
 # fixes contact/events and exit/zone through LIGGGHTS (some runs on 2 MPI ranks, ~1.5 min)
 set_tests_properties(python_events_fixes PROPERTIES LABELS integration)
+# our fixes continued from LIGGGHTS restart files against uninterrupted runs (~10 s)
 
 # fault injection: bad input table, kill -9 and resume, corrupted outputs, the lock
 add_test(NAME reliability_faults COMMAND ${DRYCOAT_PY} ${CMAKE_CURRENT_SOURCE_DIR}/reliability/faults.py)
