@@ -158,6 +158,11 @@ def run_phase(out, phase, make_input, dumps, nsteps, n_particles, dt, nprocs, ex
             print(f"progress: dem: {phase}: continuing from the restart file of step {step}", flush=True)
         rc, wall, _ = run(mpirun(nprocs, exe, script, log=log), out, [nsteps], n_particles, dt,
                           label=f"dem {phase}", log=log, on_poll=lambda: keep_last_restarts(out, phase))
+        if not os.path.exists(os.path.join(out, log)):     # LIGGGHTS did not start (mpirun's message)
+            tail = open(os.path.join(out, "liggghts.out"), errors="replace").read().strip().splitlines()[-8:]
+            with open(os.path.join(out, log), "w") as f:
+                f.write("ERROR: LIGGGHTS did not start:\n" + "\n".join(tail) + "\n")
+            return rc or 1, wall, step
         text = open(os.path.join(out, log), errors="replace").read()
         if rc != 0 and step is not None and "Setting up run" not in text:
             continue                      # an unreadable restart file (killed while writing): the older one
