@@ -26,8 +26,7 @@ from params import Param, ParamError, ParamSet  # noqa: E402
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import liggghts_run  # noqa: E402
 
-DRIVER = os.path.join(os.environ.get("DRYCOAT_BUILD", os.path.join(ROOT, "build")), "coupling", "liggghts",
-                      "drycoat-liggghts")
+DRIVER = liggghts_run.driver_path()
 CORES = os.cpu_count() or 1
 
 PARAMS = ParamSet("dem", [

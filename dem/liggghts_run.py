@@ -8,6 +8,14 @@ import time
 PROGRESS_EVERY_S = 10.0
 
 
+def driver_path():
+    """drycoat's LIGGGHTS driver (with our fixes registered): $DRYCOAT_BUILD (made absolute,
+    since the stages run LIGGGHTS in their own folders) or the checkout's build/."""
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    build = os.path.abspath(os.environ.get("DRYCOAT_BUILD", os.path.join(root, "build")))
+    return os.path.join(build, "coupling", "liggghts", "drycoat-liggghts")
+
+
 def mpirun(nprocs, exe, script, log="log.liggghts", core=None):
     """The command that runs LIGGGHTS. Ranks are bound to cores: unbound, a LIGGGHTS run
     beside other jobs ran 4x slower here (29.2 vs 6.9 s, the same input; the scheduler

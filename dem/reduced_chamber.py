@@ -32,8 +32,7 @@ from params import Param, ParamError, ParamSet  # noqa: E402
 import contacts  # noqa: E402
 import liggghts_run  # noqa: E402
 
-DRIVER = os.path.join(os.environ.get("DRYCOAT_BUILD", os.path.join(ROOT, "build")), "coupling", "liggghts",
-                      "drycoat-liggghts")
+DRIVER = liggghts_run.driver_path()
 # thesis text (table 3.1 says "radius" and 3.5 g/cc): light magnesium, heavy titanium
 PARTICLE_SETS = {"light": (75e-6, 2500.0), "heavy": (400e-6, 5000.0)}
 L = (1e-4, 10.0)

@@ -45,8 +45,7 @@ import liggghts_run  # noqa: E402
 from liggghts_dump import read_dump  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-DRIVER = os.path.join(os.environ.get("DRYCOAT_BUILD", os.path.join(ROOT, "build")), "coupling", "liggghts",
-                      "drycoat-liggghts")
+DRIVER = liggghts_run.driver_path()
 RATE = {"lab": 5e6, "container": 12e6}     # particle-steps/s per core measured here (tests/bench/history.md)
 
 BEDS = {
