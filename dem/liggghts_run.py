@@ -2,6 +2,7 @@
 error's message is otherwise lost), and a progress line about every 10 s read from its
 log: simulated time, particle-steps per second, time left."""
 import os
+import signal
 import subprocess
 import time
 
@@ -54,6 +55,7 @@ def run(cmd, cwd, segments, n_particles, dt, label="liggghts", log="log.liggghts
     reset_each_run: the input resets the step counter to 0 before each (reset_timestep).
     on_poll() is called at every progress line (e.g. to purge old restart files).
     Prints progress lines; returns (exit code, wall seconds, stdout+stderr text)."""
+    stop_orphans(cwd)
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
     out_path = os.path.join(cwd, "liggghts.out")
     total = sum(segments) or 1
@@ -94,6 +96,34 @@ def restart_files(out, phase):
     found = [(int(f[len(pre):]), os.path.join(out, f)) for f in os.listdir(out)
              if f.startswith(pre) and f[len(pre):].isdigit()]
     return sorted(found, reverse=True)
+
+
+def stop_orphans(out, wait_s=20.0):
+    """Stop LIGGGHTS processes still running in the folder `out` before a new run writes
+    there: orphans of a killed run (an Open MPI rank outlives a killed mpirun -- it has its
+    own process group, and a one-rank run never notices -- and went on appending to the
+    dumps a resumed run had just truncated). Found in /proc by executable (liggghts or
+    drycoat-liggghts) and working folder; the run folder's lock (Allrun) guarantees that no
+    live drycoat run uses this folder. Returns the pids stopped."""
+    def ours(pid):
+        try:
+            return os.path.basename(os.readlink(f"/proc/{pid}/exe")) in ("liggghts", "drycoat-liggghts") and \
+                os.path.samefile(f"/proc/{pid}/cwd", out)
+        except OSError:
+            return False
+    stopped = [int(pid) for pid in os.listdir("/proc") if pid.isdigit() and int(pid) != os.getpid() and ours(pid)]
+    for pid in stopped:
+        try:
+            os.kill(pid, signal.SIGKILL)
+        except OSError:
+            pass
+        print(f"progress: dem: stopped LIGGGHTS pid {pid}, left running in {out} by a killed run", flush=True)
+    t0 = time.time()
+    while any(ours(pid) for pid in stopped):
+        if time.time() - t0 > wait_s:
+            raise SystemExit(f"{out}: LIGGGHTS pids {stopped} still run there after SIGKILL and {wait_s:.0f} s")
+        time.sleep(0.05)
+    return stopped
 
 
 def keep_last_restarts(out, phase, keep=2):
@@ -141,6 +171,7 @@ def run_phase(out, phase, make_input, dumps, nsteps, n_particles, dt, nprocs, ex
     dumps: the dump files of the run (the frames from the restart step on are dropped:
     the resumed run writes them again). Returns (exit code, wall s, restarted-from step or
     None); the log is log.liggghts.<phase> (an interrupted one is kept as ...interruptedN)."""
+    stop_orphans(out)
     tries = restart_files(out, phase) if os.environ.get("DRYCOAT_FRESH") != "1" else []
     rc, wall = 1, 0.0
     for step, path in tries + [(None, None)]:

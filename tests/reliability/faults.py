@@ -28,6 +28,8 @@ import sys
 import tempfile
 import time
 
+import numpy as np
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 ALLRUN = os.path.join(ROOT, "Allrun")
@@ -35,6 +37,12 @@ PY = "/usr/bin/python3"
 sys.path[:0] = [os.path.join(ROOT, d) for d in ("postprocess", "openfoam-cases", "dem", "meshes")]
 
 results = []
+# the first frame after a LIGGGHTS restart (100 steps on): largest position difference against
+# the uninterrupted run, in particle diameters. Measured 6e-4 and 9.8e-4 d (two kills); a
+# restart recomputes the step's damping with the full-step velocities, a one-step O(dt)
+# difference that the chaotic bed then grows (0.05 d after 1000 steps). A restart that lost
+# velocities or spins would be off by ~0.5 d there (0.3 m/s over 100 steps of 4.3 us).
+RESUMED_DEV_D = 1e-2
 
 
 def case(name, ok, detail=""):
@@ -164,12 +172,24 @@ def kill_cfd(work):
 
 
 def kill_sector(work):
-    args = ["sector", "n_scale=0.1", "f=4", "cycles=2", "settle=0.05", "steps_per_contact=10", "dumps_per_cycle=20",
-            "restart_every=2000"]
+    # one cycle dumped every 100 steps, so that the first frame after a restart is close to it
+    # (the resumed state parts from the uninterrupted one at round-off and the bed is chaotic:
+    # measured 6e-4 d after 202 steps, 0.5 d after 3000). Both runs write restart files at the
+    # same steps: LAMMPS rebuilds the neighbour lists on every restart step (Neighbor::decide,
+    # restart_check), which changes the force summation order, so runs with other restart
+    # intervals part at round-off too.
+    every = 2000
+    args = ["sector", "n_scale=0.1", "f=4", "cycles=1", "settle=0.05", "steps_per_contact=10", "dumps_per_cycle=577",
+            f"restart_every={every}"]
     runs = os.path.join(work, "runs")
     r = allrun(args + ["name=straight"], runs, timeout=900)
     if r.returncode != 0:
         case("kill   sector uninterrupted run", False, r.stderr[-300:])
+        return
+    dump_every = json.load(open(os.path.join(runs, "straight", "dem", "sector.json")))["dump_every"]
+    if every % dump_every:
+        case("kill   sector restarts on dump frames", False, f"dump_every {dump_every} does not divide {every}: "
+             f"the sector's time step changed; choose dumps_per_cycle again")
         return
     proc = subprocess.Popen([ALLRUN, *args, "name=killed", "--runs", runs], stdout=subprocess.DEVNULL,
                             stderr=subprocess.DEVNULL, start_new_session=True)
@@ -179,7 +199,7 @@ def kill_sector(work):
     def mid_oscillation(text):         # a restart file written and the run well past it
         steps = [int(l.split()[0]) for l in text.splitlines() if l.strip() and l.split()[0].isdigit()]
         restarts = [f for f in os.listdir(dem) if f.startswith("restart.oscillate.")]
-        return restarts and steps and steps[-1] > 3 * 2000
+        return restarts and steps and steps[-1] > 3 * every
     hit = kill_when(proc, log, mid_oscillation, 600)
     time.sleep(0)
     t0 = time.time()
@@ -190,15 +210,33 @@ def kill_sector(work):
          f"killed={hit}, rerun exit {r2.returncode} in {time.time() - t0:.0f} s: {r2.stderr.strip()[-300:]}; "
          f"restarted from {rec.get('restarted_from_step')}")
     if ok:
-        a = json.load(open(os.path.join(runs, "straight", "report", "summary.json")))
-        b = json.load(open(os.path.join(runs, "killed", "report", "summary.json")))
-        # granular beds are chaotic: a restart rebuilds the neighbour lists (another force
-        # summation order), so states part at round-off and grow apart; over the rest of a
-        # cycle the bed's statistics stay within these bounds
-        dA = abs(a["asymmetry_deg"] - b["asymmetry_deg"])
-        dE = abs(a["mean_e_trans"] - b["mean_e_trans"]) / a["mean_e_trans"]
-        case("kill   sector statistics after the resumed run match the uninterrupted run's", dA < 0.5 and dE < 0.1,
-             f"asymmetry {a['asymmetry_deg']:.4f} / {b['asymmetry_deg']:.4f} deg, E_fluct rel diff {dE:.3g}")
+        compare_resumed_sector(runs, rec["restarted_from_step"])
+
+
+def compare_resumed_sector(runs, restart_step):
+    """The resumed run against the uninterrupted one, frame by frame. Before the restart step
+    the frames must be the same bytes (the dump was truncated to the restart, nothing
+    rewritten). After it, LIGGGHTS' restart recomputes the forces at the restart step from the
+    full-step velocities (a continued run used the half-step ones in the damping), so the
+    states part at round-off and, the bed being chaotic, grow apart; the first frame after the
+    restart must still agree to a small fraction of a particle diameter (RESUMED_DEV_D)."""
+    from liggghts_dump import read_dump
+    a = read_dump(os.path.join(runs, "straight", "dem", "dump.sector"))
+    b = read_dump(os.path.join(runs, "killed", "dem", "dump.sector"))
+    before = [(fa, fb) for fa, fb in zip(a, b) if fa[0] <= restart_step]
+    same = len(a) == len(b) and all(fa[0] == fb[0] for fa, fb in zip(a, b)) and before and \
+        all(all(np.array_equal(fa[1][c], fb[1][c]) for c in fa[1]) for fa, fb in before)
+    case("kill   sector frames up to the restart step equal the uninterrupted run's, bit for bit", same,
+         f"{len(a)} / {len(b)} frames, {len(before)} up to step {restart_step}")
+    after = [(fa, fb) for fa, fb in zip(a, b) if fa[0] > restart_step]
+    if not (same and after):
+        return
+    (sa, fa), (_, fb) = after[0]
+    d = 2 * float(np.min(fa["radius"]))
+    dev = float(np.max(np.hypot(fa["x"] - fb["x"], fa["y"] - fb["y"]))) / d
+    case(f"kill   sector first frame after the restart ({sa - restart_step} steps on) within {RESUMED_DEV_D:g} d "
+         f"of the uninterrupted run's", dev < RESUMED_DEV_D and sa - restart_step <= 200,
+         f"largest position difference {dev:.3g} d, {sa - restart_step} steps after the restart")
 
 
 # ----------------------------------------------------------------------------------
