@@ -298,8 +298,16 @@ def lock(work):
         r = allrun(args + ["name=busy", "--force"], runs)
         ok = r.returncode == 2 and "in use by pid" in r.stderr
         case("lock   ... also with --force", ok, r.stderr[-300:])
+        os.kill(proc.pid, signal.SIGKILL)      # Allrun alone: its stage goes on running
+        proc.wait()
+        r = allrun(args + ["name=busy"], runs)
+        ok = r.returncode == 2 and "in use by pid" in r.stderr
+        case("lock   ... also when only Allrun was killed and its stage still runs", ok, r.stderr[-300:])
     finally:
-        os.killpg(proc.pid, signal.SIGKILL)
+        try:
+            os.killpg(proc.pid, signal.SIGKILL)       # the stage too
+        except ProcessLookupError:
+            pass
         proc.wait()
     r = allrun(args[:1] + ["n_scale=0.02", "f=8", "cycles=1", "settle=0.01", "steps_per_contact=5",
                            "name=busy", "--force"], runs, timeout=600)
