@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """Oscillating sectorial container: 2D DEM of unary and binary beds (thesis chapter 7;
-PHYSICS.md section 5). No CFD and no drag: it runs Debian's plain `liggghts`.
+PHYSICS.md section 5). No CFD and no drag: it runs Debian's plain `liggghts` (frame=lab) or drycoat's
+driver (frame=container, for fix frame/rotating).
 
 Container: annular sector between R1 and R2, opening psi, pivot at the circles' centre
 (the origin), symmetric about the downward vertical (-y, gravity). It turns about z
@@ -46,7 +47,7 @@ from liggghts_dump import read_dump  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DRIVER = liggghts_run.driver_path()
-RATE = {"lab": 5e6, "container": 12e6}     # particle-steps/s per core measured here (tests/bench/history.md)
+RATE = {"lab": 4e6, "container": 5e6}     # particle-steps/s per core of an oscillating bed (tests/bench/history.md: 3.9 / 4.9 M)
 
 BEDS = {
     # thesis table 7.1 (as printed)

@@ -109,10 +109,12 @@ def pendulum_length(r, phi, m):
 
 
 def rigid_bed_lower_bound(theta0_deg, R2, psi_deg, g=9.81):
-    """The smallest rigid-bed frequency of any bed inside the sector: L is largest for a
-    bed on the outer arc spread over the whole opening, L = R2 (psi/2) / sin(psi/2)."""
-    h = math.radians(psi_deg) / 2
-    return rigid_bed_frequency(theta0_deg, R2 * h / math.sin(h), g)
+    """The smallest rigid-bed frequency of any bed inside the sector. L = sum m r^2 / sum m
+    r cos(phi) is a mass-weighted mediant of the discs' r / cos(phi) (all cos(phi) > 0 for
+    psi < 180 deg), so it never exceeds the largest of them, R2 / cos(psi/2) at the outer
+    corners: the bound is reached by a bed gathered in the two corners. (A thin layer
+    spread evenly over the outer arc has L = R2 (psi/2) / sin(psi/2), a higher frequency.)"""
+    return rigid_bed_frequency(theta0_deg, R2 / math.cos(math.radians(psi_deg) / 2), g)
 
 
 class SectorRunError(RuntimeError):
@@ -243,9 +245,13 @@ def analyse(run, out=None, skip_cycles=2, plots=True):
         w = csv.DictWriter(fh, fieldnames=list(per[0]) if per else ["cycle"])
         w.writeheader()
         w.writerows(per)
-    used = [c["asymmetry"] for c in per[skip_cycles:]] or [c["asymmetry"] for c in per]
-    swings = [c["swing"] for c in per[skip_cycles:]] or [c["swing"] for c in per]
-    summary = {"f": f, "bed": p["bed"], "cycles": n_cycles, "asymmetry_deg": math.degrees(float(np.mean(used))),
+    if per and skip_cycles >= len(per):        # a short run: judged on its last cycle, and says so
+        print(f"sector_diagnostics: {len(per)} cycle(s), fewer than skip_cycles + 1 = {skip_cycles + 1}: "
+              f"asymmetry from the last cycle only")
+        skip_cycles = len(per) - 1
+    used = [c["asymmetry"] for c in per[skip_cycles:]]
+    swings = [c["swing"] for c in per[skip_cycles:]]
+    summary = {"f": f, "bed": p["bed"], "cycles": n_cycles, "judged_from_cycle": skip_cycles + 1, "asymmetry_deg": math.degrees(float(np.mean(used))),
                "asymmetry_sem_deg": math.degrees(float(np.std(used) / math.sqrt(max(1, len(used) - 1)))) if used else None,
                "swing_deg": math.degrees(float(np.mean(swings))) if swings else None,
                "mean_e_trans": float(np.mean([c["e_trans"] for c in per])) if per else None,

@@ -270,12 +270,22 @@ class HeapMeasures(unittest.TestCase):
         # the point-mass version (the mass centre's radius instead of the pendulum length)
         # would be off: L > r_cm for any spread-out bed
         self.assertGreater(s["pendulum_length_m"], s["r_mass_centre_m"])
-        # any bed inside the unary container: at least the frequency of a bed spread over
-        # the whole outer arc, L = R2 (psi/2) / sin(psi/2) -- checked against a dense arc
+        # any bed inside the unary container (R1 = 10, R2 = 30 mm, psi = 60 deg): at least the
+        # bound; checked on random beds (positions and masses), a thin outer arc, and the two
+        # outer corners that reach it
+        rng = np.random.default_rng(7)
+        bound = sd.rigid_bed_lower_bound(30.0, 0.030, 60.0)
+        for _ in range(200):
+            n = int(rng.integers(1, 50))
+            rr = np.sqrt(rng.uniform(0.010 ** 2, 0.030 ** 2, n))
+            pp = rng.uniform(-math.pi / 6, math.pi / 6, n)
+            self.assertGreaterEqual(sd.rigid_bed_frequency(30.0, sd.pendulum_length(rr, pp, rng.uniform(0.1, 1, n))),
+                                    bound - 1e-12)
         arc = np.linspace(-math.pi / 6, math.pi / 6, 2001)
-        L_arc = sd.pendulum_length(np.full_like(arc, 0.030), arc, np.ones_like(arc))
-        self.assertAlmostEqual(sd.rigid_bed_lower_bound(30.0, 0.030, 60.0), sd.rigid_bed_frequency(30.0, L_arc),
-                               delta=1e-4)
+        self.assertGreater(sd.rigid_bed_frequency(30.0, sd.pendulum_length(np.full_like(arc, 0.030), arc,
+                                                                           np.ones_like(arc))), bound + 0.1)
+        corners = sd.pendulum_length(np.array([0.030, 0.030]), np.array([-math.pi / 6, math.pi / 6]), np.ones(2))
+        self.assertAlmostEqual(sd.rigid_bed_frequency(30.0, corners), bound, delta=1e-12)
 
     def test_particle_through_a_wall_is_an_error(self):
         with tempfile.TemporaryDirectory() as tmp:
