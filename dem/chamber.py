@@ -24,6 +24,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path[:0] = [os.path.join(ROOT, "postprocess"), os.path.join(ROOT, "openfoam-cases"), os.path.join(ROOT, "meshes")]
 from params import Param, ParamError, ParamSet  # noqa: E402
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import contacts  # noqa: E402
 import liggghts_run  # noqa: E402
 
 DRIVER = liggghts_run.driver_path()
@@ -34,7 +35,8 @@ PARAMS = ParamSet("dem", [
     Param("d_p", 75e-6, "m", "particle diameter", (1e-6, 5e-3)),
     Param("rho_p", 2500.0, "kg/m3", "particle density", (10.0, 30000.0)),
     Param("t_end", 0.01, "s", "simulated time", (1e-6, 100.0)),
-    Param("dt", 1e-7, "s", "DEM time step (at most a tenth of the tip-speed contact time)", (1e-9, 1e-3)),
+    Param("dt", -1.0, "s", "DEM time step (-1: thesis eq. 3.1 from the contacts; a given one must resolve the "
+          "stiffest contact in 10 steps)", (-1.0, 1e-3)),
     Param("seed", 1, "-", "random seed of the start positions", (0, 2 ** 31 - 1)),
     Param("drag", 1, "-", "1: air drag from the field (fix air/drag); 0: no drag fix, no air", (0, 1)),
     Param("interpolation", "linear", "-", "how the field is sampled at a particle",
@@ -49,13 +51,19 @@ PARAMS = ParamSet("dem", [
 ])
 DEFAULTS = PARAMS.defaults()
 
-# Contact model and material (Hertz; PHYSICS.md section 4). One place: the input script is
-# written from these, and the time-step guard uses them.
-YOUNG, POISSON, RESTITUTION, FRICTION = 5.0e6, 0.3, 0.85, 0.4
+# Contacts: dem/contacts.py (the thesis' Walton-Braun spring by default, PHYSICS.md section
+# 4): particles type 1, the walls (rotor and chamber meshes) type 2.
 
 
 def parse_params(pairs):
-    return PARAMS.parse(pairs)
+    """The stage's own parameters and the contacts' (contacts.PARAMS), as one dict."""
+    mine = [x for x in pairs if x.partition("=")[0] not in contacts.PARAMS]
+    theirs = [x for x in pairs if x.partition("=")[0] in contacts.PARAMS]
+    return dict(PARAMS.parse(mine), **contacts.PARAMS.parse(theirs))
+
+
+def contact_params(p):
+    return contacts.PARAMS.defaults() | {k: p[k] for k in contacts.PARAMS.names() if k in p}
 
 
 def caserunner_error():
@@ -63,23 +71,33 @@ def caserunner_error():
     return caserunner.FoamError
 
 
-def hertz_contact_time(d, rho, v):
-    """Duration of a Hertz impact of a sphere (diameter d, density rho) on a wall of the
-    same material at speed v (Johnson 1985): t_c = 2.87 (m*^2 / (R* E*^2 v))^(1/5),
-    m* = m, R* = d/2, E* = E / (2 (1 - nu^2)) as LIGGGHTS combines two equal materials."""
-    m = rho * math.pi * d ** 3 / 6
-    estar = YOUNG / (2 * (1 - POISSON ** 2))
-    return 2.87 * (m * m / (0.5 * d * estar ** 2 * v)) ** 0.2
+def time_step(p):
+    """The DEM step: the one given, or thesis eq. 3.1 (contacts.thesis_time_step)."""
+    c = contact_params(p)
+    if p["dt"] > 0:
+        return p["dt"]
+    return contacts.thesis_time_step(contacts.sphere_mass(p["d_p"], p["rho_p"]), c["kn"], c["restitution"],
+                                     c["steps_per_collision"])
 
 
 def check_time_step(p, tip_speed):
-    """The DEM step must resolve a particle's impact with a blade tip: dt <= t_c / 10."""
-    tc = hertz_contact_time(p["d_p"], p["rho_p"], tip_speed)
-    if p["dt"] > tc / 10:
-        raise ParamError(f"dt={p['dt']:.3g}: too long; a particle hit by a blade tip at {tip_speed:.1f} m/s is in "
-                         f"contact for t_c = {tc:.3g} s; accepted dt <= t_c/10 = {tc / 10:.3g} s "
-                         "(longer steps let particles tunnel through the walls)")
-    return tc
+    """The step must resolve the stiffest contact (contacts.check_time_step), and a particle
+    struck by a blade tip must not overlap the blade by more than d/2 (it would pass
+    through). Returns (dt, largest tip-speed overlap / d)."""
+    if not (p["dt"] == -1 or p["dt"] >= 1e-9):
+        raise ParamError(f"dt={p['dt']:g}: give -1 (thesis eq. 3.1) or a step in [1e-09, 0.001] s")
+    c = contact_params(p)
+    pairs = contacts.contact_pairs(c, [(p["d_p"], p["rho_p"])])
+    dt = time_step(p)
+    contacts.check_time_step(dt, pairs)
+    wall = [q for q in pairs if q.wall][0]
+    ratio = contacts.max_overlap(wall, tip_speed) / p["d_p"]
+    if ratio > 0.5:
+        kn_min = wall.m_star * (tip_speed / (0.5 * p["d_p"])) ** 2 if c["contact_model"] == "walton-braun" else None
+        raise ParamError(f"kn={c['kn']:g}: a {p['d_p'] * 1e6:.0f} um particle struck by a blade tip at "
+                         f"{tip_speed:.1f} m/s would overlap it by {ratio:.2f} d, beyond d/2, and pass through the "
+                         "blade" + (f"; kn >= {kn_min:.0f} N/m keeps it below d/2" if kn_min else ""))
+    return dt, ratio
 
 
 def zone_capacity(zone, d):
@@ -154,10 +172,13 @@ def input_script(p, box, skin, rotor_period, case, rotor_stl, chamber_stl, nstep
     else:
         x0, x1, y0, y1, z0, z1 = box
         start = (f"region          box block {x0:.9g} {x1:.9g} {y0:.9g} {y1:.9g} {z0:.9g} {z1:.9g} units box\n"
-                 "create_box      1 box\n")
+                 "create_box      2 box\n")
         atoms = ("# particles start at rest in the start zone (create_atoms lines of dem/chamber.py): the\n"
                  "# same start on any number of MPI ranks, unlike insert/pack\n"
                  f"include         atoms.in\nset             group all diameter {p['d_p']:.9g} density {p['rho_p']:.9g}\n")
+    c = contact_params(p)
+    contact_lines = "\n".join(contacts.input_lines(c, [(p["d_p"], p["rho_p"])]))
+    wall_line = contacts.wall_fix(c, "walls", "mesh n_meshes 2 meshes rotor chamber")
     drag = ""
     thermo = "thermo_style    custom step time atoms cpu"
     if p["drag"]:
@@ -175,18 +196,14 @@ communicate     single vel yes
 units           si
 {start}neighbor        {skin:.6g} bin
 neigh_modify    delay 0
-fix m1 all property/global youngsModulus peratomtype {YOUNG:.9g}
-fix m2 all property/global poissonsRatio peratomtype {POISSON:.9g}
-fix m3 all property/global coefficientRestitution peratomtypepair 1 {RESTITUTION:.9g}
-fix m4 all property/global coefficientFriction peratomtypepair 1 {FRICTION:.9g}
-pair_style      gran model hertz tangential history
-pair_coeff      * *
-timestep        {p['dt']:.9g}
+# contacts (dem/contacts.py): particles type 1, walls type 2
+{contact_lines}
+timestep        {time_step(p):.9g}
 fix             grav all gravity 9.81 vector 0 -1 0
 # walls: the same geometry as the CFD mesh (meshes/hybridizer.py)
-fix             rotor all mesh/surface file {rotor_stl} type 1 curvature 1e-6
-fix             chamber all mesh/surface file {chamber_stl} type 1 curvature 1e-6
-fix             walls all wall/gran model hertz tangential history mesh n_meshes 2 meshes rotor chamber
+fix             rotor all mesh/surface file {rotor_stl} type 2 curvature 1e-6
+fix             chamber all mesh/surface file {chamber_stl} type 2 curvature 1e-6
+{wall_line}
 fix             spin all move/mesh mesh rotor rotate origin 0 0 0 axis 0 0 1 period {rotor_period:.12g}
 {atoms}fix             integr all nve/sphere
 {drag}{thermo}
@@ -265,7 +282,7 @@ def main(argv=None):
         geo, air = field_of(a.case, a.mesh)
         reg = geo["regions"]
         tip = abs(air["omega"]) * geo["scaled"]["blade_tip_radius"]
-        check_time_step(p, tip)
+        dt, tip_overlap = check_time_step(p, tip)
         check_start_zone(p, reg)
     except (ParamError, caserunner_error()) as e:    # FoamError: the case's MRF/transport files
         print(f"chamber: {e}", file=sys.stderr)
@@ -274,19 +291,19 @@ def main(argv=None):
         print(f"chamber: {os.path.join(a.mesh, 'geometry.json')}: no {e} (not written by this drycoat's mesh stage)",
               file=sys.stderr)
         return 2
-    nsteps = int(round(p["t_end"] / p["dt"]))
+    nsteps = max(1, int(round(p["t_end"] / dt)))
     every = max(1, nsteps // p["dumps"])
     prepare(a.out, p, geo, air, a.mesh, a.case, nsteps, every, a.rho_g)       # atoms.in, in.chamber (fresh)
 
     def make_input(resume):
         prepare(a.out, p, geo, air, a.mesh, a.case, nsteps, every, a.rho_g, resume)
         return open(os.path.join(a.out, "in.chamber")).read()
-    r_code, wall, restarted = liggghts_run.run_phase(a.out, "run", make_input, ["dump.chamber"], nsteps, p["n"], p["dt"],
+    r_code, wall, restarted = liggghts_run.run_phase(a.out, "run", make_input, ["dump.chamber"], nsteps, p["n"], dt,
                                                      p["dem_nprocs"], DRIVER)
     out = open(os.path.join(a.out, "log.liggghts.run"), errors="replace").read()
     loops = [float(x) for x in re.findall(r"Loop time of ([0-9.eE+-]+)", out)]
     rec = {"params": p, "rpm": air["rpm"], "steps_in_last_run": nsteps - (restarted or 0), "omega_rad_per_s": air["omega"], "rho_g": air["rho"], "mu_g": air["mu"],
-           "tip_speed_m_per_s": tip, "nsteps": nsteps, "wall_s": wall, "loop_s": loops, "exit_code": r_code,
+           "tip_speed_m_per_s": tip, "dt": dt, "tip_overlap_d": tip_overlap, "nsteps": nsteps, "wall_s": wall, "loop_s": loops, "exit_code": r_code,
            "geometry_id": geo["geometry_id"], "radial_zones": reg["radial_zones"], "restarted_from_step": restarted}
     json.dump(rec, open(os.path.join(a.out, "chamber.json"), "w"), indent=1)
     if r_code != 0:

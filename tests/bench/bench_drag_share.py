@@ -32,7 +32,7 @@ def run(case, mesh, n, steps, drag, rho_g=None):
     import airflow
     import chamber
     geo = json.load(open(os.path.join(mesh, "geometry.json")))
-    p = chamber.parse_params([f"n={n}", "dt=2e-6", f"drag={drag}"])
+    p = chamber.parse_params([f"n={n}", "dt=9e-8", f"drag={drag}"])
     with tempfile.TemporaryDirectory() as tmp:
         path = chamber.prepare(tmp, p, geo, airflow.case_air(case), mesh, case, steps, steps, rho_g)
         r = liggghts(path, {}, cwd=tmp)

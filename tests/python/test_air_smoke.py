@@ -95,7 +95,7 @@ class AirSmoke(unittest.TestCase):
         for label, case in (("as solved", self.case), ("reversed", reverse)):
             saved, self.case = self.case, case
             try:
-                _, _, out = self.dem(1, 2000, drag=0, n=5, extra="dump rot all mesh/stl 2000 rotor_*.stl rotor\n")
+                _, _, out = self.dem(1, 2000, drag=0, n=5, dt=2e-7, extra="dump rot all mesh/stl 2000 rotor_*.stl rotor\n")
             finally:
                 self.case = saved
             # the rotor's angle from its n-fold pattern (independent of the vertex order):
@@ -143,7 +143,7 @@ class AirSmoke(unittest.TestCase):
         self.assertTrue(lines)
 
 
-    def dem(self, nprocs, nsteps, drag=1, n=200, dt=2e-7, start="front_gap", extra=""):
+    def dem(self, nprocs, nsteps, drag=1, n=200, dt=9e-8, start="front_gap", extra=""):
         """The chamber scene's own input (dem/chamber.py) on this case; returns the last
         frame of the dump and LIGGGHTS' output."""
         from common import liggghts
@@ -162,8 +162,8 @@ class AirSmoke(unittest.TestCase):
         # light particles (75 um, 2500 kg/m3, tau ~ 10 ms) released at rest in the gap in
         # front of the blades: after 2 ms with the drag they swirl with the air (in the
         # rotor's sense, +z); without it they do not
-        frame, out, _ = self.dem(1, 10000)
-        still, _, _ = self.dem(1, 10000, drag=0)
+        frame, out, _ = self.dem(1, 22222)          # 2 ms at 9e-8 s (the contacts' guard: <= 9.9e-8)
+        still, _, _ = self.dem(1, 22222, drag=0)
         self.assertEqual(len(frame), 200, "particles lost")
 
         def swirl(fr):

@@ -69,7 +69,7 @@ class BadInput(unittest.TestCase):
         ("air", "rpm=5000 rpm=6000", "given twice"),
         ("air-sweep", "rpm=8000", "no parameter 'rpm'"), ("air-sweep", "rpms=8000", "rpms"),
         ("chamber-air", "rho=3000", "no parameter 'rho'"), ("chamber-air", "interpolation=cubic", "interpolation"),
-        ("chamber-air", "d_p=1e-6", "dt=1e-07: too long"), ("chamber-air", "n=100000 d_p=1e-3", "do not fit"),
+        ("chamber-air", "d_p=1e-6 dt=1e-7", "dt=1e-07: too long"), ("chamber-air", "n=100000 d_p=1e-3", "do not fit"),
         ("chamber-air", "air=../elsewhere", "air=../elsewhere"), ("chamber-air", "air=nosuchrun", "no finished air"),
         ("sector", "bed=ternary", "bed"), ("sector", "steps_per_contact=1", "steps_per_contact"),
         ("sector", "n_scale=10", "do not fit"), ("sector", "cycles=0", "cycles"), ("sector", "cycles=1.5x", "cycles"),

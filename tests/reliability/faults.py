@@ -72,7 +72,7 @@ CROSS = [   # checks that need more than one value, or the geometry (scene, kind
     ("air", "blades nearly touching at the hub", "blade_thickness", ["n_blades=24", "blade_thickness=0.0078"]),
     ("air", "impossible geometry", "blade_tip_radius", ["blade_tip_radius=0.2"]),
     ("air", "ranks above the cores", "nprocs", [f"nprocs={(os.cpu_count() or 1) + 1}"]),
-    ("chamber-air", "time step too long", "dt", ["d_p=1e-6"]),
+    ("chamber-air", "time step too long", "dt", ["d_p=1e-6", "dt=1e-7"]),
     ("chamber-air", "start zone too small", "n", ["n=100000", "d_p=1e-3"]),
     ("chamber-air", "air field missing", "air", ["air=nosuchrun"]),
     ("sector", "bed does not fit", "n_scale", ["n_scale=10"]),
