@@ -66,10 +66,12 @@ def run_many(jobs, tasks):
                 codes[out] = 0          # already computed with these parameters: reuse
                 continue
             log = open(out + ".log", "w")
-            # each concurrent run on a core of its own (a free slot's core)
+            # each concurrent run on a core of its own (a free slot's core, counted from
+            # $DRYCOAT_CORE when this runner was itself given a core)
             busy = {slot for _, _, slot in running.values()}
             slot = min(set(range(jobs)) - busy)
-            env = dict(os.environ, DRYCOAT_CORE=str(slot % (os.cpu_count() or 1)))
+            base = int(os.environ.get("DRYCOAT_CORE") or 0)
+            env = dict(os.environ, DRYCOAT_CORE=str((base + slot) % (os.cpu_count() or 1)))
             running[out] = (subprocess.Popen([PY, os.path.join(ROOT, "dem/sector.py"), "--out", out] + args,
                                              stdout=log, stderr=subprocess.STDOUT, env=env), log, slot)
         for out, (proc, log, _) in list(running.items()):
