@@ -173,8 +173,11 @@ def main(argv=None):
               # runs' own LIGGGHTS wall times summed (core-seconds: the search's real cost)
               "search_wall_s": wall, "runs_wall_s_sum": sum(points[f]["wall_s"] for f in fs)}
     if br is None:
-        result.update(f_crit=None, note="no sign change of the asymmetry in the sweep: widen --freqs")
-        print(f"fcrit: no sign change of A over {fs}; widen --freqs")
+        side = "above" if all(points[f]["asymmetry_deg"] > 0 for f in fs) else "below"
+        result.update(f_crit=None, note=f"no sign change of the asymmetry in the sweep: f_crit lies {side} it; "
+                                        "widen freqs=")
+        print(f"fcrit: no sign change of A over {fs} Hz: f_crit lies {side} the sweep (A "
+              f"{'> 0' if side == 'above' else '< 0'} at every frequency); widen freqs=")
     else:
         lo, hi = br
         fz = zero_crossing(lo, points[lo]["asymmetry_deg"], hi, points[hi]["asymmetry_deg"])
