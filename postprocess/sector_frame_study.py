@@ -98,8 +98,9 @@ def main(argv=None):
         w.writerows(rows)
     json.dump({"rows": rows, "throughput": rate, "all_agree": ok_all}, open(os.path.join(a.out, "frame_study.json"), "w"),
               indent=1)
-    print(f"frame-study: {'the frames agree' if ok_all else 'the frames DIFFER'} within twice the standard error "
-          f"of {o['seeds']} seeds on {sum(r['agree'] for r in rows)} of {len(rows)} quantities")
+    differ = [f"{r['quantity']} at {r['f_Hz']:g} Hz" for r in rows if not r["agree"]]
+    print(f"frame-study: the frames agree on {len(rows) - len(differ)} of {len(rows)} quantities within twice the "
+          f"standard error of {o['seeds']} seeds" + (f"; they DIFFER on {', '.join(differ)}" if differ else ""))
     return 0 if ok_all else 4
 
 
