@@ -98,16 +98,25 @@ def restart_files(out, phase):
     return sorted(found, reverse=True)
 
 
-def stop_orphans(out, wait_s=20.0):
-    """Stop LIGGGHTS processes still running in the folder `out` before a new run writes
-    there: orphans of a killed run (an Open MPI rank outlives a killed mpirun -- it has its
-    own process group, and a one-rank run never notices -- and went on appending to the
-    dumps a resumed run had just truncated). Found in /proc by executable (liggghts or
-    drycoat-liggghts) and working folder; the run folder's lock (Allrun) guarantees that no
-    live drycoat run uses this folder. Returns the pids stopped."""
+LIGGGHTS_EXES = ("liggghts", "drycoat-liggghts", "orterun", "mpirun")
+
+
+def stop_orphans(out, exes=LIGGGHTS_EXES, wait_s=20.0, label="dem"):
+    """Stop processes still running in the folder `out` before a new run writes there:
+    orphans of a killed run (an Open MPI rank outlives a killed mpirun -- it has its own
+    process group, and a one-rank run never notices -- and went on appending to the dumps
+    a resumed run had just truncated). Found in /proc by executable name (`exes`; a
+    binary replaced since it started reads "NAME (deleted)"), owner (this user) and
+    working folder; the run folder's lock (Allrun) guarantees that no live drycoat run uses
+    this folder. Returns the pids stopped."""
+    uid = os.getuid()
+
     def ours(pid):
         try:
-            return os.path.basename(os.readlink(f"/proc/{pid}/exe")) in ("liggghts", "drycoat-liggghts") and \
+            exe = os.path.basename(os.readlink(f"/proc/{pid}/exe"))
+            if exe.endswith(" (deleted)"):
+                exe = exe[:-len(" (deleted)")]
+            return exe in exes and os.stat(f"/proc/{pid}").st_uid == uid and \
                 os.path.samefile(f"/proc/{pid}/cwd", out)
         except OSError:
             return False
@@ -117,11 +126,11 @@ def stop_orphans(out, wait_s=20.0):
             os.kill(pid, signal.SIGKILL)
         except OSError:
             pass
-        print(f"progress: dem: stopped LIGGGHTS pid {pid}, left running in {out} by a killed run", flush=True)
+        print(f"progress: {label}: stopped pid {pid}, left running in {out} by a killed run", flush=True)
     t0 = time.time()
     while any(ours(pid) for pid in stopped):
         if time.time() - t0 > wait_s:
-            raise SystemExit(f"{out}: LIGGGHTS pids {stopped} still run there after SIGKILL and {wait_s:.0f} s")
+            raise SystemExit(f"{out}: pids {stopped} still run there after SIGKILL and {wait_s:.0f} s")
         time.sleep(0.05)
     return stopped
 

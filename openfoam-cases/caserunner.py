@@ -171,6 +171,11 @@ def run_solver(case, app, nprocs, restart_fields, monitor=None):
     If the case holds a complete written time > 0, the solver continues from it
     (startFrom latestTime) and logs to log.<app>.<n>. Returns (rc, solver wall s, restart
     time or None)."""
+    # solver ranks a killed run left writing time folders into this case (an Open MPI rank
+    # can outlive its mpirun): stopped before the case is resumed or cleared
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "dem"))
+    import liggghts_run
+    liggghts_run.stop_orphans(case, exes=(app, "orterun", "mpirun"), label="cfd")
     start = latest_restart_time(case, restart_fields)
     set_start(case, start)
     logs = solver_logs(case, app)

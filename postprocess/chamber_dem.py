@@ -47,7 +47,7 @@ def main(argv=None):
               f"({len(frames[0][1]['x'])} -> {len(frames[-1][1]['x'])})", file=sys.stderr)
         return 3
     edges = [zones["inner"][1], zones["middle"][1]]
-    dt = rec["params"]["dt"]
+    dt = rec["dt"]              # the step used (params' dt = -1 means thesis eq. 3.1)
     rows = []
     series = ParticleSeries(os.path.join(a.out, "particles"))
     for step, fr in frames:

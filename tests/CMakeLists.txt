@@ -12,7 +12,7 @@ gtest_discover_tests(coupling_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS 
 
 # Python tests (Debian's interpreter has gmsh, meshio, numpy, matplotlib)
 set(DRYCOAT_PY /usr/bin/python3)
-set(DRYCOAT_PY_UNIT geometry postprocess allrun regression_runner)
+set(DRYCOAT_PY_UNIT geometry postprocess allrun regression_runner orphans)
 set(DRYCOAT_PY_INTEGRATION liggghts_drag sector air_smoke paraview frame_fix contacts events_fixes chamber_dem
     fix_restart)
 foreach(t ${DRYCOAT_PY_UNIT} ${DRYCOAT_PY_INTEGRATION})
