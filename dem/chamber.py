@@ -73,9 +73,9 @@ def caserunner_error():
 
 def time_step(p):
     """The DEM step: the one given, or thesis eq. 3.1 (contacts.thesis_time_step)."""
-    c = contact_params(p)
     if p["dt"] > 0:
         return p["dt"]
+    c = contact_params(p)
     return contacts.thesis_time_step(contacts.sphere_mass(p["d_p"], p["rho_p"]), c["kn"], c["restitution"],
                                      c["steps_per_collision"])
 
@@ -90,13 +90,8 @@ def check_time_step(p, tip_speed):
     pairs = contacts.contact_pairs(c, [(p["d_p"], p["rho_p"])])
     dt = time_step(p)
     contacts.check_time_step(dt, pairs)
-    wall = [q for q in pairs if q.wall][0]
-    ratio = contacts.max_overlap(wall, tip_speed) / p["d_p"]
-    if ratio > 0.5:
-        kn_min = wall.m_star * (tip_speed / (0.5 * p["d_p"])) ** 2 if c["contact_model"] == "walton-braun" else None
-        raise ParamError(f"kn={c['kn']:g}: a {p['d_p'] * 1e6:.0f} um particle struck by a blade tip at "
-                         f"{tip_speed:.1f} m/s would overlap it by {ratio:.2f} d, beyond d/2, and pass through the "
-                         "blade" + (f"; kn >= {kn_min:.0f} N/m keeps it below d/2" if kn_min else ""))
+    ratio = contacts.check_wall_impact(c, [q for q in pairs if q.wall][0], tip_speed, p["d_p"],
+                                       f"struck by a blade tip at {tip_speed:.1f} m/s", "blade")
     return dt, ratio
 
 

@@ -161,6 +161,20 @@ def max_overlap(pair, v):
     return v / w0 * math.exp(-z / s * math.atan(s / z))
 
 
+def check_wall_impact(c, wall, v, d, impact, wall_name, note=""):
+    """Refuse contacts too soft for a head-on wall impact at speed v: an overlap beyond d/2
+    puts the centre past the wall and the particle tunnels (module docstring). impact and
+    wall_name word the message; for Walton-Braun it names the kn that keeps the overlap at
+    d/2 (delta_max = v sqrt(m*/kn)). Returns the overlap / d."""
+    ratio = max_overlap(wall, v) / d
+    if ratio > 0.5:
+        kn_min = wall.m_star * (v / (0.5 * d)) ** 2 if c["contact_model"] == "walton-braun" else None
+        raise ParamError(f"kn={c['kn']:g}: a {d * 1e6:.0f} um particle {impact} would overlap it by {ratio:.2f} d, "
+                         f"beyond d/2, and pass through the {wall_name}"
+                         + (f"; kn >= {kn_min:.0f} N/m keeps it below d/2" if kn_min else "") + note)
+    return ratio
+
+
 def restitution(pair):
     """Separation over approach speed: e for either model, at every speed."""
     if pair.model == "walton-braun":

@@ -55,7 +55,6 @@ def run(cmd, cwd, segments, n_particles, dt, label="liggghts", log="log.liggghts
     reset_each_run: the input resets the step counter to 0 before each (reset_timestep).
     on_poll() is called at every progress line (e.g. to purge old restart files).
     Prints progress lines; returns (exit code, wall seconds, stdout+stderr text)."""
-    stop_orphans(cwd)
     env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1")
     out_path = os.path.join(cwd, "liggghts.out")
     total = sum(segments) or 1

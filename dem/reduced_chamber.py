@@ -124,14 +124,10 @@ def check(p):
     dt = time_step(p, c)
     pairs = contacts.contact_pairs(c, [PARTICLE_SETS[p["particles"]]])
     contacts.check_time_step(dt, pairs)
-    ratio, v = tip_overlap(p, c)
-    if ratio > 0.5:
-        wall = [q for q in pairs if q.wall][0]
-        kn_min = wall.m_star * (v / (0.5 * d)) ** 2 if c["contact_model"] == "walton-braun" else None
-        raise ParamError(f"kn={c['kn']:g}: a {d * 1e6:.0f} um particle meeting the casing at {v:.1f} m/s (the "
-                         f"rotor's speed there) would overlap it by {ratio:.2f} d, beyond d/2, and pass through "
-                         "the wall" + (f"; kn >= {kn_min:.0f} N/m keeps it below d/2" if kn_min else "")
-                         + " (the thesis' 2000 N/m is soft for heavy particles at tip speed)")
+    v = omega(p) * p["outer_radius"]
+    contacts.check_wall_impact(c, [q for q in pairs if q.wall][0], v, d,
+                               f"meeting the casing at {v:.1f} m/s (the rotor's speed there)", "wall",
+                               " (the thesis' 2000 N/m is soft for heavy particles at tip speed)")
     return p
 
 
@@ -345,7 +341,7 @@ def main(argv=None):
            "particle_steps_per_s": p["n"] * (nsteps - (restarted or 0)) / sum(loops) if loops and sum(loops) > 0
            else None,
            "blade_cylinders": blade_cylinders(p), "blade_cylinder_radius": cylinder_radius(p),
-           "tip_speed_overlap_over_d": tip_overlap(p, c)[0], "casing_speed_m_per_s": tip_overlap(p, c)[1]}
+           "tip_speed_overlap_over_d": ov, "casing_speed_m_per_s": vc}
     json.dump(rec, open(os.path.join(a.out, "chamber.json"), "w"), indent=1)
     if rc != 0 or "ERROR" in log:
         err = [l for l in (log + out).splitlines() if "ERROR" in l][:3]

@@ -20,6 +20,9 @@ import subprocess
 import sys
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "dem"))
+import liggghts_run  # noqa: E402  (stop_orphans: the same /proc search for a solver's ranks)
+
 FOAM_ENV = {"WM_PROJECT_DIR": "/usr/share/openfoam"}
 PROGRESS_EVERY_S = 10.0
 
@@ -173,8 +176,6 @@ def run_solver(case, app, nprocs, restart_fields, monitor=None):
     time or None)."""
     # solver ranks a killed run left writing time folders into this case (an Open MPI rank
     # can outlive its mpirun): stopped before the case is resumed or cleared
-    sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "dem"))
-    import liggghts_run
     liggghts_run.stop_orphans(case, exes=(app, "orterun", "mpirun"), label="cfd")
     start = latest_restart_time(case, restart_fields)
     set_start(case, start)
