@@ -18,6 +18,13 @@ Definitions (thesis ch. 7; PHYSICS.md section 5):
                      V the mass-centre velocity; rotational per unit moment of inertia
                      sum I (w - <w>)^2 / (2 sum I), I = 1/2 m r^2: the disc's, which is what
                      LIGGGHTS' nve/sphere integrates in 2D (fix_nve_sphere.cpp).
+                     For a bed that moves nearly rigidly with the container this is
+                     mostly the bed's rigid rotation about its mass centre,
+                     Omega^2 R_g^2 / 2 (R_g^2 = sum m |r - r_c|^2 / M, the bed's spread):
+                     99.9 % of it in the unary bed at 2.6 Hz. Reported beside it: the
+                     relative part, the same sum with v taken relative to the container
+                     (v - Omega x r: frame-independent, what the bed does inside the
+                     container) and R_g.
   mixing (binary)    cells of radial and mid-arc size alpha d0 (alpha = 5),
                      d0 = ((N1 d1^3 + N2 d2^3)/(N1 + N2))^(1/3); per non-empty cell the
                      large-particle concentration c_i = N_large,i / N_i; mean and standard
@@ -69,7 +76,7 @@ def container_frame_to_lab(fr, t, theta0_deg, f):
     velocities and spins relative to the container) -> lab: x = R(theta) r,
     v = R(theta)(v_rel + Omega x r), omega = omega_rel + Omega (PHYSICS.md section 5)."""
     th = container_angle(t, theta0_deg, f)
-    w = math.radians(theta0_deg) * 2 * math.pi * f * math.cos(2 * math.pi * f * t)
+    w = container_rate(t, theta0_deg, f)
     c, s = math.cos(th), math.sin(th)
     x, y = fr["x"], fr["y"]
     vx, vy = fr["vx"] - w * y, fr["vy"] + w * x
@@ -133,6 +140,26 @@ def escaped(r, phi, rad, R1, R2, psi):
     a time step, too soft)."""
     out = (r > R2 + rad) | (r < R1 - rad) | (np.abs(phi) * r > psi / 2 * r + rad)
     return int(out.sum())
+
+
+def relative_fluctuation(fr, omega):
+    """The fluctuation energy of the velocities relative to the container,
+    u = v - Omega x r (lab positions about the pivot, lab velocities; Omega along z):
+    sum m |u - U|^2 / (2 M), U the mass-mean of u (J/kg), and the bed's radius of gyration
+    about its mass centre, R_g = (sum m |r - r_c|^2 / M)^(1/2) (m). Then eq. 7.9's
+    translational energy is exactly this + Omega^2 R_g^2 / 2 + Omega sum m (u - U).(e_z x
+    (r - r_c)) / M (the rigid rotation and a cross term)."""
+    m, x, y = fr["mass"], fr["x"], fr["y"]
+    ux, uy = fr["vx"] + omega * y, fr["vy"] - omega * x
+    M = m.sum()
+    dux, duy = ux - np.dot(m, ux) / M, uy - np.dot(m, uy) / M
+    dx, dy = x - np.dot(m, x) / M, y - np.dot(m, y) / M
+    return 0.5 * float(np.dot(m, dux ** 2 + duy ** 2)) / M, math.sqrt(float(np.dot(m, dx ** 2 + dy ** 2)) / M)
+
+
+def container_rate(t, theta0_deg, f):
+    """Omega = theta'(t) of theta = theta0 sin(2 pi f t)."""
+    return math.radians(theta0_deg) * 2 * math.pi * f * math.cos(2 * math.pi * f * t)
 
 
 def fluctuation_energy(fr):
@@ -215,8 +242,10 @@ def analyse(run, out=None, skip_cycles=2, plots=True):
         xc, yc = np.dot(m, fr["x"]) / M, np.dot(m, fr["y"]) / M
         xcc, ycc = to_container(xc, yc, th)
         trans, rot = fluctuation_energy(fr)
+        rel, rg = relative_fluctuation(fr, container_rate(t, th0, f))
         row = {"t": t, "cycle": t * f, "theta": th, "xc": xc, "yc": yc,
-               "phi_rel": mass_centre_angle(xcc, ycc), "e_trans": trans, "e_rot": rot,
+               "phi_rel": mass_centre_angle(xcc, ycc), "e_trans": trans, "e_rot": rot, "e_trans_rel": rel,
+               "gyration_radius": rg,
                "pendulum_length": pendulum_length(rr, ph, m)}
         if binary:
             mean, std, nc = mixing_cells(rr, ph, fr["type"] == 2, R1, R2, psi, d0)
@@ -240,7 +269,9 @@ def analyse(run, out=None, skip_cycles=2, plots=True):
                     "phi_rel_h": at(0.5)["phi_rel"], "phi_rel_3q": at(0.75)["phi_rel"],
                     "asymmetry": 0.5 * (at(0.0)["phi_rel"] - at(0.5)["phi_rel"]),
                     "e_trans": float(np.mean([r["e_trans"] for r in sel])),
-                    "e_rot": float(np.mean([r["e_rot"] for r in sel]))})
+                    "e_rot": float(np.mean([r["e_rot"] for r in sel])),
+                    "e_trans_rel": float(np.mean([r["e_trans_rel"] for r in sel])),
+                    "gyration_radius": float(np.mean([r["gyration_radius"] for r in sel]))})
     with open(os.path.join(out, "cycles.csv"), "w", newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=list(per[0]) if per else ["cycle"])
         w.writeheader()
@@ -255,6 +286,8 @@ def analyse(run, out=None, skip_cycles=2, plots=True):
                "asymmetry_sem_deg": math.degrees(float(np.std(used) / math.sqrt(max(1, len(used) - 1)))) if used else None,
                "swing_deg": math.degrees(float(np.mean(swings))) if swings else None,
                "mean_e_trans": float(np.mean([c["e_trans"] for c in per])) if per else None,
+               "mean_e_trans_rel": float(np.mean([c["e_trans_rel"] for c in per])) if per else None,
+               "gyration_radius_end_m": rows[-1]["gyration_radius"] if rows else None,
                "particle_steps_per_s": rec.get("particle_steps_per_s"), "wall_s": rec.get("wall_s"),
                "escaped_max": escaped_max}
     # the rigid-bed estimate of f_crit from this run's own bed (its pendulum length over the

@@ -28,7 +28,7 @@ PARAMS = ParamSet("frame-study", [
     Param("jobs", sector.CORES, "-", "runs at once (one core each; at most the cores)", (1, sector.CORES)),
 ])
 SECTOR_PARAMS = sector.PARAMS.without("f", "seed", "frame")
-QUANTITIES = ("asymmetry_deg", "swing_deg", "mean_e_trans", "conc_std_end")
+QUANTITIES = ("asymmetry_deg", "swing_deg", "mean_e_trans", "mean_e_trans_rel", "gyration_radius_end_m", "conc_std_end")
 
 
 def stats(xs):

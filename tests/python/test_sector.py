@@ -287,6 +287,32 @@ class HeapMeasures(unittest.TestCase):
         corners = sd.pendulum_length(np.array([0.030, 0.030]), np.array([-math.pi / 6, math.pi / 6]), np.ones(2))
         self.assertAlmostEqual(sd.rigid_bed_frequency(30.0, corners), bound, delta=1e-12)
 
+    def test_fluctuation_of_a_rigidly_rocking_bed_is_its_rotation(self):
+        # four equal discs at the corners of a square of side a about (0, -25 mm) turning
+        # rigidly with the container at Omega: eq. 7.9's energy is Omega^2 R_g^2 / 2 with
+        # R_g^2 = a^2 / 2, the part relative to the container is zero
+        a, om = 4e-3, 7.0
+        x = np.array([-a, a, a, -a]) / 2
+        y = -0.025 + np.array([-a, -a, a, a]) / 2
+        fr = {"mass": np.ones(4), "radius": np.full(4, 2e-4), "omegaz": np.full(4, om), "x": x, "y": y,
+              "vx": -om * y, "vy": om * x}
+        trans, _ = sd.fluctuation_energy(fr)
+        rel, rg = sd.relative_fluctuation(fr, om)
+        self.assertAlmostEqual(trans, om ** 2 * a ** 2 / 4, delta=1e-15)
+        self.assertAlmostEqual(rg, a / math.sqrt(2), delta=1e-15)
+        self.assertLess(rel, 1e-20)
+        # relative velocities u in the container, mapped to the lab by container_frame_to_lab:
+        # the relative energy is that of u about its mean, whatever theta and Omega are
+        rng = np.random.default_rng(3)
+        u = rng.normal(0, 0.01, (2, 4))
+        box = dict(fr, vx=u[0], vy=u[1], omegaz=np.zeros(4))
+        t = 0.07
+        lab = sd.container_frame_to_lab(box, t, 30.0, 2.6)
+        du = u - u.mean(axis=1, keepdims=True)
+        rel, rg2 = sd.relative_fluctuation(lab, sd.container_rate(t, 30.0, 2.6))
+        self.assertAlmostEqual(rel, 0.5 * float(np.mean(np.sum(du ** 2, axis=0))), delta=1e-15)
+        self.assertAlmostEqual(rg2, a / math.sqrt(2), delta=1e-15)
+
     def test_particle_through_a_wall_is_an_error(self):
         with tempfile.TemporaryDirectory() as tmp:
             with self.assertRaisesRegex(sd.SectorRunError, "outside the container"):
