@@ -319,6 +319,7 @@ def main(argv=None):
     dt = time_step(p, c)
     nsteps = max(1, int(round(p["t_end"] / dt)))
     every = max(1, nsteps // p["dumps"])
+    nsteps = every * max(1, nsteps // every)   # the last dump is the run's last step (its event counts are the run's)
     write_walls(a.out, p)
     pts, v = start_state(p, random.Random(p["seed"]))
     write_data(os.path.join(a.out, "initial.data"), p, pts, v)

@@ -144,7 +144,9 @@ def analyse(run, out, n_zones=7):
     # contact-steps and totals from the fix's summary line (the whole run)
     log = open(os.path.join(run, "log.liggghts.run"), errors="replace").read()
     summary = {"particles": p["particles"], "n": p["n"], "rpm": p["rpm"], "frame": p["frame"],
-               "t_end": frames[-1][0] * dt, "zones": n_zones, "zone_radii_m": radii, "dt": dt,
+               # the run's end (the events are counted over the whole run; the last dump
+               # may come a few steps before it)
+               "t_end": rec.get("nsteps", frames[-1][0]) * dt, "t_last_dump": frames[-1][0] * dt, "zones": n_zones, "zone_radii_m": radii, "dt": dt,
                "particle_steps_per_s": rec.get("particle_steps_per_s")}
     for line in log.splitlines():
         if line.startswith("fix contact/events summary:"):

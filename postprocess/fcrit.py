@@ -14,15 +14,14 @@ Usage: fcrit.py --out DIR [freqs=1.5,2,2.5,3,3.5 rounds=2 jobs=2 skip_cycles=1] 
 import argparse
 import csv
 import json
-import math
 import os
-import subprocess
 import sys
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path[:0] = [HERE, os.path.join(ROOT, "dem")]
+import concurrent_runs  # noqa: E402
 import sector  # noqa: E402
 import sector_diagnostics  # noqa: E402
 from params import Param, ParamError, ParamSet  # noqa: E402
@@ -51,44 +50,11 @@ def parse_params(pairs):
 
 
 def run_many(jobs, tasks):
-    """tasks: list of (out_dir, [sector args]); runs them `jobs` at a time.
-    Returns {out_dir: exit code}."""
-    pending = list(tasks)
-    running = {}
-    codes = {}
-    last_report = time.time()
-    while pending or running:
-        while pending and len(running) < jobs:
-            out, args = pending.pop(0)
-            rec = os.path.join(out, "sector.json")
-            if os.path.exists(rec) and json.load(open(rec)).get("params") == sector.parse_params(args) and \
-                    json.load(open(rec)).get("exit_code") == 0:
-                codes[out] = 0          # already computed with these parameters: reuse
-                continue
-            log = open(out + ".log", "w")
-            # each concurrent run on a core of its own (a free slot's core, counted from
-            # $DRYCOAT_CORE when this runner was itself given a core)
-            busy = {slot for _, _, slot in running.values()}
-            slot = min(set(range(jobs)) - busy)
-            base = int(os.environ.get("DRYCOAT_CORE") or 0)
-            env = dict(os.environ, DRYCOAT_CORE=str((base + slot) % (os.cpu_count() or 1)))
-            running[out] = (subprocess.Popen([PY, os.path.join(ROOT, "dem/sector.py"), "--out", out] + args,
-                                             stdout=log, stderr=subprocess.STDOUT, env=env), log, slot)
-        for out, (proc, log, _) in list(running.items()):
-            if proc.poll() is not None:
-                log.close()
-                codes[out] = proc.returncode
-                del running[out]
-        if running and time.time() - last_report > 10:
-            last_report = time.time()
-            state = []
-            for out in running:
-                lines = [l for l in open(out + ".log", errors="replace") if l.startswith("progress:")]
-                state.append(f"{os.path.basename(out)}: " + (lines[-1][len("progress:"):].strip().split(",")[0]
-                                                             if lines else "starting"))
-            print(f"progress: {len(codes)} of {len(tasks)} runs done; " + "; ".join(state), flush=True)
-        time.sleep(0.5)
-    return codes
+    """tasks: list of (out_dir, [sector args]); runs dem/sector.py on them `jobs` at a time,
+    reusing a run finished with the same parameters. Returns {out_dir: exit code}."""
+    return concurrent_runs.run_many(jobs, tasks, os.path.join(ROOT, "dem/sector.py"),
+                                    lambda out, args: concurrent_runs.finished(out, "sector.json",
+                                                                               sector.parse_params(args)))
 
 
 def asymmetry_at(out_root, freqs, jobs, sector_args, skip):

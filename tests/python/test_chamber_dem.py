@@ -1,7 +1,8 @@
 """The reduced hybridizer DEM (dem/reduced_chamber.py, postprocess/chamber_zones.py):
 equal-volume zones and the spherical-cap split against a direct volume count, the
-scene's checks, and one particle struck by a blade in the rotor frame against the same
-particle in the lab frame with the rotor mesh turning."""
+scene's checks, one particle struck by a blade in the rotor frame against the same
+particle in the lab frame with the rotor mesh turning, and the study runner
+(postprocess/chamber_study.py)."""
 import json
 import math
 import os
@@ -136,6 +137,51 @@ class FrameAgainstLab(unittest.TestCase):
               f"differs by at most {worst * 1e6:.1f} um")
         self.assertGreater(moved, 2e-3)                  # the blade did strike it (it was at rest)
         self.assertLess(worst, 0.02 * moved)
+
+
+class ChamberStudy(unittest.TestCase):
+    """postprocess/chamber_study.py: the doubling factor against a power law, bad lists
+    refused before any run, and a small study that runs, whose table matches each run's
+    own per-particle counts, and that is reused when run again."""
+
+    def test_doubling_factor_of_a_power_law(self):
+        import chamber_study as cs
+        for a in (0.0, 0.25, 1.0):
+            for lo, hi in ((5000.0, 8000.0), (5000.0, 10000.0), (6000.0, 8000.0)):
+                self.assertAlmostEqual(cs.doubling_factor(3.0 * lo ** a, 3.0 * hi ** a, lo, hi), 2 ** a, places=12)
+
+    def test_bad_lists_are_refused_naming_the_parameter(self):
+        import chamber_study as cs
+        for bad, word in ((["n=100"], "give loadings"), (["loadings=500.5"], "whole number"),
+                          (["loadings=0"], "loadings="), (["rpms=5000,30000"], "rpms="),
+                          (["rpms=5000,10000"], "kn >= 2422")):
+            with self.assertRaisesRegex(ParamError, word):
+                cs.parse(bad)
+
+    def test_small_study(self):
+        import chamber_study as cs
+        import liggghts_dump
+        with tempfile.TemporaryDirectory() as tmp:
+            args = ["--out", tmp, "loadings=20,40", "rpms=5000,8000", "t_end=0.0004", "jobs=1", "dumps=5"]
+            self.assertEqual(cs.main(args), 0)
+            study = json.load(open(os.path.join(tmp, "study.json")))
+            self.assertEqual(sorted((r["n"], r["rpm"]) for r in study["rows"]),
+                             [(20, 5000.0), (20, 8000.0), (40, 5000.0), (40, 8000.0)])
+            for r in study["rows"]:
+                run = os.path.join(tmp, cs.run_name(r["n"], r["rpm"]))
+                last = liggghts_dump.read_dump(os.path.join(run, "dump.chamber"))[-1][1]
+                # the table's rate (from the fix's run summary) against the per-particle
+                # counts of the last dump (the fix's per-atom array)
+                self.assertAlmostEqual(r["pw_events_per_particle_per_s"] * r["n"] * r["t_end"],
+                                       float(last["f_events[2]"].sum()), places=6)
+                self.assertGreater(last["f_events[2]"].sum(), 0)
+            self.assertTrue(os.path.exists(os.path.join(tmp, "study.png")))
+            self.assertIn("| T2: total event rate per rpm doubling, 20 particles",
+                          open(os.path.join(tmp, "study.md")).read())
+            dump = os.path.join(tmp, cs.run_name(20, 5000.0), "dump.chamber")
+            before = os.stat(dump).st_mtime_ns
+            self.assertEqual(cs.main(args), 0)                   # reused: nothing run again
+            self.assertEqual(os.stat(dump).st_mtime_ns, before)
 
 
 if __name__ == "__main__":

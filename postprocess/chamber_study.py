@@ -1,0 +1,241 @@
+#!/usr/bin/python3
+"""The reduced hybridizer's study (thesis ch. 3, section 3.5; PHYSICS.md section 4):
+chamber-dem over loadings x rotor speeds, one table and plots, beside the trends the
+thesis states for its DEM without air:
+
+  T1  particle-boundary collisions far exceed particle-particle ones
+      (here: particle-wall / particle-particle contact events, per particle and second);
+  T2  doubling the rotor speed (5000 -> 10000 rpm) raises the collisions by about 16-19 %
+      (here: the ratio of the total event rate at the highest to the lowest rpm, per
+      loading, scaled to a doubling as (ratio)^(1 / log2(rpm_hi / rpm_lo)), i.e. assuming
+      a power law in the speed between the two);
+      the default speeds are 5000 and 8000 rpm: at 10000 rpm a light particle meeting the
+      casing at its speed (78.5 m/s) would overlap it by 0.55 d with the thesis' kn =
+      2000 N/m, which dem/contacts.py refuses (kn >= 2422 N/m would do);
+  T3  heavy particles settle into the gap between the blade tips and the casing within
+      0.2-0.5 s, light ones stay spread (here: the share of the particles in the
+      outermost equal-volume zone at the end, and in the Blade region).
+
+The thesis ran 1-2 s of 1000-1500 particles; a run here covers t_end (the scene's
+default 0.02 s: 1.7 rotor turns at 5000 rpm), so T3 in particular is a statement about the start, and the
+table says so. Without air (the thesis' chapter 3): the reduced geometry has no air field
+in drycoat yet, so the "with air" column of the thesis' study is not run.
+
+Each run is `dem/reduced_chamber.py` + `postprocess/chamber_zones.py` in its own folder
+(n<N>-rpm<R>), `jobs` at a time, one core each; a run finished with the same parameters
+is reused. Writes study.csv, study.json, study.md (the table and the trends) and
+study.png.
+
+Usage: chamber_study.py --out DIR [loadings=500,1000 rpms=5000,8000 jobs=2] [chamber-dem key=value ...]
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path[:0] = [HERE, os.path.join(ROOT, "dem")]
+import chamber_zones  # noqa: E402
+import concurrent_runs  # noqa: E402
+import contacts  # noqa: E402
+import reduced_chamber  # noqa: E402
+from params import Param, ParamError, ParamSet  # noqa: E402
+
+CORES = os.cpu_count() or 1
+N_RANGE = reduced_chamber.PARAMS.params["n"].range
+RPM_RANGE = reduced_chamber.PARAMS.params["rpm"].range
+PARAMS = ParamSet("chamber-study", [
+    Param("loadings", [500.0, 1000.0], "-", "numbers of particles (thesis 500-1500)", N_RANGE, kind="floats"),
+    Param("rpms", [5000.0, 8000.0], "rpm", "rotor speeds (thesis 5000-10000; 10000 needs kn >= 2422 N/m for the "
+          "light set)", RPM_RANGE, kind="floats"),
+    Param("jobs", min(2, CORES), "-", "runs at once (one core each; at most the cores)", (1, CORES)),
+])
+CHAMBER_PARAMS = reduced_chamber.PARAMS.without("n", "rpm")
+THESIS_RPM_DOUBLING = (1.16, 1.19)      # thesis section 3.5: collisions +16-19 % from 5000 to 10000 rpm
+
+
+def parse(pairs):
+    """(study params, chamber-dem params without n and rpm, contact params), each checked;
+    every (loading, rpm) combination is checked by reduced_chamber.check before any run."""
+    mine = [x for x in pairs if x.partition("=")[0] in PARAMS]
+    theirs = [x for x in pairs if x.partition("=")[0] in contacts.PARAMS]
+    rest = [x for x in pairs if x.partition("=")[0] not in PARAMS and x.partition("=")[0] not in contacts.PARAMS]
+    for x in rest:
+        if x.partition("=")[0] in ("n", "rpm"):
+            raise ParamError(f"{x.partition('=')[0]} is what the study varies; give loadings / rpms instead")
+    o, q, c = PARAMS.parse(mine), CHAMBER_PARAMS.parse(rest), contacts.PARAMS.parse(theirs)
+    for n in o["loadings"]:
+        if not float(n).is_integer():
+            raise ParamError(f"loadings={','.join(f'{x:g}' for x in o['loadings'])}: each must be a whole number "
+                             "of particles")
+    for n in o["loadings"]:
+        for rpm in o["rpms"]:
+            reduced_chamber.check(dict(q, n=int(n), rpm=rpm, **c))
+    return o, q, c
+
+
+def run_name(n, rpm):
+    return f"n{int(n)}-rpm{rpm:g}"
+
+
+def doubling_factor(rate_lo, rate_hi, rpm_lo, rpm_hi):
+    """The rate ratio between two speeds, scaled to a doubling of the speed as for a power
+    law rate ~ rpm^a: (rate_hi / rate_lo)^(1 / log2(rpm_hi / rpm_lo)) (= the ratio itself
+    for rpm_hi = 2 rpm_lo)."""
+    return (rate_hi / rate_lo) ** (1.0 / math.log2(rpm_hi / rpm_lo))
+
+
+def trends(rows, rpms):
+    """The thesis' trends T1-T3 from the table rows: a list of (id, statement, drycoat,
+    thesis, verdict)."""
+    out = []
+    ratios = [r["pw_over_pp"] for r in rows if r["pw_over_pp"] is not None]
+    no_pp = sum(1 for r in rows if r["pw_over_pp"] is None and r["pw_events_per_particle_per_s"])
+    if ratios or no_pp:
+        text = f"{min(ratios):.3g} .. {max(ratios):.3g}" if ratios else ""
+        if no_pp:
+            text += ("; " if text else "") + f"no particle-particle event in {no_pp} run(s)"
+        ok = not ratios or min(ratios) > 1
+        out.append(("T1", "particle-wall events / particle-particle events", text, "far above 1",
+                    "consistent" if ok else "DIFFERS"))
+    lo, hi = min(rpms), max(rpms)
+    if hi > lo:
+        for n in sorted({r["n"] for r in rows}):
+            a = next(r for r in rows if r["n"] == n and r["rpm"] == lo)
+            b = next(r for r in rows if r["n"] == n and r["rpm"] == hi)
+            if a["events_per_particle_per_s"] and b["events_per_particle_per_s"]:
+                fac = doubling_factor(a["events_per_particle_per_s"], b["events_per_particle_per_s"], lo, hi)
+                ok = THESIS_RPM_DOUBLING[0] - 0.05 <= fac <= THESIS_RPM_DOUBLING[1] + 0.05
+                out.append(("T2", f"total event rate per rpm doubling, {n} particles ({lo:g} -> {hi:g} rpm)",
+                            f"x{fac:.3f}", f"x{THESIS_RPM_DOUBLING[0]:.2f} .. x{THESIS_RPM_DOUBLING[1]:.2f}",
+                            "consistent" if ok else "DIFFERS"))
+    shares = [r["outer_zone_share_end"] for r in rows]
+    t_end = max(r["t_end"] for r in rows)
+    out.append(("T3", f"share in the outermost zone (tip gap) at t = {t_end:g} s",
+                f"{min(shares):.2f} .. {max(shares):.2f}",
+                "heavy: settled there within 0.2-0.5 s; light: spread",
+                "not judged (run shorter than 0.2 s)" if t_end < 0.2 else "see the particle set"))
+    return out
+
+
+def analyse_run(out):
+    s = chamber_zones.analyse(out, os.path.join(out, "report"))
+    rec = json.load(open(os.path.join(out, "chamber.json")))
+    n, T = s["n"], s["t_end"]
+    pp = s.get("pp_events_per_particle_per_s")
+    pw = s.get("pw_events_per_particle_per_s")
+    dens = s["number_density_last"]
+    return {"n": n, "rpm": s["rpm"], "particles": s["particles"], "t_end": T,
+            "pp_events_per_particle_per_s": pp, "pw_events_per_particle_per_s": pw,
+            "events_per_particle_per_s": (pp or 0) + (pw or 0) if pp is not None else None,
+            "pw_over_pp": pw / pp if pp else None,
+            "steps_per_pp_contact": s["pp_contact_steps"] / s["pp_events"] if s.get("pp_events") else None,
+            "steps_per_pw_contact": s["pw_contact_steps"] / s["pw_events"] if s.get("pw_events") else None,
+            "blade_region_share_end": s["blade_region_share_last"],
+            "outer_zone_share_end": dens[-1] / sum(dens) if sum(dens) > 0 else 0.0,
+            "reentries_per_s": s.get("reentries", 0) / T if T > 0 else None,
+            "tip_overlap_d": rec.get("tip_speed_overlap_over_d"),
+            "particle_steps_per_s": s["particle_steps_per_s"], "wall_s": rec.get("wall_s"), "lost": s["lost"]}
+
+
+COLUMNS = [("n", "{:d}", "n"), ("rpm", "{:g}", "rpm"), ("pp_events_per_particle_per_s", "{:.4g}", "pp ev/(p s)"),
+           ("pw_events_per_particle_per_s", "{:.4g}", "pw ev/(p s)"), ("pw_over_pp", "{:.3g}", "pw/pp"),
+           ("steps_per_pp_contact", "{:.1f}", "steps/pp"), ("steps_per_pw_contact", "{:.1f}", "steps/pw"),
+           ("blade_region_share_end", "{:.2f}", "Blade share"), ("outer_zone_share_end", "{:.2f}", "zone 7 share"),
+           ("reentries_per_s", "{:.4g}", "exits/s"), ("particle_steps_per_s", "{:.3g}", "p-steps/s"),
+           ("wall_s", "{:.0f}", "wall s")]
+
+
+def fmt(v, f):
+    return "-" if v is None else f.format(v)
+
+
+def write_outputs(out, rows, tr, o, q):
+    with open(os.path.join(out, "study.csv"), "w", newline="") as fh:
+        w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+        w.writeheader()
+        w.writerows(rows)
+    json.dump({"rows": rows, "trends": [dict(zip(("id", "statement", "drycoat", "thesis", "verdict"), t)) for t in tr],
+               "params": dict(q, loadings=o["loadings"], rpms=o["rpms"])}, open(os.path.join(out, "study.json"), "w"),
+              indent=1)
+    lines = [f"# chamber-dem study: {q['particles']} particles, {q['frame']} frame, t_end = {q['t_end']:g} s, "
+             "no air", "", "| " + " | ".join(h for _, _, h in COLUMNS) + " |",
+             "|" + "---|" * len(COLUMNS)]
+    for r in rows:
+        lines.append("| " + " | ".join(fmt(r[k], f) for k, f, _ in COLUMNS) + " |")
+    lines += ["", "Events are contacts that begin (fix contact/events), per particle and simulated second; "
+              "steps/pp and steps/pw are the mean contact durations in time steps.", "",
+              "| trend | drycoat | thesis (ch. 3) | verdict |", "|---|---|---|---|"]
+    for t in tr:
+        lines.append(f"| {t[0]}: {t[1]} | {t[2]} | {t[3]} | {t[4]} |")
+    open(os.path.join(out, "study.md"), "w").write("\n".join(lines) + "\n")
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(1, 2, figsize=(11, 4))
+    for n in sorted({r["n"] for r in rows}):
+        sel = sorted((r for r in rows if r["n"] == n), key=lambda r: r["rpm"])
+        rpm = [r["rpm"] for r in sel]
+        ax[0].plot(rpm, [r["pw_events_per_particle_per_s"] or 0 for r in sel], "o-", label=f"{n}: particle-wall")
+        ax[0].plot(rpm, [r["pp_events_per_particle_per_s"] or 0 for r in sel], "s--", label=f"{n}: particle-particle")
+        ax[1].plot(rpm, [r["blade_region_share_end"] for r in sel], "o-", label=f"{n}: Blade region")
+        ax[1].plot(rpm, [r["outer_zone_share_end"] for r in sel], "s--", label=f"{n}: outermost zone")
+    ax[0].set_yscale("log")
+    ax[0].set_ylabel("events per particle per second")
+    ax[1].set_ylabel(f"share of the particles at t = {q['t_end']:g} s")
+    for a in ax:
+        a.set_xlabel("rotor speed (rpm)")
+        a.legend(fontsize=7)
+    fig.suptitle(f"reduced hybridizer, {q['particles']} particles, no air: collisions and where the particles are")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "study.png"), dpi=100)
+    plt.close(fig)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("params", nargs="*")
+    a = ap.parse_args(argv)
+    try:
+        o, q, c = parse(a.params)
+    except ParamError as e:
+        print(f"chamber-study: {e}", file=sys.stderr)
+        return 2
+    args = CHAMBER_PARAMS.args(q) + contacts.PARAMS.args(c)
+    tasks = []
+    for n in o["loadings"]:
+        for rpm in o["rpms"]:
+            tasks.append((os.path.join(a.out, run_name(n, rpm)), [f"n={int(n)}", f"rpm={rpm:g}"] + args))
+    os.makedirs(a.out, exist_ok=True)
+
+    def done(out, targs):
+        mine = [x for x in targs if x.partition("=")[0] in reduced_chamber.PARAMS]
+        if not (concurrent_runs.finished(out, "chamber.json", reduced_chamber.PARAMS.parse(mine))
+                and os.path.exists(os.path.join(out, "dump.chamber"))):
+            return False
+        return json.load(open(os.path.join(out, "chamber.json"))).get("contacts") == c
+    codes = concurrent_runs.run_many(o["jobs"], tasks, os.path.join(ROOT, "dem/reduced_chamber.py"), done)
+    bad = [out for out, code in codes.items() if code != 0]
+    if bad:
+        print(f"chamber-study: {len(bad)} of {len(tasks)} runs failed: {', '.join(bad)} (see their .log)",
+              file=sys.stderr)
+        return 3
+    rows = [analyse_run(out) for out, _ in tasks]
+    lost = [r for r in rows if r["lost"]]
+    if lost:
+        print(f"chamber-study: particles lost in {', '.join(run_name(r['n'], r['rpm']) for r in lost)}",
+              file=sys.stderr)
+        return 3
+    tr = trends(rows, o["rpms"])
+    write_outputs(a.out, rows, tr, o, q)
+    print(open(os.path.join(a.out, "study.md")).read())
+    print(f"chamber-study: {len(rows)} runs; table and trends in {os.path.join(a.out, 'study.md')}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
