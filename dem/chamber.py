@@ -288,6 +288,11 @@ def main(argv=None):
         return 2
     nsteps = max(1, int(round(p["t_end"] / dt)))
     every = max(1, nsteps // p["dumps"])
+    c = contact_params(p)
+    wall_pair = [q for q in contacts.contact_pairs(c, [(p["d_p"], p["rho_p"])]) if q.wall][0]
+    v_reb, ov_reb, kn_reb = contacts.rebound_impact(c, wall_pair, tip, p["d_p"])
+    if contacts.rebound_warning(c, v_reb, ov_reb, kn_reb):
+        print("chamber: " + contacts.rebound_warning(c, v_reb, ov_reb, kn_reb), flush=True)
     prepare(a.out, p, geo, air, a.mesh, a.case, nsteps, every, a.rho_g)       # atoms.in, in.chamber (fresh)
 
     def make_input(resume):
@@ -298,13 +303,15 @@ def main(argv=None):
     out = open(os.path.join(a.out, "log.liggghts.run"), errors="replace").read()
     loops = [float(x) for x in re.findall(r"Loop time of ([0-9.eE+-]+)", out)]
     rec = {"params": p, "rpm": air["rpm"], "steps_in_last_run": nsteps - (restarted or 0), "omega_rad_per_s": air["omega"], "rho_g": air["rho"], "mu_g": air["mu"],
-           "tip_speed_m_per_s": tip, "dt": dt, "tip_overlap_d": tip_overlap, "nsteps": nsteps, "wall_s": wall, "loop_s": loops, "exit_code": r_code,
+           "tip_speed_m_per_s": tip, "dt": dt, "tip_overlap_d": tip_overlap,
+           "rebound_speed_m_per_s": v_reb, "rebound_overlap_d": ov_reb, "nsteps": nsteps, "wall_s": wall, "loop_s": loops, "exit_code": r_code,
            "geometry_id": geo["geometry_id"], "radial_zones": reg["radial_zones"], "restarted_from_step": restarted}
     json.dump(rec, open(os.path.join(a.out, "chamber.json"), "w"), indent=1)
     if r_code != 0:
         err = [l for l in out.splitlines() if "ERROR" in l][:3]
-        print(f"chamber: LIGGGHTS failed (exit {r_code}): {' '.join(err)}; see {a.out}/log.liggghts.run",
-              file=sys.stderr)
+        why = contacts.lost_particle_message(out, kn_reb)
+        print(f"chamber: LIGGGHTS failed (exit {r_code}): {' '.join(err)}" + (f": {why}" if why else "")
+              + f"; see {a.out}/log.liggghts.run", file=sys.stderr)
         return 3
     print(f"chamber: {p['n']} particles, {nsteps} steps in {wall:.0f} s ({'with' if p['drag'] else 'without'} air "
           f"drag), rotor {air['rpm']:.0f} rpm from the field")

@@ -175,6 +175,40 @@ def check_wall_impact(c, wall, v, d, impact, wall_name, note=""):
     return ratio
 
 
+def rebound_impact(c, wall, v_tip, d):
+    """The hardest wall impact a blade can cause: a particle at rest in the lab struck
+    head-on by a blade tip at v_tip leaves it at up to (1 + e) v_tip and may meet the casing
+    at that speed, head-on. Measured (chamber-dem, light, 8000 rpm, kn 2000 N/m): a particle
+    shuttling between the tips and the casing reached 72 m/s radially, above the casing's
+    62.8 m/s, and left through the casing at 1.1 ms. Returns (speed, overlap / d, the kn
+    that keeps that overlap at d/2 or None) -- not a refusal: the check above refuses the
+    direct impacts; this worst case is warned about and recorded, and a particle that does
+    tunnel stops the run (LIGGGHTS' lost-atoms check, worded by lost_particle_message)."""
+    v = (1 + c["restitution"]) * v_tip
+    ratio = max_overlap(wall, v) / d
+    kn_min = wall.m_star * (v / (0.5 * d)) ** 2 if c["contact_model"] == "walton-braun" else None
+    return v, ratio, kn_min
+
+
+def rebound_warning(c, v, ratio, kn_min):
+    """One line for a worst-case rebound impact beyond d/2, '' otherwise."""
+    if ratio <= 0.5:
+        return ""
+    return (f"warning: a particle thrown off a blade tip at (1 + e) x tip speed = {v:.1f} m/s would overlap the "
+            f"casing by {ratio:.2f} d at kn={c['kn']:g} and can pass through it (the run then stops, lost atoms)"
+            + (f"; kn >= {kn_min:.0f} N/m keeps it below d/2" if kn_min else ""))
+
+
+def lost_particle_message(log_text, kn_min=None):
+    """'' or the explanation of LIGGGHTS' 'Lost atoms' error in a chamber scene."""
+    if "Lost atoms" not in log_text:
+        return ""
+    return ("a particle left the chamber (it passed through a wall: the contact is too soft for the impact "
+            "speed, thesis eq. 3.1's kn is soft at tip speed)"
+            + (f"; kn >= {kn_min:.0f} N/m keeps the worst rebound impact below d/2" if kn_min else "")
+            + ", or lower the rpm")
+
+
 def restitution(pair):
     """Separation over approach speed: e for either model, at every speed."""
     if pair.model == "walton-braun":

@@ -133,11 +133,18 @@ def check(p):
 
 def tip_overlap(p, c):
     """(largest overlap / d, speed): a head-on impact on a wall at the casing's speed in the
-    rotor frame, W R_out, the fastest wall contact of the scene."""
+    rotor frame, W R_out, the fastest direct wall contact of the scene."""
     d, rho = PARTICLE_SETS[p["particles"]]
     wall = [q for q in contacts.contact_pairs(c, [(d, rho)]) if q.wall][0]
     v = omega(p) * p["outer_radius"]
     return contacts.max_overlap(wall, v) / d, v
+
+
+def rebound_impact(p, c):
+    """contacts.rebound_impact at the blade tip's speed W (R_out - tip gap)."""
+    d, rho = PARTICLE_SETS[p["particles"]]
+    wall = [q for q in contacts.contact_pairs(c, [(d, rho)]) if q.wall][0]
+    return contacts.rebound_impact(c, wall, omega(p) * (p["outer_radius"] - p["blade_tip_gap"]), d)
 
 
 def time_step(p, c):
@@ -330,6 +337,9 @@ def main(argv=None):
     print(f"reduced_chamber: {p['n']} {p['particles']} particles ({d:.3g} m), {p['rpm']:g} rpm, frame {p['frame']}, "
           f"dt = {dt:.3g} s (thesis eq. 3.1, n = {c['steps_per_collision']}), {nsteps} steps; an impact on a wall at "
           f"{vc:.1f} m/s overlaps by {ov:.3f} d", flush=True)
+    v_reb, ov_reb, kn_reb = rebound_impact(p, c)
+    if contacts.rebound_warning(c, v_reb, ov_reb, kn_reb):
+        print("reduced_chamber: " + contacts.rebound_warning(c, v_reb, ov_reb, kn_reb), flush=True)
     rc, wall, restarted = liggghts_run.run_phase(a.out, "run", lambda resume: input_script(p, c, dt, nsteps, every,
                                                                                         resume),
                                                  ["dump.chamber"], nsteps, p["n"], dt, 1, DRIVER)
@@ -342,12 +352,14 @@ def main(argv=None):
            "particle_steps_per_s": p["n"] * (nsteps - (restarted or 0)) / sum(loops) if loops and sum(loops) > 0
            else None,
            "blade_cylinders": blade_cylinders(p), "blade_cylinder_radius": cylinder_radius(p),
-           "tip_speed_overlap_over_d": ov, "casing_speed_m_per_s": vc}
+           "tip_speed_overlap_over_d": ov, "casing_speed_m_per_s": vc,
+           "rebound_speed_m_per_s": v_reb, "rebound_overlap_over_d": ov_reb}
     json.dump(rec, open(os.path.join(a.out, "chamber.json"), "w"), indent=1)
     if rc != 0 or "ERROR" in log:
         err = [l for l in (log + out).splitlines() if "ERROR" in l][:3]
-        print(f"reduced_chamber: LIGGGHTS failed (exit {rc}): {' '.join(err)}; see {a.out}/log.liggghts.run",
-              file=sys.stderr)
+        why = contacts.lost_particle_message(log, kn_reb)
+        print(f"reduced_chamber: LIGGGHTS failed (exit {rc}): {' '.join(err)}" + (f": {why}" if why else "")
+              + f"; see {a.out}/log.liggghts.run", file=sys.stderr)
         return 3
     print(f"reduced_chamber: done in {wall:.0f} s ({rec['particle_steps_per_s']:.3g} particle-steps/s)")
     return 0

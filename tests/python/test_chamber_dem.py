@@ -87,6 +87,33 @@ class Checks(unittest.TestCase):
         self.assertIn("kn >= ", str(cm.exception))
         rc.check(self.params("particles=heavy", "kn=20000"))
 
+    def test_rebound_impact_against_the_formula(self):
+        # Walton-Braun loading: delta_max = v sqrt(m / k1) at v = (1 + e) W r_tip
+        p = self.params("rpm=8000")
+        c = contacts.PARAMS.parse([])
+        v, ratio, kn_min = rc.rebound_impact(p, c)
+        d, rho = rc.PARTICLE_SETS["light"]
+        m = rho * math.pi * d ** 3 / 6
+        v_tip = 8000 * 2 * math.pi / 60 * (0.075 - 0.003)
+        self.assertAlmostEqual(v, 1.85 * v_tip, places=9)
+        self.assertAlmostEqual(ratio, v * math.sqrt(m / 2000.0) / d, places=9)
+        self.assertAlmostEqual(kn_min, m * (v / (0.5 * d)) ** 2, delta=1e-6 * kn_min)
+        self.assertGreater(ratio, 0.5)
+
+    def test_a_particle_lost_through_the_casing_stops_the_run_and_says_why(self):
+        # measured: 500 light particles at 8000 rpm with the thesis' kn = 2000 N/m lose one
+        # through the casing at ~1.1 ms (its radial speed 72 m/s, above the casing's 62.8)
+        import subprocess
+        with tempfile.TemporaryDirectory() as tmp:
+            r = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "dem/reduced_chamber.py"), "--out", tmp,
+                                "n=500", "rpm=8000", "t_end=0.0013", "dumps=4"], capture_output=True, text=True,
+                               timeout=600)
+        self.assertIn("warning: a particle thrown off a blade tip", r.stdout)
+        self.assertEqual(r.returncode, 3, r.stdout + r.stderr)
+        self.assertIn("Lost atoms", r.stderr)
+        self.assertIn("passed through a wall", r.stderr)
+        self.assertIn("kn >= 4890 N/m", r.stderr)
+
     def test_blade_cylinders_overlap_by_a_third(self):
         p = self.params()
         cyl = rc.blade_cylinders(p)
