@@ -58,6 +58,8 @@ PARAMS = ParamSet("dem", [
     Param("v_init", 1.0, "m/s", "half range of the random start velocities (zero net momentum)", (0.0, 1000.0)),
     Param("seed", 1, "-", "random seed of the start", (1, 2 ** 31 - 1)),
     Param("dumps", 50, "-", "particle dumps over the run", (1, 100000)),
+    Param("contact_samples", 100, "-", "samples of every contact's force, overlap and branch vector over the run "
+          "(compute pair/gran/local and, with walls=mesh, wall/gran/local; 0: none)", (0, 100000)),
     Param("restart_every", 100000, "-", "steps between LIGGGHTS restart files (a rerun after a kill continues "
           "from the latest)", (100, 10 ** 9)),
 ])
@@ -304,8 +306,40 @@ def input_script(p, c, dt, nsteps, every, resume=None):
               f"dump            out all custom {every} dump.chamber id type radius mass x y z vx vy vz "
               "omegax omegay omegaz f_events[1] f_events[2] f_exit",
               "dump_modify     out sort id" + (" append yes" if resume else ""),
+              ] + contact_sampling(p, nsteps, resume) + [
               f"restart         {p['restart_every']} restart.run.*", f"run             {nsteps} upto"]
     return "\n".join(lines) + "\n"
+
+
+CONTACT_COLUMNS = ("x1 y1 z1 x2 y2 z2 id1 id2 id3 fnx fny fnz ftx fty ftz delta").split()
+CONTACT_DUMPS = ("dump.contacts_pp", "dump.contacts_pw")
+
+
+def contact_every(p, nsteps):
+    return max(1, nsteps // p["contact_samples"]) if p["contact_samples"] > 0 else 0
+
+
+def contact_sampling(p, nsteps, resume=None):
+    """Every contact's force every contact_every steps (chamber_zones.py: mean normal and
+    tangential forces, the contact virial): LIGGGHTS' compute pair/gran/local (pairs:
+    positions of both, ids, normal and tangential force on the first, overlap) and
+    wall/gran/local (contact point and particle position, mesh/triangle/particle ids, the
+    same forces), which reports mesh walls of one wall/gran fix only -- walls=mesh, whose
+    casing and rotor are one fix; with primitive walls only the pairs are sampled."""
+    every = contact_every(p, nsteps)
+    if not every:
+        return []
+    mesh_walls = p["frame"] == "lab" or p["walls"] == "mesh"
+    out = []
+    for cid, style, path in (("cpp", "pair/gran/local", CONTACT_DUMPS[0]), ("cpw", "wall/gran/local", CONTACT_DUMPS[1])):
+        if style == "wall/gran/local" and not mesh_walls:
+            continue
+        out += [f"compute         {cid} all {style} pos id force_normal force_tangential delta",
+                f"dump            {cid} all local {every} {path} "
+                + " ".join(f"c_{cid}[{k}]" for k in range(1, len(CONTACT_COLUMNS) + 1))]
+        if resume:
+            out.append(f"dump_modify     {cid} append yes")
+    return out
 
 
 def main(argv=None):
@@ -342,7 +376,9 @@ def main(argv=None):
         print("reduced_chamber: " + contacts.rebound_warning(c, v_reb, ov_reb, kn_reb), flush=True)
     rc, wall, restarted = liggghts_run.run_phase(a.out, "run", lambda resume: input_script(p, c, dt, nsteps, every,
                                                                                         resume),
-                                                 ["dump.chamber"], nsteps, p["n"], dt, 1, DRIVER)
+                                                 ["dump.chamber"] + [f for f in CONTACT_DUMPS
+                                                                     if contact_every(p, nsteps)],
+                                                 nsteps, p["n"], dt, 1, DRIVER)
     log = open(os.path.join(a.out, "log.liggghts.run"), errors="replace").read()
     out = ""
     loops = [float(l.split()[3]) for l in log.splitlines() if l.startswith("Loop time of")]

@@ -9,12 +9,19 @@ thesis states for its DEM without air:
       (here: the ratio of the total event rate at the highest to the lowest rpm, per
       loading, scaled to a doubling as (ratio)^(1 / log2(rpm_hi / rpm_lo)), i.e. assuming
       a power law in the speed between the two);
-      the default speeds are 5000 and 8000 rpm: at 10000 rpm a light particle meeting the
-      casing at its speed (78.5 m/s) would overlap it by 0.55 d with the thesis' kn =
-      2000 N/m, which dem/contacts.py refuses (kn >= 2422 N/m would do);
+      the scene's default speeds are 5000 and 8000 rpm and its default kn 5000 N/m: at
+      10000 rpm a light particle meeting the casing at its speed (78.5 m/s) would overlap
+      it by 0.55 d with the thesis' kn = 2000 N/m, which dem/contacts.py refuses, and at
+      8000 rpm with 2000 N/m a particle thrown off a blade tip passed through the casing
+      (measured: 500 particles, 1.1 ms; PHYSICS.md section 4); 5000 N/m keeps the worst
+      rebound impact at 8000 rpm below d/2 (4890 N/m). Contact forces of a linear spring
+      scale as sqrt(kn) at a given impact speed: 1.58 x the thesis' stiffness's;
   T3  heavy particles settle into the gap between the blade tips and the casing within
       0.2-0.5 s, light ones stay spread (here: the share of the particles in the
       outermost equal-volume zone at the end, and in the Blade region).
+  T4  mean normal contact force ~1e-2 N, nearly independent of rpm and loading; T5 mean
+      tangential force ~1e-3 N, rising with loading and rpm (here: over every contact
+      sampled, particle-particle and particle-wall, chamber_zones.py).
 
 The thesis ran 1-2 s of 1000-1500 particles; a run here covers t_end (the scene's
 default 0.02 s: 1.7 rotor turns at 5000 rpm), so T3 in particular is a statement about the start, and the
@@ -112,6 +119,23 @@ def trends(rows, rpms):
                 out.append(("T2", f"total event rate per rpm doubling, {n} particles ({lo:g} -> {hi:g} rpm)",
                             f"x{fac:.3f}", f"x{THESIS_RPM_DOUBLING[0]:.2f} .. x{THESIS_RPM_DOUBLING[1]:.2f}",
                             "consistent" if ok else "DIFFERS"))
+    fn = [r["mean_normal_force_N"] for r in rows if r["mean_normal_force_N"]]
+    ft = [r["mean_tangential_force_N"] for r in rows if r["mean_tangential_force_N"]]
+    if fn:
+        spread = max(fn) / min(fn)
+        out.append(("T4", "mean normal contact force over all contacts (N), its max/min over the runs",
+                    f"{min(fn):.3g} .. {max(fn):.3g} (x{spread:.2f})", "~1e-2 N, nearly independent of rpm and loading",
+                    "consistent" if 3e-3 <= min(fn) and max(fn) <= 3e-2 and spread < 1.5 else "DIFFERS"))
+    if ft:
+        ft_lo = {n: next((r["mean_tangential_force_N"] for r in rows if r["n"] == n and r["rpm"] == lo), None)
+                 for n in {r["n"] for r in rows}}
+        ft_hi = {n: next((r["mean_tangential_force_N"] for r in rows if r["n"] == n and r["rpm"] == hi), None)
+                 for n in {r["n"] for r in rows}}
+        rising = all(ft_hi[n] and ft_lo[n] and ft_hi[n] > ft_lo[n] for n in ft_lo) if hi > lo else None
+        out.append(("T5", "mean tangential contact force (N); rises with rpm", f"{min(ft):.3g} .. {max(ft):.3g}"
+                    + ("" if rising is None else f"; {'rises' if rising else 'does not rise'} with rpm at every loading"),
+                    "~1e-3 N, rising with loading and rpm",
+                    "consistent" if 3e-4 <= min(ft) and max(ft) <= 3e-3 and rising is not False else "DIFFERS"))
     shares = [r["outer_zone_share_end"] for r in rows]
     t_end = max(r["t_end"] for r in rows)
     out.append(("T3", f"share in the outermost zone (tip gap) at t = {t_end:g} s",
@@ -137,6 +161,8 @@ def analyse_run(out):
             "blade_region_share_end": s["blade_region_share_last"],
             "outer_zone_share_end": dens[-1] / sum(dens) if sum(dens) > 0 else 0.0,
             "reentries_per_s": s.get("reentries", 0) / T if T > 0 else None,
+            "mean_normal_force_N": s.get("mean_normal_force_N"), "mean_tangential_force_N": s.get("mean_tangential_force_N"),
+            "max_overlap_pw_d": s.get("max_overlap_pw_d"), "rebound_overlap_d": rec.get("rebound_overlap_over_d"),
             "tip_overlap_d": rec.get("tip_speed_overlap_over_d"),
             "particle_steps_per_s": s["particle_steps_per_s"], "wall_s": rec.get("wall_s"), "lost": s["lost"]}
 
@@ -145,7 +171,8 @@ COLUMNS = [("n", "{:d}", "n"), ("rpm", "{:g}", "rpm"), ("pp_events_per_particle_
            ("pw_events_per_particle_per_s", "{:.4g}", "pw ev/(p s)"), ("pw_over_pp", "{:.3g}", "pw/pp"),
            ("steps_per_pp_contact", "{:.1f}", "steps/pp"), ("steps_per_pw_contact", "{:.1f}", "steps/pw"),
            ("blade_region_share_end", "{:.2f}", "Blade share"), ("outer_zone_share_end", "{:.2f}", "zone 7 share"),
-           ("reentries_per_s", "{:.4g}", "exits/s"), ("particle_steps_per_s", "{:.3g}", "p-steps/s"),
+           ("reentries_per_s", "{:.4g}", "exits/s"), ("mean_normal_force_N", "{:.3g}", "<F_n> (N)"),
+           ("mean_tangential_force_N", "{:.3g}", "<F_t> (N)"), ("max_overlap_pw_d", "{:.2f}", "max pw overlap/d"), ("particle_steps_per_s", "{:.3g}", "p-steps/s"),
            ("wall_s", "{:.0f}", "wall s")]
 
 

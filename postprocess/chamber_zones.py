@@ -23,6 +23,14 @@ PHYSICS.md section 4):
                contact-steps (a contact lasting n steps counts n) separately -- "collisions
                per particle" in drycoat are events
   exit         re-entries through the exit zone (fix exit/zone) over time
+  contacts     every contact sampled every contact_every steps (dem/reduced_chamber.py's
+               dump.contacts_pp / dump.contacts_pw: LIGGGHTS' compute pair/gran/local and
+               wall/gran/local): mean normal and tangential force, particle-particle,
+               particle-wall and over all contacts (the thesis' "average normal and
+               tangential contact force"), mean and largest overlap; and per zone the
+               contact part of the granular pressure, P_c = (1/3V_k) <sum_(i>j) F_ij . R_ij>
+               over the samples, F_ij . R_ij = |F_n| (r_i + r_j - delta) (the tangential
+               force is normal to the branch vector), a contact in the zone of its midpoint
 
 Writes zones.csv, regions.csv, collisions.csv, summary.json and zones.png, collisions.png.
 Usage: chamber_zones.py RUN_DIR --out DIR [--zones 7]
@@ -162,6 +170,17 @@ def analyse(run, out, n_zones=7):
     if "pp_events" in summary and T > 0:
         summary["pp_events_per_particle_per_s"] = summary["pp_events"] * 2 / p["n"] / T
         summary["pw_events_per_particle_per_s"] = summary["pw_events"] / p["n"] / T
+    cstats, czones = contact_statistics(run, d, radii, vol)
+    summary.update(cstats)
+    if czones:
+        for row in czones:        # beside it the kinetic part, averaged over the dumps
+            kin = [r["kinetic_pressure"] for r in zrows if r["zone"] == row["zone"]]
+            row["kinetic_pressure"] = float(np.mean(kin)) if kin else None
+        summary["contact_pressure_zones"] = [r["contact_pressure"] for r in czones]
+        with open(os.path.join(out, "contact_pressure.csv"), "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=list(czones[0]))
+            w.writeheader()
+            w.writerows(czones)
     last = [r for r in zrows if r["t"] == zrows[-1]["t"]]
     summary["number_density_last"] = [r["number_density"] for r in last]
     summary["regions_last"] = rrows[-1]
@@ -177,6 +196,45 @@ def analyse(run, out, n_zones=7):
     json.dump(summary, open(os.path.join(out, "summary.json"), "w"), indent=1)
     plots(zrows, rrows, crows, out, n_zones, p)
     return summary
+
+
+def contact_statistics(run, d, radii, vol):
+    """From the contact samples (reduced_chamber.CONTACT_COLUMNS): {key: value} for the
+    summary and the per-zone contact pressure rows; {} and [] without samples."""
+    res, zone_rows = {}, []
+    all_fn, all_ft = [], []
+    for kind, name in (("pp", "dump.contacts_pp"), ("pw", "dump.contacts_pw")):
+        path = os.path.join(run, name)
+        if not os.path.exists(path):
+            continue
+        frames = read_dump(path)
+        cols = [f"c_c{kind}[{k}]" for k in range(1, 17)]
+        rows = [np.column_stack([fr[c] for c in cols]) for _, fr in frames if len(fr[cols[0]])]
+        data = np.vstack(rows) if rows else np.zeros((0, 16))
+        fn = np.linalg.norm(data[:, 9:12], axis=1)
+        ft = np.linalg.norm(data[:, 12:15], axis=1)
+        delta = data[:, 15]
+        res[f"{kind}_contact_samples"] = int(len(data))
+        res[f"{kind}_sampling_steps"] = len(frames)
+        res[f"mean_normal_force_{kind}_N"] = float(fn.mean()) if len(fn) else None
+        res[f"mean_tangential_force_{kind}_N"] = float(ft.mean()) if len(ft) else None
+        res[f"mean_overlap_{kind}_d"] = float(delta.mean() / d) if len(delta) else None
+        res[f"max_overlap_{kind}_d"] = float(delta.max() / d) if len(delta) else None
+        all_fn.append(fn)
+        all_ft.append(ft)
+        if kind == "pp":
+            mid = 0.5 * np.hypot(data[:, 0] + data[:, 3], data[:, 1] + data[:, 4])
+            k = np.clip(np.searchsorted(radii, mid) - 1, 0, len(vol) - 1)
+            virial = np.bincount(k, weights=fn * (d - delta), minlength=len(vol))
+            n_samp = max(len(frames), 1)
+            for z in range(len(vol)):
+                zone_rows.append({"zone": z + 1, "r_lo": radii[z], "r_hi": radii[z + 1],
+                                  "contact_pressure": virial[z] / (3 * vol[z] * n_samp)})
+    if all_fn:
+        fn, ft = np.concatenate(all_fn), np.concatenate(all_ft)
+        res["mean_normal_force_N"] = float(fn.mean()) if len(fn) else None
+        res["mean_tangential_force_N"] = float(ft.mean()) if len(ft) else None
+    return res, zone_rows
 
 
 def plots(zrows, rrows, crows, out, n_zones, p):

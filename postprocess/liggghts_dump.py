@@ -1,4 +1,4 @@
-"""Reader of LIGGGHTS/LAMMPS `dump custom` text files."""
+"""Reader of LIGGGHTS/LAMMPS `dump custom` (per-atom) and `dump local` (per-contact) text files."""
 import numpy as np
 
 
@@ -23,11 +23,11 @@ def read_dump(path):
         rows = block.splitlines()
         try:
             step, n = int(rows[0]), int(rows[2])
-            if not rows[7].startswith("ITEM: ATOMS"):
-                raise ValueError("no ITEM: ATOMS line")
+            if not (rows[7].startswith("ITEM: ATOMS") or rows[7].startswith("ITEM: ENTRIES")):
+                raise ValueError("no ITEM: ATOMS (or ENTRIES) line")
             header = rows[7].split()[2:]
             if len(rows) < 8 + n:
-                raise ValueError(f"{len(rows) - 8} of {n} particle rows")
+                raise ValueError(f"{len(rows) - 8} of {n} rows")
             data = np.loadtxt(rows[8:8 + n], ndmin=2) if n else np.zeros((0, len(header)))
             if data.shape[1] != len(header):
                 raise ValueError(f"{data.shape[1]} columns where the header names {len(header)}")

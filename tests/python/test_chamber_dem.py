@@ -166,6 +166,75 @@ class FrameAgainstLab(unittest.TestCase):
         self.assertLess(worst, 0.02 * moved)
 
 
+class ContactSampling(unittest.TestCase):
+    """The chamber's contact sampling (reduced_chamber.contact_sampling, the same compute and
+    dump lines) and its statistics (chamber_zones.contact_statistics) on a static answer:
+    two 1 mm spheres stacked on a mesh floor under gravity, damped to rest. The pair
+    carries m g, the floor 2 m g, no tangential force; the pair's virial is m g (d - delta)."""
+
+    def test_stacked_spheres_on_a_floor(self):
+        d, rho, kn = 1e-3, 2500.0, 2000.0
+        m = rho * math.pi * d ** 3 / 6
+        nsteps, dt = 40000, 2e-6
+        p = dict(rc.DEFAULTS, contact_samples=20, frame="lab")
+        lines = rc.contact_sampling(p, nsteps)
+        self.assertEqual(len(lines), 4)                   # pairs and walls, a compute and a dump each
+        with tempfile.TemporaryDirectory() as tmp:
+            with open(os.path.join(tmp, "floor.stl"), "w") as f:   # 20 mm square in z = 0, normal +z
+                f.write("solid floor\n")
+                for tri in (((-0.01, -0.01), (0.01, -0.01), (0.01, 0.01)), ((-0.01, -0.01), (0.01, 0.01),
+                                                                             (-0.01, 0.01))):
+                    f.write("facet normal 0 0 1\nouter loop\n" + "".join(f"vertex {x} {y} 0\n" for x, y in tri)
+                            + "endloop\nendfacet\n")
+                f.write("endsolid floor\n")
+            script = "\n".join([
+                "atom_style granular", "atom_modify map array sort 0 0", "boundary f f f", "newton off",
+                "communicate single vel yes", "units si",
+                "region box block -0.01 0.01 -0.01 0.01 -0.005 0.01 units box", "create_box 1 box",
+                "neighbor 0.0002 bin", "neigh_modify delay 0",
+                f"fix m_kn all property/global kn peratomtypepair 1 {kn}",
+                f"fix m_kt all property/global kt peratomtypepair 1 {kn}",
+                "fix m_gn all property/global gamman_abs peratomtypepair 1 0.02",
+                "fix m_gt all property/global gammat_abs peratomtypepair 1 0",
+                "fix m_mu all property/global coefficientFriction peratomtypepair 1 0.5",
+                "pair_style gran model hooke/stiffness tangential history absolute_damping on tangential_damping off",
+                "pair_coeff * *", f"timestep {dt}",
+                f"create_atoms 1 single 0 0 {0.5 * d} units box", f"create_atoms 1 single 0 0 {1.5 * d} units box",
+                f"set atom * diameter {d} density {rho}",
+                "fix floor all mesh/surface file floor.stl type 1",
+                "fix w_mesh all wall/gran model hooke/stiffness tangential history mesh n_meshes 1 meshes floor "
+                "store_force yes absolute_damping on tangential_damping off",
+                "fix grav all gravity 9.81 vector 0 0 -1", "fix integr all nve/sphere"] + lines
+                + [f"run {nsteps}"]) + "\n"
+            with open(os.path.join(tmp, "in.stack"), "w") as f:
+                f.write(script)
+            liggghts(os.path.join(tmp, "in.stack"), {}, cwd=tmp)
+            radii = cz.zone_radii(0.0, 0.01, 1)
+            stats, zones = cz.contact_statistics(tmp, d, radii, [1.0])
+            # the last samples only: the stack has come to rest by then
+            last = {}
+            for kind in ("pp", "pw"):
+                fr = cz.read_dump(os.path.join(tmp, f"dump.contacts_{kind}"))[-1][1]
+                last[kind] = (np.linalg.norm([fr[f"c_c{kind}[{k}]"] for k in (10, 11, 12)], axis=0),
+                              np.linalg.norm([fr[f"c_c{kind}[{k}]"] for k in (13, 14, 15)], axis=0),
+                              fr[f"c_c{kind}[16]"])
+        g = 9.81
+        fn_pp, ft_pp, delta_pp = last["pp"]
+        fn_pw, ft_pw, _ = last["pw"]
+        self.assertEqual(len(fn_pp), 1)
+        self.assertEqual(len(fn_pw), 1)
+        self.assertAlmostEqual(fn_pp[0], m * g, delta=1e-3 * m * g)
+        self.assertAlmostEqual(fn_pw[0], 2 * m * g, delta=1e-3 * m * g)
+        self.assertLess(ft_pp[0] + ft_pw[0], 1e-6 * m * g)
+        self.assertAlmostEqual(delta_pp[0], m * g / kn, delta=1e-3 * m * g / kn)     # static spring: m g / kn
+        # over all samples (the first while the stack settles): the pw mean near 2 m g
+        self.assertEqual(stats["pp_sampling_steps"], 21)
+        self.assertAlmostEqual(stats["mean_normal_force_pw_N"], 2 * m * g, delta=0.1 * m * g)
+        # contact pressure of the one zone (volume 1 m^3): <F_n (d - delta)> / 3 over the samples
+        self.assertAlmostEqual(zones[0]["contact_pressure"] * 3 * stats["pp_sampling_steps"] / stats["pp_contact_samples"],
+                               stats["mean_normal_force_pp_N"] * d, delta=1e-3 * m * g * d)
+
+
 class ChamberStudy(unittest.TestCase):
     """postprocess/chamber_study.py: the doubling factor against a power law, bad lists
     refused before any run, and a small study that runs, whose table matches each run's
