@@ -45,7 +45,14 @@ PARAMS = ParamSet("dem", [
           choices=("mrf", "stationary", "sector")),
     Param("dem_nprocs", 1, "-", "MPI ranks of LIGGGHTS (at most the cores)", (1, CORES)),
     Param("dumps", 20, "-", "number of particle dumps over the run", (1, 10000)),
-    Param("start", "hub", "-", "start zone of the geometry record (regions.dem_start)", choices=("hub", "front_gap")),
+    Param("start", "hub", "-", "start zone of the geometry record (regions.dem_start): hub (in front of the hub), "
+          "front_gap, chamber (all of it but the rotor)", choices=("hub", "front_gap", "chamber")),
+    Param("walls", "cfd", "-", "DEM walls: the CFD's surface mesh (rotor.stl, chamber.stl of the mesh stage) or a "
+          "coarser tessellation of the same Gmsh model for the DEM (dem: rotor_dem.stl, chamber_dem.stl, written "
+          "here)", choices=("cfd", "dem")),
+    Param("dem_wall_size", 0.5, "-", "walls=dem: largest triangle, relative to the casing radius", (0.01, 2.0)),
+    Param("dem_wall_segments", 36, "-", "walls=dem: segments of the casing's circles (curved surfaces: at least a "
+          "third of it per full circle)", (8, 720)),
     Param("restart_every", 100000, "-", "steps between LIGGGHTS restart files (a rerun after a kill continues "
           "from the latest)", (100, 10 ** 9)),
 ])
@@ -128,9 +135,10 @@ def check(p):
     return p
 
 
-def write_start_positions(path, n, d, seed, zone):
+def write_start_positions(path, n, d, seed, zone, in_solid=None):
     """n particle centres in an annular start zone (r_min < r < r_max, z_min < z < z_max),
-    at least 2 d apart, as LIGGGHTS create_atoms lines. Deterministic for a seed."""
+    at least 2 d apart, as LIGGGHTS create_atoms lines; in_solid(x): True where a centre
+    must not be (a zone with avoid_rotor). Deterministic for a seed."""
     import random
     rng = random.Random(seed)
     R, R0 = zone["r_max"], zone["r_min"]
@@ -143,6 +151,8 @@ def write_start_positions(path, n, d, seed, zone):
             raise ParamError(f"n={n}: that many particles of d={d} do not fit the start zone")
         x, y, z = rng.uniform(-R, R), rng.uniform(-R, R), rng.uniform(z0 + d, z1 - d)
         if not (R0 + d) ** 2 < x * x + y * y < (R - d) ** 2:
+            continue
+        if in_solid is not None and in_solid((x, y, z)):
             continue
         key = (int(x // h), int(y // h), int(z // h))
         near = (q for i in (-1, 0, 1) for j in (-1, 0, 1) for k in (-1, 0, 1)
@@ -195,7 +205,7 @@ neigh_modify    delay 0
 {contact_lines}
 timestep        {time_step(p):.9g}
 fix             grav all gravity 9.81 vector 0 -1 0
-# walls: the same geometry as the CFD mesh (meshes/hybridizer.py)
+# walls: the same Gmsh model as the CFD mesh (meshes/hybridizer.py; walls={p['walls']})
 fix             rotor all mesh/surface file {rotor_stl} type 2 curvature 1e-6
 fix             chamber all mesh/surface file {chamber_stl} type 2 curvature 1e-6
 {wall_line}
@@ -211,6 +221,36 @@ run             {nsteps} upto
 """
 
 
+def dem_walls(out, p, geo, mesh):
+    """(rotor STL, chamber STL) for the scene: the mesh stage's (walls=cfd), or, for
+    walls=dem, a coarse surface mesh of the same Gmsh model (meshes/hybridizer.py
+    write_dem_walls, from the geometry record's parameters) written into `out` once."""
+    if p["walls"] == "cfd":
+        return os.path.join(mesh, "rotor.stl"), os.path.join(mesh, "chamber.stl")
+    rotor, cham = os.path.join(out, "rotor_dem.stl"), os.path.join(out, "chamber_dem.stl")
+    stamp = os.path.join(out, "dem_walls.json")
+    want = {"geometry_id": geo["geometry_id"], "size": p["dem_wall_size"], "segments": p["dem_wall_segments"]}
+    if os.path.exists(stamp) and os.path.exists(rotor) and os.path.exists(cham):
+        with open(stamp) as f:
+            if json.load(f).get("walls") == want:
+                return rotor, cham
+    import gmsh
+    import hybridizer
+    os.makedirs(out, exist_ok=True)
+    gmsh.initialize(["gmsh", "-v", "0"])
+    try:
+        n_rot, n_ch = hybridizer.write_dem_walls(hybridizer.check(dict(geo["params"])), out, p["dem_wall_size"],
+                                                 p["dem_wall_segments"])
+    finally:
+        gmsh.finalize()
+    with open(stamp, "w") as f:
+        json.dump({"walls": want, "triangles": {"rotor": n_rot, "chamber": n_ch},
+                   "cfd_triangles": geo.get("stl_triangles")}, f, indent=1)
+    print(f"chamber: DEM walls from the Gmsh model: rotor {n_rot}, chamber + pipe {n_ch} triangles (the CFD's: "
+          f"{geo.get('stl_triangles')})", flush=True)
+    return rotor, cham
+
+
 def prepare(out, p, geo, air, mesh, case, nsteps, every, rho_g=None, resume=None):
     """Write the scene's input (in.chamber) and start positions (atoms.in) into `out`:
     walls of `mesh`, box and start zone of its geometry record, the rotor turning at the
@@ -220,12 +260,17 @@ def prepare(out, p, geo, air, mesh, case, nsteps, every, rho_g=None, resume=None
     # skin: a particle at tip speed crosses 2 mm in ~40 us (hundreds of steps) between list
     # rebuilds; the bins (skin + diameter) stay few enough for LIGGGHTS' limit
     skin = max(4 * p["d_p"], 0.02 * reg["casing_radius"])
+    rotor_stl, chamber_stl = dem_walls(out, p, geo, mesh)
     script = input_script(p, reg["dem_box"], skin, 2 * math.pi / air["omega"], os.path.abspath(case),
-                          os.path.abspath(os.path.join(mesh, "rotor.stl")),
-                          os.path.abspath(os.path.join(mesh, "chamber.stl")), nsteps, every, rho_g, resume)
+                          os.path.abspath(rotor_stl), os.path.abspath(chamber_stl), nsteps, every, rho_g, resume)
     with open(os.path.join(out, "in.chamber"), "w") as f:
         f.write(script)
-    write_start_positions(os.path.join(out, "atoms.in"), p["n"], p["d_p"], p["seed"], reg["dem_start"][p["start"]])
+    zone = reg["dem_start"][p["start"]]
+    in_solid = None
+    if zone.get("avoid_rotor"):
+        import hybridizer
+        in_solid = lambda x: hybridizer.in_rotor(geo["params"], x, margin=1.01 * p["d_p"])  # noqa: E731
+    write_start_positions(os.path.join(out, "atoms.in"), p["n"], p["d_p"], p["seed"], zone, in_solid)
     return os.path.join(out, "in.chamber")
 
 
@@ -283,7 +328,7 @@ def main(argv=None):
         print(f"chamber: {e}", file=sys.stderr)
         return 2
     except KeyError as e:
-        print(f"chamber: {os.path.join(a.mesh, 'geometry.json')}: no {e} (not written by this drycoat's mesh stage)",
+        print(f"chamber: {os.path.join(a.mesh, 'geometry.json')}: no {e} (not written by this drycoat's mesh stage: rerun with air=new)",
               file=sys.stderr)
         return 2
     nsteps = max(1, int(round(p["t_end"] / dt)))

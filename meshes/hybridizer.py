@@ -72,7 +72,8 @@ MESH_LEVELS = {
     "fine": {"size": 0.038, "rotor_size": 0.021, "pipe_cells": 12},
 }
 
-LENGTHS = [k for k in DEFAULTS if k not in ("scale", "n_blades", "blade_start_angle_deg", "mesh")]
+NOT_SHAPE = ("mesh",)      # how the model is meshed, not what it is
+LENGTHS = [k for k in DEFAULTS if k not in ("scale", "n_blades", "blade_start_angle_deg") + NOT_SHAPE]
 
 
 class GeometryError(ParamError):
@@ -139,6 +140,8 @@ def check(p):
     named = [("pressure reference point (pRefPoint)", reg["pref_point"])]
     named += [(f"probe {n}", x) for n, x in reg["probes"].items()]
     for zname, z in reg["dem_start"].items():
+        if z.get("avoid_rotor"):      # the rotor is left out of it point by point
+            continue
         for corner in start_zone_samples(z):
             named.append((f"DEM start zone {zname}", corner))
     for what, x in named:
@@ -153,7 +156,7 @@ def geometry_id(p):
     """A short fingerprint of the shape (every geometry parameter but the mesh level):
     an air field and DEM walls with the same id come from the same device."""
     import hashlib
-    shape = {k: p[k] for k in DEFAULTS if k != "mesh"}
+    shape = {k: p[k] for k in DEFAULTS if k not in NOT_SHAPE}
     return hashlib.sha1(json.dumps(shape, sort_keys=True).encode()).hexdigest()[:12]
 
 
@@ -233,21 +236,22 @@ def blade_angles(p):
     return [a0 + 2 * math.pi * k / p["n_blades"] for k in range(p["n_blades"])]
 
 
-def in_rotor(p, x):
-    """True if x (m, scaled) lies inside the rotor solid (hub or a blade) at t = 0."""
+def in_rotor(p, x, margin=0.0):
+    """True if x (m, scaled) lies inside the rotor solid (hub or a blade) at t = 0, or
+    within `margin` of it (the solid grown by margin on every face)."""
     s = scaled(p)
     r = math.hypot(x[0], x[1])
     g, D = s["blade_axial_gap"], s["chamber_depth"]
     z_hub = D - s["hub_front_gap"]
-    if r < s["hub_radius"] and g < x[2] < z_hub:
+    if r < s["hub_radius"] + margin and g - margin < x[2] < z_hub + margin:
         return True
-    if not g < x[2] < D - g:
+    if not g - margin < x[2] < D - g + margin:
         return False
     r0 = s["hub_radius"] - 0.5 * s["blade_thickness"]
     for a in blade_angles(p):
         u = x[0] * math.cos(a) + x[1] * math.sin(a)        # along the blade
         v = -x[0] * math.sin(a) + x[1] * math.cos(a)       # across it
-        if r0 < u < s["blade_tip_radius"] and abs(v) < 0.5 * s["blade_thickness"]:
+        if r0 < u < s["blade_tip_radius"] + margin and abs(v) < 0.5 * s["blade_thickness"] + margin:
             return True
     return False
 
@@ -288,7 +292,8 @@ def regions(p):
     """Every named place of the device (scaled, m). Keys:
       dem_box        LIGGGHTS simulation box [xlo, xhi, ylo, yhi, zlo, zhi] holding chamber and pipe
       dem_start      annular zones {r_min, r_max, z_min, z_max} where particles start:
-                     hub (in front of the hub, where the pipe's jet enters) and front_gap
+                     hub (in front of the hub, where the pipe's jet enters), chamber (all
+                     of it, avoid_rotor: the rotor solid left out) and front_gap
                      (between the blades' front edges and the front cover; rotor-free)
       radial_zones   {inner, middle, blade}: [r_lo, r_hi]; thirds of the blade span from
                      the hub (the thesis separates them by the air-velocity profile)
@@ -312,7 +317,9 @@ def regions(p):
     span = Rt - Rh
     start = {"hub": {"r_min": 0.0, "r_max": s["zone_recess_radius"], "z_min": z_hub + hg / 6, "z_max": D - hg / 3},
              "front_gap": {"r_min": Rh + 0.15 * span, "r_max": Rt - 0.077 * span,
-                           "z_min": D - g + g / 15, "z_max": D - g / 15}}
+                           "z_min": D - g + g / 15, "z_max": D - g / 15},
+             # the whole chamber, the rotor (grown by a particle diameter) left out
+             "chamber": {"r_min": 0.0, "r_max": Rc, "z_min": 0.0, "z_max": D, "avoid_rotor": True}}
     radial = {"inner": [0.0, Rh + span / 3], "middle": [Rh + span / 3, Rh + 2 * span / 3],
               "blade": [Rh + 2 * span / 3, Rc]}
     yc = pts[0][1]
@@ -530,6 +537,31 @@ def write_stl(path, group_names):
     pts, tri = surface_triangles(group_names)
     meshio.write(path, meshio.Mesh(pts, [("triangle", tri)]), file_format="stl", binary=False)
     return len(tri)
+
+
+def write_dem_walls(p, out, size=0.5, segments=36, with_pipe=True):
+    """The DEM's walls: the same OCC model, only its surfaces meshed, instead of the CFD's
+    surface mesh (thousands of triangles on the rotor: most of a DEM step goes to the mesh
+    neighbour lists). Sizes: every model point at min(size x R_c, 2 pi R_c / segments), so
+    the casing's circles get `segments` segments (sagitta R_c (1 - cos(pi / n)): 0.38 mm for
+    0.1 m and 36), the flat blade faces a few triangles, and curved surfaces at least
+    segments / 3 per full circle (the pipe: 12, sagitta 0.5 mm), triangles at most
+    size x R_c. Needs an initialised gmsh session. At the defaults: rotor 634,
+    chamber 1045, pipe 1841 triangles (CFD surface mesh, coarse: 3904 / 10406).
+    Returns (rotor, chamber + pipe) triangle counts."""
+    import gmsh
+    gmsh.clear()
+    build(p, with_pipe=with_pipe, mesh=False)
+    Rc = scaled(p)["casing_radius"]
+    h = size * Rc
+    gmsh.option.setNumber("Mesh.MeshSizeMax", h)
+    gmsh.option.setNumber("Mesh.MeshSizeMin", 0.0)
+    gmsh.option.setNumber("Mesh.MeshSizeFromCurvature", max(3, segments // 3))
+    gmsh.option.setNumber("Mesh.MeshSizeExtendFromBoundary", 1)
+    gmsh.model.mesh.setSize(gmsh.model.getEntities(0), min(h, 2 * math.pi * Rc / segments))
+    gmsh.model.mesh.generate(2)
+    return (write_stl(os.path.join(out, "rotor_dem.stl"), ["rotor_walls"]),
+            write_stl(os.path.join(out, "chamber_dem.stl"), ["chamber_walls", "pipe_walls"]))
 
 
 def main(argv=None):

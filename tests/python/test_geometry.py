@@ -1,5 +1,5 @@
-"""Geometry: volumes against analytic values, patch and zone names, STL export, and
-invalid parameters refused before meshing."""
+"""Geometry: volumes against analytic values, patch and zone names, STL export, the DEM's
+own coarse walls, and invalid parameters refused before meshing."""
 import json
 import os
 import subprocess
@@ -179,6 +179,67 @@ class Export(unittest.TestCase):
             self.assertIn("$MeshFormat\n2.2", msh)
             for name in ("rotor_zone", "stator_zone", "chamber_walls", "rotor_walls", "pipe_walls"):
                 self.assertIn(f'"{name}"', msh)
+
+
+class DemWalls(unittest.TestCase):
+    """The DEM's own tessellation of the model (hybridizer.write_dem_walls): far fewer
+    triangles than the CFD's surface mesh, on the model's surfaces, the casing polygon within
+    its sagitta bound, and the start zone 'chamber' clear of the rotor."""
+
+    def test_coarse_walls_on_the_model(self):
+        import gmsh
+        import math
+        import meshio
+        import numpy as np
+        p = hybridizer.check(hybridizer.parse_params([]))
+        with tempfile.TemporaryDirectory() as d:
+            gmsh.initialize(["gmsh", "-v", "0"])
+            try:
+                n_rot, n_ch = hybridizer.write_dem_walls(p, d, 0.5, 36)
+            finally:
+                gmsh.finalize()
+            rotor = meshio.read(os.path.join(d, "rotor_dem.stl"))
+            cham = meshio.read(os.path.join(d, "chamber_dem.stl"))
+        print(f"\nDEM walls: rotor {n_rot} ({n_rot / 6:.0f} per blade with the hub), chamber + pipe {n_ch} triangles")
+        self.assertLess(n_rot / 6, 150)                  # tens of triangles per blade, not hundreds
+        self.assertLess(n_rot + n_ch, 5000)              # the CFD's coarse surface mesh: 14 310
+        rr = np.hypot(rotor.points[:, 0], rotor.points[:, 1])
+        self.assertAlmostEqual(rr.max(), math.hypot(0.095, 0.002), places=6)   # blade tip corners
+        # casing: its vertices on r = R_c, every edge's midpoint within the 36-gon's sagitta
+        pts, tri = cham.points, cham.cells_dict["triangle"]
+        r = np.hypot(pts[:, 0], pts[:, 1])
+        on_casing = (np.abs(r - 0.1) < 1e-7) & (pts[:, 2] > 1e-6) & (pts[:, 2] < 0.04 - 1e-6)
+        self.assertGreater(on_casing.sum(), 36)
+        on_rim = (np.abs(r - 0.1) < 1e-7) & ((np.abs(pts[:, 2]) < 1e-7) | (np.abs(pts[:, 2] - 0.04) < 1e-7))
+        edges = np.vstack([tri[:, [0, 1]], tri[:, [1, 2]], tri[:, [2, 0]]])
+
+        def sagitta(sel):
+            mid = 0.5 * (pts[edges[sel, 0]] + pts[edges[sel, 1]])
+            return 0.1 - np.hypot(mid[:, 0], mid[:, 1]).min()
+        rim = on_rim[edges[:, 0]] & on_rim[edges[:, 1]] & (np.abs(pts[edges[:, 0], 2] - pts[edges[:, 1], 2]) < 1e-7)
+        casing = (on_casing | on_rim)[edges[:, 0]] & (on_casing | on_rim)[edges[:, 1]]
+        print(f"casing sagitta: circles {sagitta(rim) * 1e3:.3f} mm (36-gon: "
+              f"{0.1 * (1 - math.cos(math.pi / 36)) * 1e3:.3f} mm), any casing edge {sagitta(casing) * 1e3:.3f} mm")
+        self.assertLessEqual(sagitta(rim), 0.1 * (1 - math.cos(math.pi / 36)) + 1e-9)
+        self.assertLess(sagitta(casing), 0.6e-3)      # interior triangles a little larger
+
+    def test_chamber_start_zone_clear_of_the_rotor(self):
+        import random
+        import chamber
+        p = hybridizer.check(hybridizer.parse_params([]))
+        zone = hybridizer.regions(p)["dem_start"]["chamber"]
+        d = 1e-3
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "atoms.in")
+            chamber.write_start_positions(path, 1000, d, 3, zone,
+                                          lambda x: hybridizer.in_rotor(p, x, margin=1.01 * d))
+            pts = [tuple(map(float, l.split()[3:6])) for l in open(path)]
+        self.assertEqual(len(pts), 1000)
+        rng = random.Random(1)
+        for x in rng.sample(pts, 300):
+            self.assertFalse(hybridizer.in_rotor(p, x, margin=d))
+            self.assertLess(x[0] ** 2 + x[1] ** 2, (0.1 - d) ** 2)
+            self.assertTrue(d <= x[2] <= 0.04 - d)
 
 
 if __name__ == "__main__":
