@@ -63,8 +63,11 @@ class Regions(unittest.TestCase):
                 gaps = [abs((ang - a + math.pi) % (2 * math.pi) - math.pi) for a in hybridizer.blade_angles(p)]
                 self.assertAlmostEqual(min(gaps), math.pi / p["n_blades"], places=9, msg=f"{pairs} {name}")
             self.assertAlmostEqual(math.hypot(*reg["pref_point"][:2]), 0.5 * (s["hub_radius"] + s["blade_tip_radius"]))
-            # start zones: inside the chamber, no point in the rotor (dense sampling)
+            # start zones: inside the chamber, no point in the rotor (dense sampling); a zone
+            # with avoid_rotor spans the rotor and leaves it out point by point (DemWalls)
             for zname, z in reg["dem_start"].items():
+                if z.get("avoid_rotor"):
+                    continue
                 for x in hybridizer.start_zone_samples(z, n=48):
                     self.assertTrue(hybridizer.in_fluid(p, x), f"{pairs}: start zone {zname} point {x}")
             # radial zones: contiguous from the axis to the casing, boundaries inside the blade span
