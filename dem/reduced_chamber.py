@@ -304,7 +304,7 @@ def input_script(p, c, dt, nsteps, every, resume=None):
               "thermo_style    custom step time atoms c_ke f_exit[2] f_events[3] f_events[4] f_events[7] f_events[8] cpu",
               f"thermo          {max(100, min(10000, nsteps // 100))}", "thermo_modify   lost error norm no flush yes",
               f"dump            out all custom {every} dump.chamber id type radius mass x y z vx vy vz "
-              "omegax omegay omegaz f_events[1] f_events[2] f_exit",
+              "omegax omegay omegaz f_events[1] f_events[2] f_events[3] f_exit",
               "dump_modify     out sort id" + (" append yes" if resume else ""),
               ] + contact_sampling(p, nsteps, resume) + [
               f"restart         {p['restart_every']} restart.run.*", f"run             {nsteps} upto"]

@@ -23,6 +23,15 @@ PHYSICS.md section 4):
                contact-steps (a contact lasting n steps counts n) separately -- "collisions
                per particle" in drycoat are events
   exit         re-entries through the exit zone (fix exit/zone) over time
+  coating      the thesis' coating-time estimate (SPEC/PHYSICS.md section 4): every
+               particle-particle contact, when it ends, adds pi a^2 with a^2 = delta_max R*
+               (its largest overlap, R* = r_i r_j / (r_i + r_j): the circle where two
+               overlapping spheres meet) -- summed by fix contact/events in the run, per
+               particle in the dump (f_events[3]); the coating time is when the sum
+               reaches N S (N particles, S = 4 pi r^2 each), interpolated between dumps;
+               if the run ends before, the time at the run's mean rate is given as an
+               extrapolation. (The thesis writes a = sqrt(d R); with d the total overlap
+               that is twice this area, i.e. half the time.)
   contacts     every contact sampled every contact_every steps (dem/reduced_chamber.py's
                dump.contacts_pp / dump.contacts_pw: LIGGGHTS' compute pair/gran/local and
                wall/gran/local): mean normal and tangential force, particle-particle,
@@ -144,7 +153,8 @@ def analyse(run, out, n_zones=7):
         pw = fr.get("f_events[2]")
         if pp is not None:
             crows.append({"t": t, "pp_events": float(pp.sum() / 2), "pw_events": float(pw.sum()),
-                          "reentries": float(fr["f_exit"].sum()) if "f_exit" in fr else 0.0})
+                          "reentries": float(fr["f_exit"].sum()) if "f_exit" in fr else 0.0,
+                          "contact_area": float(fr["f_events[3]"].sum()) if "f_events[3]" in fr else None})
         series.add(t, np.column_stack([fr["x"], fr["y"], fr["z"]]),
                    {"velocity": v, "speed": np.linalg.norm(v, axis=1), "id": fr["id"].astype(float),
                     "radius": rad})
@@ -181,6 +191,7 @@ def analyse(run, out, n_zones=7):
             w = csv.DictWriter(f, fieldnames=list(czones[0]))
             w.writeheader()
             w.writerows(czones)
+    summary.update(coating_time(crows, len(frames[-1][1]["x"]), d / 2, summary["t_end"]))
     last = [r for r in zrows if r["t"] == zrows[-1]["t"]]
     summary["number_density_last"] = [r["number_density"] for r in last]
     summary["regions_last"] = rrows[-1]
@@ -196,6 +207,28 @@ def analyse(run, out, n_zones=7):
     json.dump(summary, open(os.path.join(out, "summary.json"), "w"), indent=1)
     plots(zrows, rrows, crows, out, n_zones, p)
     return summary
+
+
+def coating_time(crows, n, r, t_end):
+    """{coating_target_m2, coating_area_end_m2, coating_time_s, coating_time_extrapolated}
+    from the cumulative contact area in the dumps (module docstring); {} without it."""
+    rows = [c for c in crows if c.get("contact_area") is not None]
+    if not rows:
+        return {}
+    target = n * 4 * math.pi * r * r
+    out = {"coating_target_m2": target, "coating_area_end_m2": rows[-1]["contact_area"]}
+    for a, b in zip(rows, rows[1:]):
+        if b["contact_area"] >= target > a["contact_area"]:
+            f = (target - a["contact_area"]) / (b["contact_area"] - a["contact_area"])
+            out.update(coating_time_s=a["t"] + f * (b["t"] - a["t"]), coating_time_extrapolated=False)
+            return out
+    if rows[0]["contact_area"] >= target:
+        out.update(coating_time_s=rows[0]["t"], coating_time_extrapolated=False)
+    elif rows[-1]["contact_area"] > 0:
+        out.update(coating_time_s=t_end * target / rows[-1]["contact_area"], coating_time_extrapolated=True)
+    else:
+        out.update(coating_time_s=None, coating_time_extrapolated=None)
+    return out
 
 
 def contact_statistics(run, d, radii, vol):

@@ -13,6 +13,7 @@
 #include <mpi.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -27,10 +28,11 @@ namespace {
 const char *kUsage = "fix ID group contact/events [walls WALL_ID ...] [initial skip|count]";
 constexpr int kMaxWalls = 32;   // one bit per wall in the per-atom state
 constexpr std::uint32_t kRestartMagic = drycoat_restart::magic("dcCE");
-constexpr std::uint32_t kRestartVersion = 1;
-constexpr int kRestartValues = 10;   // the 8 output values, the most partners, primed
-// per atom: [size, pp events, pw events, wall bits, partners n, n partner tags]
-constexpr int kRestartAtomFixed = 5;
+constexpr std::uint32_t kRestartVersion = 2;
+constexpr int kRestartValues = 11;   // the 9 output values, the most partners, primed
+// per atom: [size, pp events, pw events, contact area, wall bits, partners n, n partner tags,
+// n partner areas]
+constexpr int kRestartAtomFixed = 6;
 }  // namespace
 
 FixContactEvents::FixContactEvents(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) {
@@ -65,11 +67,11 @@ FixContactEvents::FixContactEvents(LAMMPS *lmp, int narg, char **arg) : Fix(lmp,
   find_walls(true);
 
   vector_flag = 1;
-  size_vector = 8;
+  size_vector = kValues;
   global_freq = 1;
   extvector = 0;   // counts, printed as they are (thermo_modify norm does not divide them)
   peratom_flag = 1;
-  size_peratom_cols = 2;
+  size_peratom_cols = 3;   // pp events, pw events, contact area of its ended pp contacts (its share)
   peratom_freq = 1;
   nevery = 1;
   create_attribute = 1;   // a new atom starts with no partners and zero counts
@@ -136,7 +138,7 @@ void FixContactEvents::setup(int) {
     primed_ = true;
   }
   reduce();
-  std::copy_n(global_, 8, run0_);
+  std::copy_n(global_, kValues, run0_);
   run_first_step_ = update->ntimestep;
   fix_time_ = 0;
   run_start_ = MPI_Wtime();
@@ -163,30 +165,40 @@ void FixContactEvents::end_of_step() {
 
 void FixContactEvents::widen(int kcap) {
   std::vector<int> p(static_cast<size_t>(nmax_) * kcap, 0), c(static_cast<size_t>(nmax_) * kcap, 0);
+  std::vector<double> pa(static_cast<size_t>(nmax_) * kcap, 0.0), ca(static_cast<size_t>(nmax_) * kcap, 0.0);
   for (int i = 0; i < nmax_; ++i)
     for (int k = 0; k < kcap_; ++k) {
-      p[static_cast<size_t>(i) * kcap + k] = prev_tag_[static_cast<size_t>(i) * kcap_ + k];
-      c[static_cast<size_t>(i) * kcap + k] = cur_tag_[static_cast<size_t>(i) * kcap_ + k];
+      const size_t from = static_cast<size_t>(i) * kcap_ + k, to = static_cast<size_t>(i) * kcap + k;
+      p[to] = prev_tag_[from];
+      c[to] = cur_tag_[from];
+      pa[to] = prev_area_[from];
+      ca[to] = cur_area_[from];
     }
   prev_tag_.swap(p);
   cur_tag_.swap(c);
+  prev_area_.swap(pa);
+  cur_area_.swap(ca);
   kcap_ = kcap;
 }
 
 // Atom a (local, in the group) touches the atom with tag other_tag now. Each contact is recorded
 // on both of its sides; a contact between two group atoms thus counts 1/2 at each.
-void FixContactEvents::add_partner(int a, int other_tag, bool other_in_group, double &now, double &fresh) {
+void FixContactEvents::add_partner(int a, int other_tag, bool other_in_group, double area, double &now,
+                                   double &fresh) {
   if (cur_n_[a] == kcap_) widen(2 * kcap_);
   const int *p = &prev_tag_[static_cast<size_t>(a) * kcap_];
   const int np = prev_n_[a];
+  const double w = other_in_group ? 0.5 : 1.0;
   bool seen = false;
+  double largest = w * area;
   for (int k = 0; k < np; ++k)
     if (p[k] == other_tag) {
       seen = true;
+      largest = std::max(largest, prev_area_[static_cast<size_t>(a) * kcap_ + k]);
       break;
     }
+  cur_area_[static_cast<size_t>(a) * kcap_ + cur_n_[a]] = largest;
   cur_tag_[static_cast<size_t>(a) * kcap_ + cur_n_[a]++] = other_tag;
-  const double w = other_in_group ? 0.5 : 1.0;
   now += w;
   if (!seen && counting_) {
     fresh += w;
@@ -219,14 +231,18 @@ void FixContactEvents::count(bool is_step) {
         const int j = jlist[jj] & NEIGHMASK;
         const double dx = xi - x[j][0], dy = yi - x[j][1], dz = zi - x[j][2];
         const double rs = ri + radius[j];
-        if (dx * dx + dy * dy + dz * dz >= rs * rs) continue;   // pair gran's contact test
+        const double r2 = dx * dx + dy * dy + dz * dz;
+        if (r2 >= rs * rs) continue;   // pair gran's contact test
         const bool gj = mask[j] & groupbit;
         if (!gi && !gj) continue;
         if (tag[i] == tag[j]) continue;   // an atom's own periodic image
         // newton off: a pair of two owned atoms is listed once (record both sides); a pair with
         // a ghost is listed by each owner (record the owned side; the other listing does the rest)
-        if (gi) add_partner(i, tag[j], gj, pp_now, pp_new);
-        if (gj && j < nlocal) add_partner(j, tag[i], gi, pp_now, pp_new);
+        // contact area pi a^2 with a^2 = delta R*: two overlapping spheres' circle of
+        // intersection for small overlaps (thesis coating time, PHYSICS.md section 4)
+        const double area = M_PI * (rs - std::sqrt(r2)) * ri * radius[j] / rs;
+        if (gi) add_partner(i, tag[j], gj, area, pp_now, pp_new);
+        if (gj && j < nlocal) add_partner(j, tag[i], gi, area, pp_now, pp_new);
       }
     }
   }
@@ -242,6 +258,21 @@ void FixContactEvents::count(bool is_step) {
         std::uint64_t b[3];
         std::memcpy(b, f[i], sizeof b);
         if ((b[0] | b[1] | b[2]) & ~(std::uint64_t{1} << 63)) wall_on_[i] |= bit;
+      }
+    }
+  }
+  // pp contacts that ended at this step (a partner of the previous step that is not one now):
+  // their largest area is final
+  double ended_area = 0;
+  if (list && counting_) {
+    for (int i = 0; i < nlocal; ++i) {
+      if (!(mask[i] & groupbit)) continue;
+      const int *pt = &prev_tag_[static_cast<size_t>(i) * kcap_], *ct = &cur_tag_[static_cast<size_t>(i) * kcap_];
+      for (int k = 0; k < prev_n_[i]; ++k) {
+        if (std::find(ct, ct + cur_n_[i], pt[k]) != ct + cur_n_[i]) continue;
+        const double a = prev_area_[static_cast<size_t>(i) * kcap_ + k];
+        ended_area += a;
+        counts_[i][2] += a;
       }
     }
   }
@@ -269,6 +300,8 @@ void FixContactEvents::count(bool is_step) {
   max_partners_ = most;
   prev_tag_.swap(cur_tag_);
   prev_n_.swap(cur_n_);
+  prev_area_.swap(cur_area_);
+  local_[8] += ended_area;
   local_[0] = pp_new;
   local_[1] = pw_new;
   local_[2] += pp_new;
@@ -286,13 +319,13 @@ void FixContactEvents::count(bool is_step) {
 // counts 1/2 on each, as between two owned atoms): the totals are sums over the ranks.
 void FixContactEvents::reduce() {
   if (reduced_) return;
-  MPI_Allreduce(local_, global_, 8, MPI_DOUBLE, MPI_SUM, world);
+  MPI_Allreduce(local_, global_, kValues, MPI_DOUBLE, MPI_SUM, world);
   reduced_ = true;
 }
 
 double FixContactEvents::compute_vector(int n) {
   reduce();
-  return n >= 0 && n < 8 ? global_[n] : 0.0;
+  return n >= 0 && n < kValues ? global_[n] : 0.0;
 }
 
 void FixContactEvents::post_run() {
@@ -315,9 +348,10 @@ void FixContactEvents::post_run() {
                 "fix contact/events summary: %.0f steps, %.0f particles in the group; particle-particle: %.0f "
                 "events (%.0f since the fix was defined), %.0f contact-steps, %.4g steps per contact; "
                 "particle-wall: %.0f events (%.0f), %.0f contact-steps, %.4g steps per contact; up to %.0f "
-                "partners of one particle; time in the fix %.4g s of %.4g s (%.3g %%, slowest rank)\n",
+                "partners of one particle; contact area of the ended particle-particle contacts %.6g m2 (%.6g "
+                "since the fix was defined); time in the fix %.4g s of %.4g s (%.3g %%, slowest rank)\n",
                 steps, sum_out[0], epp, g[2], cpp, epp > 0 ? cpp / epp : 0.0, epw, g[3], cpw,
-                epw > 0 ? cpw / epw : 0.0, max_out[0], max_out[1], elapsed,
+                epw > 0 ? cpw / epw : 0.0, max_out[0], g[8] - run0_[8], g[8], max_out[1], elapsed,
                 elapsed > 0 ? 100.0 * max_out[1] / elapsed : 0.0);
   if (screen) fputs(buf, screen);
   if (logfile) fputs(buf, logfile);
@@ -325,11 +359,13 @@ void FixContactEvents::post_run() {
 
 void FixContactEvents::grow_arrays(int nmax) {
   if (nmax <= nmax_) return;
-  memory->grow(counts_, nmax, 2, "contact/events:counts");
-  for (int i = nmax_; i < nmax; ++i) counts_[i][0] = counts_[i][1] = 0;
+  memory->grow(counts_, nmax, 3, "contact/events:counts");
+  for (int i = nmax_; i < nmax; ++i) counts_[i][0] = counts_[i][1] = counts_[i][2] = 0;
   array_atom = counts_;
   prev_tag_.resize(static_cast<size_t>(nmax) * kcap_, 0);
   cur_tag_.resize(static_cast<size_t>(nmax) * kcap_, 0);
+  prev_area_.resize(static_cast<size_t>(nmax) * kcap_, 0.0);
+  cur_area_.resize(static_cast<size_t>(nmax) * kcap_, 0.0);
   prev_n_.resize(nmax, 0);
   cur_n_.resize(nmax, 0);
   prev_wall_.resize(nmax, 0);
@@ -340,13 +376,15 @@ void FixContactEvents::grow_arrays(int nmax) {
 void FixContactEvents::copy_arrays(int i, int j, int) {
   counts_[j][0] = counts_[i][0];
   counts_[j][1] = counts_[i][1];
+  counts_[j][2] = counts_[i][2];
   prev_n_[j] = prev_n_[i];
   prev_wall_[j] = prev_wall_[i];
   std::copy_n(&prev_tag_[static_cast<size_t>(i) * kcap_], prev_n_[i], &prev_tag_[static_cast<size_t>(j) * kcap_]);
+  std::copy_n(&prev_area_[static_cast<size_t>(i) * kcap_], prev_n_[i], &prev_area_[static_cast<size_t>(j) * kcap_]);
 }
 
 void FixContactEvents::set_arrays(int i) {
-  counts_[i][0] = counts_[i][1] = 0;
+  counts_[i][0] = counts_[i][1] = counts_[i][2] = 0;
   prev_n_[i] = 0;
   prev_wall_[i] = 0;
 }
@@ -355,9 +393,11 @@ int FixContactEvents::pack_exchange(int i, double *buf) {
   int m = 0;
   buf[m++] = counts_[i][0];
   buf[m++] = counts_[i][1];
+  buf[m++] = counts_[i][2];
   buf[m++] = prev_wall_[i];
   buf[m++] = prev_n_[i];
   for (int k = 0; k < prev_n_[i]; ++k) buf[m++] = prev_tag_[static_cast<size_t>(i) * kcap_ + k];
+  for (int k = 0; k < prev_n_[i]; ++k) buf[m++] = prev_area_[static_cast<size_t>(i) * kcap_ + k];
   return m;
 }
 
@@ -365,11 +405,13 @@ int FixContactEvents::unpack_exchange(int nlocal, double *buf) {
   int m = 0;
   counts_[nlocal][0] = buf[m++];
   counts_[nlocal][1] = buf[m++];
+  counts_[nlocal][2] = buf[m++];
   prev_wall_[nlocal] = static_cast<std::uint32_t>(buf[m++]);
   const int n = static_cast<int>(buf[m++]);
   if (n > kcap_) widen(std::max(n, 2 * kcap_));
   prev_n_[nlocal] = n;
   for (int k = 0; k < n; ++k) prev_tag_[static_cast<size_t>(nlocal) * kcap_ + k] = static_cast<int>(buf[m++]);
+  for (int k = 0; k < n; ++k) prev_area_[static_cast<size_t>(nlocal) * kcap_ + k] = buf[m++];
   return m;
 }
 
@@ -413,22 +455,24 @@ void FixContactEvents::restart(char *buf) {
                        "or give the fix another ID to count afresh")
                           .c_str());
   const std::vector<double> &v = r.values();
-  for (int k = 0; k < 8; ++k) {
+  for (int k = 0; k < kValues; ++k) {
     local_[k] = comm->me == 0 ? v[k] : 0.0;
     global_[k] = v[k];
   }
   reduced_ = true;
-  max_partners_ = static_cast<int>(v[8]);
-  primed_ = v[9] != 0;
+  max_partners_ = static_cast<int>(v[kValues]);
+  primed_ = v[kValues + 1] != 0;
 }
 
 int FixContactEvents::pack_restart(int i, double *buf) {
   int m = 1;
   buf[m++] = counts_[i][0];
   buf[m++] = counts_[i][1];
+  buf[m++] = counts_[i][2];
   buf[m++] = prev_wall_[i];
   buf[m++] = prev_n_[i];
   for (int k = 0; k < prev_n_[i]; ++k) buf[m++] = prev_tag_[static_cast<size_t>(i) * kcap_ + k];
+  for (int k = 0; k < prev_n_[i]; ++k) buf[m++] = prev_area_[static_cast<size_t>(i) * kcap_ + k];
   buf[0] = m;
   return m;
 }
@@ -440,14 +484,16 @@ void FixContactEvents::unpack_restart(int nlocal, int nth) {
   const double *b = &extra[nlocal][m];
   counts_[nlocal][0] = b[1];
   counts_[nlocal][1] = b[2];
-  prev_wall_[nlocal] = static_cast<std::uint32_t>(b[3]);
-  const int n = static_cast<int>(b[4]);
+  counts_[nlocal][2] = b[3];
+  prev_wall_[nlocal] = static_cast<std::uint32_t>(b[4]);
+  const int n = static_cast<int>(b[5]);
   if (n > kcap_) widen(std::max(n, 2 * kcap_));
   prev_n_[nlocal] = n;
-  for (int k = 0; k < n; ++k) prev_tag_[static_cast<size_t>(nlocal) * kcap_ + k] = static_cast<int>(b[5 + k]);
+  for (int k = 0; k < n; ++k) prev_tag_[static_cast<size_t>(nlocal) * kcap_ + k] = static_cast<int>(b[6 + k]);
+  for (int k = 0; k < n; ++k) prev_area_[static_cast<size_t>(nlocal) * kcap_ + k] = b[6 + n + k];
 }
 
-int FixContactEvents::size_restart(int i) { return kRestartAtomFixed + prev_n_[i]; }
+int FixContactEvents::size_restart(int i) { return kRestartAtomFixed + 2 * prev_n_[i]; }
 
 // the width of every atom's slot in atom->extra when the file is read: the largest over all
 // ranks (Modify::write_restart stores rank 0's answer)
@@ -456,9 +502,10 @@ int FixContactEvents::maxsize_restart() {
   for (int i = 0; i < atom->nlocal; ++i) most = std::max(most, prev_n_[i]);
   int all = 0;
   MPI_Allreduce(&most, &all, 1, MPI_INT, MPI_MAX, world);
-  return kRestartAtomFixed + all;
+  return kRestartAtomFixed + 2 * all;
 }
 
 double FixContactEvents::memory_usage() {
-  return static_cast<double>(nmax_) * (2 * sizeof(double) + (2 * kcap_ + 2) * sizeof(int) + sizeof(std::uint32_t));
+  return static_cast<double>(nmax_) * (3 * sizeof(double) + (2 * kcap_ + 2) * sizeof(int) +
+                                       2 * kcap_ * sizeof(double) + sizeof(std::uint32_t));
 }

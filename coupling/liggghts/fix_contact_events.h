@@ -56,16 +56,21 @@ class FixContactEvents : public Fix {
   int kcap_ = 16;
   int nmax_ = 0;
   std::vector<int> prev_tag_, prev_n_, cur_tag_, cur_n_;
+  // per partner slot: the largest pi delta R* (delta the overlap, R* = r_i r_j / (r_i + r_j)) of
+  // that contact so far, times its weight (1/2 for two group atoms: each side holds half)
+  std::vector<double> prev_area_, cur_area_;
   std::vector<std::uint32_t> prev_wall_, wall_on_;
   double **counts_ = nullptr;   // per atom: pp events, pw events (array_atom)
 
-  // the output vector's 8 values on this rank (pp/pw events this step, cumulative events,
-  // cumulative contact-steps, contacts now) and their sum over the ranks, made when asked for
-  double local_[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-  double global_[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  // the output vector's values on this rank (pp/pw events this step, cumulative events,
+  // cumulative contact-steps, contacts now, the contact area of the pp contacts that ended)
+  // and their sum over the ranks, made when asked for
+  static constexpr int kValues = 9;
+  double local_[kValues] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+  double global_[kValues] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
   bool reduced_ = false;
   // run bookkeeping, for the summary line
-  double run0_[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  double run0_[kValues] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
   bigint run_first_step_ = 0;
   double fix_time_ = 0, run_start_ = 0;
   int max_partners_ = 0;
@@ -75,7 +80,7 @@ class FixContactEvents : public Fix {
 
   void find_walls(bool constructor);
   void count(bool is_step);
-  void add_partner(int a, int other_tag, bool other_in_group, double &now, double &fresh);
+  void add_partner(int a, int other_tag, bool other_in_group, double area, double &now, double &fresh);
   void widen(int kcap);
 };
 

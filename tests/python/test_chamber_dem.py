@@ -235,6 +235,23 @@ class ContactSampling(unittest.TestCase):
                                stats["mean_normal_force_pp_N"] * d, delta=1e-3 * m * g * d)
 
 
+class CoatingTime(unittest.TestCase):
+    def test_crossing_and_extrapolation(self):
+        # area growing as A(t) = c t: the target N 4 pi r^2 is reached at N 4 pi r^2 / c,
+        # interpolated between dumps, or extrapolated at the mean rate when the run ends first
+        n, r, c = 500, 37.5e-6, 4e-5
+        target = n * 4 * math.pi * r * r
+        rows = [{"t": t, "contact_area": c * t} for t in np.linspace(0, 0.5, 11)]
+        out = cz.coating_time(rows, n, r, 0.5)
+        self.assertAlmostEqual(out["coating_time_s"], target / c, places=12)
+        self.assertFalse(out["coating_time_extrapolated"])
+        short = [x for x in rows if x["t"] <= 0.1]
+        out = cz.coating_time(short, n, r, 0.1)
+        self.assertTrue(out["coating_time_extrapolated"])
+        self.assertAlmostEqual(out["coating_time_s"], target / c, places=12)
+        self.assertEqual(cz.coating_time([{"t": 0.0, "contact_area": None}], n, r, 0.1), {})
+
+
 class ChamberStudy(unittest.TestCase):
     """postprocess/chamber_study.py: the doubling factor against a power law, bad lists
     refused before any run, and a small study that runs, whose table matches each run's

@@ -89,6 +89,7 @@ class PairEvents(unittest.TestCase):
             _, counts = read_dump(out + ".counts")
         self.assertTrue(np.array_equal(steps, np.arange(nsteps + 1)))
         gap = np.array([np.linalg.norm(f[1, 1:4] - f[0, 1:4]) for f in frames]) - D
+        self.last_gap = gap
         ev = parse_line(r.stdout, "EVENTS")
         return ev, gap < 0, counts[-1], r.stdout
 
@@ -110,6 +111,15 @@ class PairEvents(unittest.TestCase):
         self.assertEqual(counts[:, 2].tolist(), [0, 0])
         self.assertIn("fix contact/events summary: 400 steps, 2 particles in the group; particle-particle: 1 "
                       "events", out)
+        # contact area of the ended contact (coating time): pi delta_max R*, R* = (D/2)/2, with
+        # delta_max the largest overlap the dump shows (every step), itself within 2 % of the
+        # damped spring's v/w0 exp(-z/s atan(s/z)) (z = gn / (2 sqrt(k m*)), s = sqrt(1 - z^2))
+        delta_max = float(-self.last_gap[touch].min())
+        self.assertAlmostEqual(ev["pp_area"], math.pi * delta_max * D / 4, delta=1e-9 * ev["pp_area"])
+        z = gn / (2 * math.sqrt(KN * M / 2))
+        s = math.sqrt(1 - z * z)
+        analytic = 0.2 * math.sqrt(M / 2 / KN) * math.exp(-z / s * math.atan(s / z))
+        self.assertLess(abs(delta_max / analytic - 1), 0.02)
 
     def test_collision_across_two_ranks(self):
         # px = 2: the spheres, either side of x = 0, are owned by different ranks
