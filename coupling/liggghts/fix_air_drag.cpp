@@ -4,6 +4,7 @@
 #include <liggghts/comm.h>
 #include <liggghts/error.h>
 #include <liggghts/memory.h>
+#include <liggghts/modify.h>
 #include <liggghts/update.h>
 
 #include <mpi.h>
@@ -16,6 +17,7 @@
 #include <string>
 
 #include "drycoat/openfoam_case.hpp"
+#include "fix_frame_rotating.h"
 #include "restart_blob.h"
 #include "restart_sync.h"
 
@@ -44,7 +46,7 @@ FixAirDrag::FixAirDrag(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) 
       "fix ID group air/drag field CASE_DIR|uniform ux uy uz|rotation omega x0 y0 [interpolation "
       "nearest|cell|linear] [frame mrf|stationary|sector] [sectors N] [phase deg] [law piecewise|schiller-naumann] "
       "[cd_newton C] [rho_g kg/m3] [mu_g Pa.s] [integration auto|explicit|implicit] [time_offset s] "
-      "[outside zero|error]";
+      "[outside zero|error] [frame_fix FRAME_FIX_ID] [z_plane Z]";
   if (!atom->radius_flag || !atom->rmass_flag)
     error->all(FLERR, "fix air/drag needs per-particle radius and mass (atom_style granular/sphere)");
   if (narg < 5 || std::strcmp(arg[3], "field") != 0) error->all(FLERR, usage);
@@ -80,6 +82,8 @@ FixAirDrag::FixAirDrag(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) 
       else if (k == "mu_g") gas_.mu = number(error, "mu_g", v), mu_given = true;
       else if (k == "integration") integration_ = drycoat::parse_integration(v);
       else if (k == "time_offset") time_offset_ = number(error, "time_offset", v);
+      else if (k == "frame_fix") frame_fix_id_ = v;
+      else if (k == "z_plane") z_plane_ = number(error, "z_plane", v), has_z_plane_ = true;
       else if (k == "outside") {
         if (std::strcmp(v, "zero") && std::strcmp(v, "error"))
           error->all(FLERR, "fix air/drag: outside accepts zero or error");
@@ -141,7 +145,18 @@ FixAirDrag::~FixAirDrag() {
 
 int FixAirDrag::setmask() { return POST_FORCE; }
 
-void FixAirDrag::init() {}
+void FixAirDrag::init() {
+  frame_fix_ = nullptr;
+  if (frame_fix_id_.empty()) return;
+  const int i = modify->find_fix(frame_fix_id_.c_str());
+  if (i < 0)
+    error->all(FLERR, ("fix air/drag: frame_fix " + frame_fix_id_ + " not found (define fix frame/rotating with "
+                       "that ID)").c_str());
+  frame_fix_ = dynamic_cast<FixFrameRotating *>(modify->fix[i]);
+  if (!frame_fix_ || std::strcmp(modify->fix[i]->style, "frame/rotating") != 0)
+    error->all(FLERR, ("fix air/drag: frame_fix " + frame_fix_id_ + " is a " + modify->fix[i]->style +
+                       ", not a frame/rotating fix").c_str());
+}
 
 void FixAirDrag::setup(int vflag) {
   count_setup_ = !setup_counted_;
@@ -160,20 +175,35 @@ void FixAirDrag::post_force(int) {
   const double dt = update->dt;
   const double t = update->get_cur_time() + time_offset_;
   n_sampled_ = n_outside_ = n_implicit_ = sum_re_ = max_re_ = 0;
+  // in a turning frame (frame_fix): the field is sampled at the lab position x_lab = o + R(theta)(x - o)
+  // and the drag computed in the lab, then turned back, F = R(-theta) F_lab (fix_air_drag.md). The
+  // velocity here is Verlet's half-step one, v(n+1/2), while x and the clock are at n+1: it is mapped
+  // with the frame at n+1/2 (theta(t - dt/2), x - v dt/2), v_lab = R(theta_h)(v + Omega x (x_h - o)),
+  // the velocity a lab-frame run would hold (mapping it at n+1 makes the drag first order in dt)
+  const drycoat::RotatingFrame *fr = frame_fix_ ? &frame_fix_->frame() : nullptr;
+  const double tf = frame_fix_ ? frame_fix_->frame_time() : 0.0;
+  const double theta = fr ? fr->theta(tf) : 0.0;
   for (int i = 0; i < nlocal; ++i) {
     if (!(mask[i] & groupbit)) continue;
-    const drycoat::Vec3 xi{x[i][0], x[i][1], x[i][2]};
+    drycoat::Vec3 xi{x[i][0], x[i][1], x[i][2]};
+    drycoat::Vec3 vi{v[i][0], v[i][1], v[i][2]};
+    if (fr) {
+      const drycoat::Vec3 xh = drycoat::operator-(xi, drycoat::operator*(0.5 * dt, vi));
+      vi = fr->to_lab(xh, vi, {0, 0, 0}, tf - 0.5 * dt).v;
+      xi = fr->to_lab_position(xi, tf);
+    }
+    if (has_z_plane_) xi[2] = z_plane_;
     const drycoat::Sample s = sampler_->sample(xi, t, state_[i]);
     n_sampled_ += 1;
     if (!s.inside) {
       n_outside_ += 1;   // no field here (inside a blade, outside the mesh): no drag, counted
       continue;
     }
-    const drycoat::Vec3 vi{v[i][0], v[i][1], v[i][2]};
     const auto st = drycoat::drag_step(s.U, vi, rmass[i], 2 * radius[i], dt, gas_, law_, integration_);
-    f[i][0] += st.force[0];
-    f[i][1] += st.force[1];
-    f[i][2] += st.force[2];
+    const drycoat::Vec3 F = fr ? drycoat::rotate(st.force, fr->axis(), -theta) : st.force;
+    f[i][0] += F[0];
+    f[i][1] += F[1];
+    f[i][2] += F[2];
     sum_re_ += st.re;
     if (st.re > max_re_) max_re_ = st.re;
     if (st.implicit) n_implicit_ += 1;

@@ -4,6 +4,7 @@
 #include <liggghts/fix.h>
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "drycoat/drag_integrator.hpp"
@@ -43,6 +44,14 @@ class FixAirDrag : public Fix {
   bool outside_is_error_ = false;
   double time_offset_ = 0;
   std::vector<drycoat::SampleState> state_;
+  // frame_fix ID: the scene runs in the frame of that fix frame/rotating; positions and
+  // velocities are mapped to the lab to sample the (lab) field, the force back to the frame
+  std::string frame_fix_id_;
+  class FixFrameRotating *frame_fix_ = nullptr;
+  // z_plane Z: sample the field at lab z = Z whatever the particle's z (a thin periodic
+  // slab taken as one plane of a 3D field, e.g. the reduced model at the chamber's mid-depth)
+  bool has_z_plane_ = false;
+  double z_plane_ = 0;
   // statistics of the last step (local) and cumulative since the fix was defined (local):
   // over the first run's setup (the state of its first step) and the steps; a later setup
   // (another run, or a run continued from a restart file) evaluates a state counted already

@@ -43,6 +43,9 @@ class FixFrameRotating : public Fix {
   // restart files: whether the velocities are frame ones; the clock
   void write_restart(FILE *) override;
   void restart(char *) override;
+  // for the fixes that need lab-frame positions and velocities (fix air/drag frame_fix)
+  const drycoat::RotatingFrame &frame() const { return *frame_; }
+  double frame_time() const;   // the frame's clock: LIGGGHTS' time + time_offset
 
  private:
   std::unique_ptr<drycoat::RotatingFrame> frame_;
@@ -52,7 +55,6 @@ class FixFrameRotating : public Fix {
   double n_converted_ = 0;
   drycoat::VelocityTerms velocity_terms_ = drycoat::VelocityTerms::Implicit;
   double inertia_factor_ = 0.4;     // I = inertia_factor_ m r^2, as fix nve/sphere
-  double frame_time() const;
   void add_fictitious(bool half_step_velocities);
 };
 

@@ -100,5 +100,66 @@ class SingleParticle(unittest.TestCase):
             self.assertIn("not an OpenFOAM case", r.stdout + r.stderr)
 
 
+class InATurningFrame(unittest.TestCase):
+    """frame_fix: a particle in the frame of fix frame/rotating (500 rad/s about +z), at rest in
+    the lab at the start, in a uniform lab wind U (Stokes regime): mapped to the lab it must
+    follow the lab solution x = x0 + U t - U tau (1 - exp(-t/tau)) (the wind seen in the frame
+    turns and the frame's Coriolis and centrifugal forces act, so only a correct mapping of
+    position, velocity and force gives the straight lab path)."""
+
+    def test_stokes_particle_in_a_wind_seen_from_the_rotor_frame(self):
+        import numpy as np
+        W, U, d, rho, dt, n = 500.0, 0.5, 20e-6, 2500.0, 1e-6, 10000
+        tau = rho * d * d / (18 * MU_G)
+        x0 = (0.01, 0.002, 0.0)
+        script = "\n".join([
+            "atom_style granular", "atom_modify map array sort 0 0", "boundary f f f", "newton off",
+            "communicate single vel yes", "units si", "region box block -0.05 0.05 -0.05 0.05 -0.05 0.05 units box",
+            "create_box 1 box", "neighbor 0.002 bin", "neigh_modify delay 0",
+            "fix m1 all property/global youngsModulus peratomtype 5.e6",
+            "fix m2 all property/global poissonsRatio peratomtype 0.45",
+            "fix m3 all property/global coefficientRestitution peratomtypepair 1 0.9",
+            "fix m4 all property/global coefficientFriction peratomtypepair 1 0.5",
+            "pair_style gran model hertz tangential history", "pair_coeff * *", f"timestep {dt}",
+            f"create_atoms 1 single {x0[0]} {x0[1]} {x0[2]} units box", f"set atom 1 diameter {d} density {rho}",
+            "fix integr all nve/sphere",
+            f"fix drag all air/drag field uniform {U} 0 0 rho_g {RHO_G} mu_g {MU_G} frame_fix frame",
+            f"fix frame all frame/rotating omega constant {W} velocities lab",
+            "dump traj all custom 1000 traj.txt id x y z", 'dump_modify traj format "%d %.17g %.17g %.17g"',
+            f"run {n}"]) + "\n"
+        with tempfile.TemporaryDirectory() as tmp:
+            with open(os.path.join(tmp, "in.wind"), "w") as f:
+                f.write(script)
+            liggghts(os.path.join(tmp, "in.wind"), {}, cwd=tmp)
+            lines = open(os.path.join(tmp, "traj.txt")).read().split("ITEM: TIMESTEP\n")[1:]
+        worst, path = 0.0, 0.0
+        for block in lines:
+            rows = block.splitlines()
+            step = int(rows[0])
+            x, y, _ = map(float, rows[-1].split()[1:4])
+            t = step * dt
+            c, s_ = math.cos(W * t), math.sin(W * t)
+            xl, yl = c * x - s_ * y, s_ * x + c * y
+            ex = x0[0] + U * t - U * tau * (1 - math.exp(-t / tau))
+            worst = max(worst, math.hypot(xl - ex, yl - x0[1]))
+            path = ex - x0[0]
+        print(f"\n  wind seen from a frame at {W:g} rad/s: lab path {path * 1e3:.3f} mm, largest deviation from the "
+              f"lab solution {worst * 1e6:.3f} um")
+        # measured: 2.13e-7 m at dt = 1 us (4.3e-7 at 2 us, 1.05e-7 at 0.5 us: first order, the
+        # explicit drag's own error -- the same run in the lab frame deviates by 2.08e-7 m); the
+        # velocity mapped at n+1 instead of n+1/2 gave 9.9e-6 m
+        self.assertGreater(path, 1e-3)
+        self.assertLess(worst, 1e-4 * path)
+
+    def test_frame_fix_must_name_a_frame(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            path = os.path.join(tmp, "in.bad")
+            with open(path, "w") as f:
+                f.write("atom_style granular\nregion box block -1 1 -1 1 -1 1 units box\ncreate_box 1 box\n"
+                        "fix drag all air/drag field uniform 1 0 0 frame_fix nosuch\nrun 0\n")
+            r = liggghts(path, {}, check=False)
+        self.assertIn("frame_fix nosuch not found", r.stdout + r.stderr)
+
+
 if __name__ == "__main__":
     unittest.main()
