@@ -58,6 +58,10 @@ PARAMS = ParamSet("dem", [
     Param("v_init", 1.0, "m/s", "half range of the random start velocities (zero net momentum)", (0.0, 1000.0)),
     Param("seed", 1, "-", "random seed of the start", (1, 2 ** 31 - 1)),
     Param("dumps", 50, "-", "particle dumps over the run", (1, 100000)),
+    Param("air_field", "none", "-", "air drag from a finished air field: a run folder of ./Allrun air (its cfd/ and "
+          "mesh/), by name under the runs folder or a path; none: no air, no drag fix", kind=str),
+    Param("air_z", -1.0, "m", "air_field: the lab z of the field's plane the slab takes its air from (-1: the "
+          "field's mid-depth)", (-1.0, 100.0)),
     Param("contact_samples", 100, "-", "samples of every contact's force, overlap and branch vector over the run "
           "(compute pair/gran/local and, with walls=mesh, wall/gran/local; 0: none)", (0, 100000)),
     Param("restart_every", 100000, "-", "steps between LIGGGHTS restart files (a rerun after a kill continues "
@@ -96,8 +100,40 @@ def blade_cylinders(p):
     return out
 
 
+def air_source(p):
+    """None, or {case, mesh, geo, air, z}: the air field of p['air_field'] (a run folder of
+    ./Allrun air, by name under $DRYCOAT_RUNS or ~/drycoat-runs, or a path), converged, its
+    rotor speed and casing radius those of the scene (the rotor speed is the air stage's: a
+    different rpm is refused, naming both), and the plane z the slab samples."""
+    if p["air_field"] == "none":
+        return None
+    runs = os.environ.get("DRYCOAT_RUNS") or os.path.expanduser("~/drycoat-runs")
+    run = p["air_field"] if os.path.isdir(p["air_field"]) else os.path.join(runs, p["air_field"])
+    case, mesh = os.path.join(run, "cfd"), os.path.join(run, "mesh")
+    conv = os.path.join(case, "convergence.json")
+    if not (os.path.isdir(case) and os.path.exists(os.path.join(mesh, "geometry.json"))):
+        raise ParamError(f"air_field={p['air_field']}: {run} is not the folder of a finished ./Allrun air run "
+                         "(no cfd/ and mesh/geometry.json)")
+    if not os.path.exists(conv) or json.load(open(conv)).get("status") != "converged":
+        raise ParamError(f"air_field={p['air_field']}: the air field {case} has not converged (or not finished)")
+    sys.path.insert(0, os.path.join(ROOT, "openfoam-cases"))
+    import airflow
+    air = airflow.case_air(case)
+    geo = json.load(open(os.path.join(mesh, "geometry.json")))
+    if abs(air["rpm"] - p["rpm"]) > 1e-6 * abs(p["rpm"]):
+        raise ParamError(f"rpm={p['rpm']:g}: the air field {p['air_field']} turns at {air['rpm']:g} rpm (its "
+                         f"MRFProperties); give rpm={air['rpm']:g} or a field made at {p['rpm']:g} rpm")
+    rc = geo["regions"]["casing_radius"]
+    if abs(rc - p["outer_radius"]) > 0.01 * p["outer_radius"]:
+        raise ParamError(f"outer_radius={p['outer_radius']:g}: the air field {p['air_field']} has a casing of "
+                         f"radius {rc:g} m (more than 1 % apart)")
+    z = p["air_z"] if p["air_z"] >= 0 else 0.5 * geo["regions"]["chamber_depth"]
+    return {"case": os.path.abspath(case), "mesh": os.path.abspath(mesh), "geo": geo, "air": air, "z": z}
+
+
 def check(p):
-    """Geometry that can be built and a time step the contacts resolve."""
+    """Geometry that can be built, a time step the contacts resolve, and an air field (if
+    one is given) of the scene's rotor speed and casing."""
     rb, Ri, Ro = cylinder_radius(p), p["inner_radius"], p["outer_radius"]
     d = PARTICLE_SETS[p["particles"]][0]
     if Ri >= Ro - 4 * d:
@@ -130,6 +166,7 @@ def check(p):
     contacts.check_wall_impact(c, [q for q in pairs if q.wall][0], v, d,
                                f"meeting the casing at {v:.1f} m/s (the rotor's speed there)", "wall",
                                " (the thesis' 2000 N/m is soft for heavy particles at tip speed)")
+    air_source(p)
     return p
 
 
@@ -270,6 +307,13 @@ def input_script(p, c, dt, nsteps, every, resume=None):
     lines += contacts.input_lines(c, [(d, rho)])
     lines.append(f"timestep        {dt:.9g}")
     walls = []
+    src = air_source(p)
+    # air drag (fix air/drag, before frame/rotating: its implicit Coriolis includes the forces
+    # added before it): the field's MRF rotor zone stands still in the rotor frame, the stator
+    # part turns at -W; the slab samples the field's plane z = air_z
+    drag = [] if src is None else [
+        f"fix             drag all air/drag field {src['case']} interpolation linear frame mrf z_plane {src['z']:.12g}"
+        + (" frame_fix frame" if rotor_frame else "")]
     if rotor_frame:
         lines.append(f"fix             casing all mesh/surface file casing.stl type 2 surface_ang_vel origin 0 0 0 "
                      f"axis 0 0 1 omega {-W:.12g}")
@@ -286,15 +330,15 @@ def input_script(p, c, dt, nsteps, every, resume=None):
             lines.append("fix             rotor all mesh/surface file rotor.stl type 2")
             lines.append(wall("w_mesh", "mesh n_meshes 2 meshes casing rotor"))
             walls.append("w_mesh")
-        lines += ["fix             integr all nve/sphere",
-                  f"fix             frame all frame/rotating omega constant {W:.12g} gravity 9.81 0 -1 0"]
+        lines += drag + ["fix             integr all nve/sphere",
+                         f"fix             frame all frame/rotating omega constant {W:.12g} gravity 9.81 0 -1 0"]
     else:
         lines += ["fix             grav all gravity 9.81 vector 0 -1 0",
                   "fix             casing all mesh/surface file casing.stl type 2",
                   "fix             rotor all mesh/surface file rotor.stl type 2",
                   wall("w_mesh", "mesh n_meshes 2 meshes casing rotor"),
-                  f"fix             spin all move/mesh mesh rotor rotate origin 0 0 0 axis 0 0 1 period {2 * math.pi / W:.12g}",
-                  "fix             integr all nve/sphere"]
+                  f"fix             spin all move/mesh mesh rotor rotate origin 0 0 0 axis 0 0 1 period {2 * math.pi / W:.12g}"]
+        lines += drag + ["fix             integr all nve/sphere"]
         walls += ["w_mesh"]
     lines += [f"fix             exit all exit/zone outer {p['outer_radius']:.12g} arc {p['exit_from_deg']:.9g} "
               f"{p['exit_to_deg']:.9g} inner {p['inner_radius']:.12g} zrange 0 {p['depth']:.12g} "
@@ -390,6 +434,12 @@ def main(argv=None):
            "blade_cylinders": blade_cylinders(p), "blade_cylinder_radius": cylinder_radius(p),
            "tip_speed_overlap_over_d": ov, "casing_speed_m_per_s": vc,
            "rebound_speed_m_per_s": v_reb, "rebound_overlap_over_d": ov_reb}
+    src = air_source(p)
+    if src:
+        rec["air"] = {"case": src["case"], "z_plane": src["z"], "rpm": src["air"]["rpm"],
+                      "geometry_id": src["geo"]["geometry_id"]}
+        m = [l for l in log.splitlines() if l.startswith("fix air/drag summary:")]
+        rec["air"]["summary"] = m[-1] if m else None
     json.dump(rec, open(os.path.join(a.out, "chamber.json"), "w"), indent=1)
     if rc != 0 or "ERROR" in log:
         err = [l for l in (log + out).splitlines() if "ERROR" in l][:3]

@@ -25,8 +25,13 @@ thesis states for its DEM without air:
 
 The thesis ran 1-2 s of 1000-1500 particles; a run here covers t_end (the scene's
 default 0.02 s: 1.7 rotor turns at 5000 rpm), so T3 in particular is a statement about the start, and the
-table says so. Without air (the thesis' chapter 3): the reduced geometry has no air field
-in drycoat yet, so the "with air" column of the thesis' study is not run.
+table says so. With air_fields (one ./Allrun air run folder per rpm, e.g. the device at
+scale 0.75, whose casing is the reduced model's 0.075 m) every run is made without and with
+fix air/drag (the field's mid-depth plane, frozen MRF rotor zone in the rotor frame), and
+the thesis' statements on air (section 5.2) are judged from the pairs:
+  A1  fewer particle-boundary collisions with air; A2 contact forces about an order of
+      magnitude higher; A3 about 90 % of the particles in the blade region, independent of
+      loading and rpm.
 
 Each run is `dem/reduced_chamber.py` + `postprocess/chamber_zones.py` in its own folder
 (n<N>-rpm<R>), `jobs` at a time, one core each; a run finished with the same parameters
@@ -59,33 +64,56 @@ PARAMS = ParamSet("chamber-study", [
     Param("rpms", [5000.0, 8000.0], "rpm", "rotor speeds (thesis 5000-10000; 10000 needs kn >= 2422 N/m for the "
           "light set)", RPM_RANGE, kind="floats"),
     Param("jobs", min(2, CORES), "-", "runs at once (one core each; at most the cores)", (1, CORES)),
+    Param("air_fields", "none", "-", "none (DEM only), or one air field per rpm (run folders of ./Allrun air, "
+          "comma-separated in the order of rpms): every run is then made without and with air drag", kind=str),
 ])
-CHAMBER_PARAMS = reduced_chamber.PARAMS.without("n", "rpm")
+CHAMBER_PARAMS = reduced_chamber.PARAMS.without("n", "rpm", "air_field")
 THESIS_RPM_DOUBLING = (1.16, 1.19)      # thesis section 3.5: collisions +16-19 % from 5000 to 10000 rpm
 
 
+def air_fields(o):
+    """{rpm: air field run folder} (empty without air)."""
+    if o["air_fields"] == "none":
+        return {}
+    names = [x for x in o["air_fields"].split(",") if x]
+    if len(names) != len(o["rpms"]):
+        raise ParamError(f"air_fields={o['air_fields']}: {len(names)} field(s) for {len(o['rpms'])} rpms "
+                         f"({','.join(f'{r:g}' for r in o['rpms'])}): give one air field per rpm, in that order")
+    return dict(zip(o["rpms"], names))
+
+
+def check(p):
+    """Every (loading, rpm[, air field]) combination of the study, as reduced_chamber checks
+    it, before any run (p: the study's, the chamber's and the contacts' parameters)."""
+    for n in p["loadings"]:
+        if not float(n).is_integer():
+            raise ParamError(f"loadings={','.join(f'{x:g}' for x in p['loadings'])}: each must be a whole number "
+                             "of particles")
+    fields = air_fields(p)
+    for n in p["loadings"]:
+        for rpm in p["rpms"]:
+            reduced_chamber.check(dict(p, n=int(n), rpm=rpm, air_field="none"))
+            if fields:
+                reduced_chamber.check(dict(p, n=int(n), rpm=rpm, air_field=fields[rpm]))
+
+
 def parse(pairs):
-    """(study params, chamber-dem params without n and rpm, contact params), each checked;
-    every (loading, rpm) combination is checked by reduced_chamber.check before any run."""
+    """(study params, chamber-dem params without n, rpm and air_field, contact params), each
+    checked, and every combination checked (check) before any run."""
     mine = [x for x in pairs if x.partition("=")[0] in PARAMS]
     theirs = [x for x in pairs if x.partition("=")[0] in contacts.PARAMS]
     rest = [x for x in pairs if x.partition("=")[0] not in PARAMS and x.partition("=")[0] not in contacts.PARAMS]
     for x in rest:
-        if x.partition("=")[0] in ("n", "rpm"):
-            raise ParamError(f"{x.partition('=')[0]} is what the study varies; give loadings / rpms instead")
+        if x.partition("=")[0] in ("n", "rpm", "air_field"):
+            raise ParamError(f"{x.partition('=')[0]} is what the study varies; give loadings / rpms / air_fields "
+                             "instead")
     o, q, c = PARAMS.parse(mine), CHAMBER_PARAMS.parse(rest), contacts.PARAMS.parse(theirs)
-    for n in o["loadings"]:
-        if not float(n).is_integer():
-            raise ParamError(f"loadings={','.join(f'{x:g}' for x in o['loadings'])}: each must be a whole number "
-                             "of particles")
-    for n in o["loadings"]:
-        for rpm in o["rpms"]:
-            reduced_chamber.check(dict(q, n=int(n), rpm=rpm, **c))
+    check(dict(o, **q, **c))
     return o, q, c
 
 
-def run_name(n, rpm):
-    return f"n{int(n)}-rpm{rpm:g}"
+def run_name(n, rpm, air=False):
+    return f"n{int(n)}-rpm{rpm:g}" + ("-air" if air else "")
 
 
 def doubling_factor(rate_lo, rate_hi, rpm_lo, rpm_hi):
@@ -145,6 +173,33 @@ def trends(rows, rpms):
     return out
 
 
+def air_trends(rows):
+    """The thesis' statements on its DEM with air drag (section 5.2) from pairs of runs
+    without / with air at the same loading and rpm: A1 fewer particle-boundary collisions,
+    A2 contact forces about an order of magnitude higher, A3 about 90 % of the particles in
+    the blade region, independent of loading and rpm."""
+    pairs = [(a, b) for a in rows if not a["air"] for b in rows
+             if b["air"] and b["n"] == a["n"] and b["rpm"] == a["rpm"]]
+    if not pairs:
+        return []
+    out = []
+    pw = [b["pw_events_per_particle_per_s"] / a["pw_events_per_particle_per_s"] for a, b in pairs
+          if a["pw_events_per_particle_per_s"]]
+    if pw:
+        out.append(("A1", "particle-wall event rate with / without air", f"x{min(pw):.2f} .. x{max(pw):.2f}",
+                    "fewer with air", "consistent" if max(pw) < 1 else "DIFFERS"))
+    fn = [b["mean_normal_force_N"] / a["mean_normal_force_N"] for a, b in pairs
+          if a["mean_normal_force_N"] and b["mean_normal_force_N"]]
+    if fn:
+        out.append(("A2", "mean normal contact force with / without air", f"x{min(fn):.2f} .. x{max(fn):.2f}",
+                    "about x10", "consistent" if min(fn) >= 3 else "DIFFERS"))
+    share = [b["blade_region_share_end"] for _, b in pairs]
+    out.append(("A3", "Blade-region share with air at the end", f"{min(share):.2f} .. {max(share):.2f}",
+                "about 0.90, independent of loading and rpm",
+                "consistent" if min(share) >= 0.8 and max(share) - min(share) <= 0.1 else "DIFFERS"))
+    return out
+
+
 def analyse_run(out):
     s = chamber_zones.analyse(out, os.path.join(out, "report"))
     rec = json.load(open(os.path.join(out, "chamber.json")))
@@ -152,7 +207,7 @@ def analyse_run(out):
     pp = s.get("pp_events_per_particle_per_s")
     pw = s.get("pw_events_per_particle_per_s")
     dens = s["number_density_last"]
-    return {"n": n, "rpm": s["rpm"], "particles": s["particles"], "t_end": T,
+    return {"n": n, "rpm": s["rpm"], "air": "air" in rec, "particles": s["particles"], "t_end": T,
             "pp_events_per_particle_per_s": pp, "pw_events_per_particle_per_s": pw,
             "events_per_particle_per_s": (pp or 0) + (pw or 0) if pp is not None else None,
             "pw_over_pp": pw / pp if pp else None,
@@ -167,7 +222,7 @@ def analyse_run(out):
             "particle_steps_per_s": s["particle_steps_per_s"], "wall_s": rec.get("wall_s"), "lost": s["lost"]}
 
 
-COLUMNS = [("n", "{:d}", "n"), ("rpm", "{:g}", "rpm"), ("pp_events_per_particle_per_s", "{:.4g}", "pp ev/(p s)"),
+COLUMNS = [("n", "{:d}", "n"), ("rpm", "{:g}", "rpm"), ("air", "{}", "air"), ("pp_events_per_particle_per_s", "{:.4g}", "pp ev/(p s)"),
            ("pw_events_per_particle_per_s", "{:.4g}", "pw ev/(p s)"), ("pw_over_pp", "{:.3g}", "pw/pp"),
            ("steps_per_pp_contact", "{:.1f}", "steps/pp"), ("steps_per_pw_contact", "{:.1f}", "steps/pw"),
            ("blade_region_share_end", "{:.2f}", "Blade share"), ("outer_zone_share_end", "{:.2f}", "zone 7 share"),
@@ -177,6 +232,8 @@ COLUMNS = [("n", "{:d}", "n"), ("rpm", "{:g}", "rpm"), ("pp_events_per_particle_
 
 
 def fmt(v, f):
+    if isinstance(v, bool):
+        return "yes" if v else "no"
     return "-" if v is None else f.format(v)
 
 
@@ -186,10 +243,11 @@ def write_outputs(out, rows, tr, o, q):
         w.writeheader()
         w.writerows(rows)
     json.dump({"rows": rows, "trends": [dict(zip(("id", "statement", "drycoat", "thesis", "verdict"), t)) for t in tr],
-               "params": dict(q, loadings=o["loadings"], rpms=o["rpms"])}, open(os.path.join(out, "study.json"), "w"),
+               "params": dict(q, loadings=o["loadings"], rpms=o["rpms"], air_fields=o["air_fields"])}, open(os.path.join(out, "study.json"), "w"),
               indent=1)
+    air = "without and with air (" + o["air_fields"] + ")" if o["air_fields"] != "none" else "no air"
     lines = [f"# chamber-dem study: {q['particles']} particles, {q['frame']} frame, t_end = {q['t_end']:g} s, "
-             "no air", "", "| " + " | ".join(h for _, _, h in COLUMNS) + " |",
+             f"{air}", "", "| " + " | ".join(h for _, _, h in COLUMNS) + " |",
              "|" + "---|" * len(COLUMNS)]
     for r in rows:
         lines.append("| " + " | ".join(fmt(r[k], f) for k, f, _ in COLUMNS) + " |")
@@ -205,18 +263,24 @@ def write_outputs(out, rows, tr, o, q):
     fig, ax = plt.subplots(1, 2, figsize=(11, 4))
     for n in sorted({r["n"] for r in rows}):
         sel = sorted((r for r in rows if r["n"] == n), key=lambda r: r["rpm"])
-        rpm = [r["rpm"] for r in sel]
-        ax[0].plot(rpm, [r["pw_events_per_particle_per_s"] or 0 for r in sel], "o-", label=f"{n}: particle-wall")
-        ax[0].plot(rpm, [r["pp_events_per_particle_per_s"] or 0 for r in sel], "s--", label=f"{n}: particle-particle")
-        ax[1].plot(rpm, [r["blade_region_share_end"] for r in sel], "o-", label=f"{n}: Blade region")
-        ax[1].plot(rpm, [r["outer_zone_share_end"] for r in sel], "s--", label=f"{n}: outermost zone")
+        for air in (False, True):
+            sub = [r for r in sel if r["air"] == air]
+            if not sub:
+                continue
+            tag = f"{n}{' air' if air else ''}"
+            rpm = [r["rpm"] for r in sub]
+            ax[0].plot(rpm, [r["pw_events_per_particle_per_s"] or 0 for r in sub], "o-", label=f"{tag}: particle-wall")
+            ax[0].plot(rpm, [r["pp_events_per_particle_per_s"] or 0 for r in sub], "s--",
+                       label=f"{tag}: particle-particle")
+            ax[1].plot(rpm, [r["blade_region_share_end"] for r in sub], "o-", label=f"{tag}: Blade region")
+            ax[1].plot(rpm, [r["outer_zone_share_end"] for r in sub], "s--", label=f"{tag}: outermost zone")
     ax[0].set_yscale("log")
     ax[0].set_ylabel("events per particle per second")
     ax[1].set_ylabel(f"share of the particles at t = {q['t_end']:g} s")
     for a in ax:
         a.set_xlabel("rotor speed (rpm)")
         a.legend(fontsize=7)
-    fig.suptitle(f"reduced hybridizer, {q['particles']} particles, no air: collisions and where the particles are")
+    fig.suptitle(f"reduced hybridizer, {q['particles']} particles: collisions and where the particles are")
     fig.tight_layout()
     fig.savefig(os.path.join(out, "study.png"), dpi=100)
     plt.close(fig)
@@ -234,9 +298,13 @@ def main(argv=None):
         return 2
     args = CHAMBER_PARAMS.args(q) + contacts.PARAMS.args(c)
     tasks = []
+    fields = air_fields(o)
     for n in o["loadings"]:
         for rpm in o["rpms"]:
             tasks.append((os.path.join(a.out, run_name(n, rpm)), [f"n={int(n)}", f"rpm={rpm:g}"] + args))
+            if fields:
+                tasks.append((os.path.join(a.out, run_name(n, rpm, True)),
+                              [f"n={int(n)}", f"rpm={rpm:g}", f"air_field={fields[rpm]}"] + args))
     os.makedirs(a.out, exist_ok=True)
 
     def done(out, targs):
@@ -254,10 +322,10 @@ def main(argv=None):
     rows = [analyse_run(out) for out, _ in tasks]
     lost = [r for r in rows if r["lost"]]
     if lost:
-        print(f"chamber-study: particles lost in {', '.join(run_name(r['n'], r['rpm']) for r in lost)}",
+        print(f"chamber-study: particles lost in {', '.join(run_name(r['n'], r['rpm'], r['air']) for r in lost)}",
               file=sys.stderr)
         return 3
-    tr = trends(rows, o["rpms"])
+    tr = trends([r for r in rows if not r["air"]], o["rpms"]) + air_trends(rows)
     write_outputs(a.out, rows, tr, o, q)
     print(open(os.path.join(a.out, "study.md")).read())
     print(f"chamber-study: {len(rows)} runs; table and trends in {os.path.join(a.out, 'study.md')}")

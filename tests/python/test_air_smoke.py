@@ -180,6 +180,49 @@ class AirSmoke(unittest.TestCase):
         # the air stage owns rho and mu: the fix read them from the case's transportProperties
         self.assertRegex(out, r"rho_g 1\.20*, mu_g 0\.0000180* \(from the case\)")
 
+    def test_reduced_chamber_with_air_rotor_frame_against_lab(self):
+        # chamber-dem with air_field (fix air/drag frame_fix + z_plane) at this case's casing
+        # radius: one light particle at rest in the lab midway between two blades, 0.3 ms in
+        # the air; the rotor-frame run (static blades, frozen MRF zone) mapped to the lab must
+        # follow the lab-frame run (turning blade mesh, MRF zone turning in the lab)
+        import contacts
+        import liggghts_dump
+        import reduced_chamber as rc
+        from common import liggghts
+        lab = {}
+        for frame in ("lab", "rotor"):
+            p = rc.PARAMS.parse(["n=1", "t_end=0.0003", f"frame={frame}", "dumps=30", "outer_radius=0.1",
+                                 "inner_radius=0.03", f"air_field={self.tmp}"])
+            c = contacts.PARAMS.parse([])
+            rc.check(dict(p, **c))
+            out = os.path.join(self.tmp, f"reduced-{frame}")
+            os.makedirs(out, exist_ok=True)
+            rc.write_walls(out, p)
+            a = math.radians(30)
+            rc.write_data(os.path.join(out, "initial.data"), p, [(0.06 * math.cos(a), 0.06 * math.sin(a), 0.002)],
+                          [(0.0, 0.0, 0.0)])
+            dt = rc.time_step(p, c)
+            nsteps = int(round(p["t_end"] / dt))
+            with open(os.path.join(out, "in.chamber"), "w") as f:
+                f.write(rc.input_script(p, c, dt, nsteps, nsteps // p["dumps"]))
+            r = liggghts(os.path.join(out, "in.chamber"), {}, cwd=out)
+            self.assertIn("0 outside the field", r.stdout)
+            W = rc.omega(p)
+            rows = []
+            for step, fr in liggghts_dump.read_dump(os.path.join(out, "dump.chamber")):
+                x, y = fr["x"][0], fr["y"][0]
+                if frame == "rotor":
+                    th = W * step * dt
+                    x, y = x * math.cos(th) - y * math.sin(th), x * math.sin(th) + y * math.cos(th)
+                rows.append((x, y))
+            lab[frame] = rows
+        moved = math.dist(lab["lab"][0], lab["lab"][-1])
+        worst = max(math.dist(u, v) for u, v in zip(lab["lab"], lab["rotor"]))
+        print(f"\nreduced chamber in the air, 0.3 ms: the particle moved {moved * 1e6:.1f} um in the lab; "
+              f"rotor frame mapped to the lab differs by at most {worst * 1e6:.3f} um")
+        self.assertGreater(moved, 1e-5)                 # the air moved it (it started at rest)
+        self.assertLess(worst, 0.01 * moved)
+
     def test_sampling_a_known_field_on_the_real_case(self):
         # write U = A x + b (cell centres and boundary face centres from writeCellCentres)
         # into a copy of the case, then sample it with each interpolation scheme
