@@ -1,0 +1,210 @@
+#!/usr/bin/python3
+"""Why Debian's driftFluxFoam (OpenFOAM v1912) diverges on drycoat's meshes: minimal cases,
+each run for a few dozen time steps, the largest Courant number per step recorded.
+
+  1 interFoam damBreak, the shipped tutorial as it is (orthogonal hexes)
+  2 the same tutorial with its mesh sheared by 14 degrees (x += 0.25 y: every cell 14 deg
+    non-orthogonal, checkMesh OK), nothing else changed
+  3 driftFluxFoam, a closed box with a moving lid (orthogonal hexes, blockMesh), pure carrier
+    (alpha = 0), g = 0, laminar: the flow the lid drives must develop smoothly
+  4 the same with the box sheared into a parallelepiped (skewed hexes, 28 deg non-orthogonal
+    at most, checkMesh OK)
+  5 pimpleFoam on the sheared box of 4 (the same lid, fluid and schemes)
+
+Measured here (2026-12-17, the project's VM): 1 stable, 2 diverges at step 2-3 (Co 0.13 ->
+6.6e6 -> 5e22, floating-point exception), 3 stable, 4 diverges at step 2 (Co ~1e28), 5
+stable. Also measured by hand with the same dictionaries (drycoat's coarse hybridizer mesh,
+56 544 tets; a gmsh tet box; its polyDualMesh; extruded-triangle prisms): driftFluxFoam
+diverges on every non-orthogonal mesh within 1-9 steps -- pure carrier or sludge/water,
+g = 0 or not, MRF on or off, laminar or k-epsilon, fixedFluxPressure or zeroGradient
+p_rgh, corrected / limited 0.33 / uncorrected laplacian with 0-2 non-orthogonal
+correctors, with or without momentum predictor, upwind or linearUpwind, dt from 1e-6 to
+1e-2 s, nu up to 1e-2 m2/s; at rest it stays at rest. pimpleFoam is stable on the
+hybridizer mesh with the limited laplacian and 2 correctors (it diverges there with
+corrected and none). So the divergence is not the air/particle density ratio, nor the
+MRF zone, nor the closed loop, nor the blades: it is these p_rgh solvers (interFoam and
+driftFluxFoam reconstruct the cell velocity from the face fluxes, pimpleFoam does not)
+on any mesh that is not orthogonal, in this build. We cannot rebuild the solvers (no
+headers ship). Routes: an orthogonal (Cartesian, staircase) hex mesh of the chamber, or
+another shipped solver (docs: openfoam-cases/MIXTURE.md).
+
+Usage: drift_probe.py --out DIR [--steps 30]
+Prints one line per case and writes DIR/probe.json.
+"""
+import argparse
+import glob
+import gzip
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+
+EXAMPLES = "/usr/share/doc/openfoam-examples/examples"
+DAMBREAK = os.path.join(EXAMPLES, "multiphase/interFoam/laminar/damBreak/damBreak")
+ENV = dict(os.environ, WM_PROJECT_DIR="/usr/share/openfoam")
+HEADER = "FoamFile {{ version 2.0; format ascii; class {cls}; object {obj}; }}\n"
+
+
+def copy_tutorial(src, dst):
+    shutil.copytree(src, dst)
+    for gz in glob.glob(os.path.join(dst, "**", "*.gz"), recursive=True):
+        with gzip.open(gz, "rt") as f:
+            text = f.read()
+        with open(gz[:-3], "w") as f:
+            f.write(text)
+        os.remove(gz)
+
+
+def run(case, *args, log):
+    r = subprocess.run(list(args), cwd=case, env=ENV, capture_output=True, text=True, timeout=1800)
+    with open(os.path.join(case, f"log.{log}"), "w") as f:
+        f.write(r.stdout + r.stderr)
+    return r
+
+
+def courant(case, app):
+    text = open(os.path.join(case, f"log.{app}"), errors="replace").read()
+    return [float(m) for m in re.findall(r"^Courant Number mean: \S+ max: (\S+)", text, re.M)]
+
+
+def shear_block_vertices(path, k):
+    """x += k y for every vertex of a blockMeshDict's vertices list."""
+    s = open(path).read()
+    i = s.index("vertices")
+    j = s.index(");", i)
+
+    def one(m):
+        x, y, z = map(float, m.group(1).split())
+        return f"({x + k * y:.9g} {y:.9g} {z:.9g})"
+    s = s[:i] + re.sub(r"\(\s*([-0-9.eE+]+\s+[-0-9.eE+]+\s+[-0-9.eE+]+)\s*\)", one, s[i:j]) + s[j:]
+    open(path, "w").write(s)
+
+
+def non_orthogonality(case):
+    r = run(case, "checkMesh", log="checkMesh")
+    m = re.search(r"Mesh non-orthogonality Max: (\S+)", r.stdout)
+    return float(m.group(1)) if m else None, "Mesh OK." in r.stdout
+
+
+def dambreak(out, sheared, steps):
+    case = os.path.join(out, "damBreak" + ("-sheared" if sheared else ""))
+    copy_tutorial(DAMBREAK, case)
+    if sheared:
+        shear_block_vertices(os.path.join(case, "system/blockMeshDict"), 0.25)
+    shutil.copy(os.path.join(case, "0/alpha.water.orig"), os.path.join(case, "0/alpha.water"))
+    run(case, "blockMesh", log="blockMesh")
+    nonorth, ok = non_orthogonality(case)
+    run(case, "setFields", log="setFields")
+    cd = os.path.join(case, "system/controlDict")    # a few dozen steps are enough
+    text = re.sub(r"^endTime .*;", "endTime 0.05;", open(cd).read(), flags=re.M)
+    with open(cd, "w") as f:
+        f.write(text)
+    return case, nonorth, ok, "interFoam"
+
+
+def lid_box(out, app, skew, steps):
+    """A closed 10 x 10 x 4 cm box, 20 x 20 x 8 hexes, the top wall moving at 0.01 m/s in x,
+    the rest no-slip; air; driftFluxFoam (pure carrier, alpha = 0, g = 0, laminar) or
+    pimpleFoam; dt = 1 ms."""
+    case = os.path.join(out, f"lid-{app}" + ("-sheared" if skew else ""))
+    for d in ("0", "constant", "system"):
+        os.makedirs(os.path.join(case, d))
+    w = lambda rel, cls, body: open(os.path.join(case, rel), "w").write(  # noqa: E731
+        HEADER.format(cls=cls, obj=os.path.basename(rel)) + body + "\n")
+    x2, x3 = (1.25, 0.3) if skew else (1.0, 0.0)
+    y3 = 0.85 if skew else 1.0
+    w("system/blockMeshDict", "dictionary", f"""convertToMeters 0.1;
+vertices ( (0 0 0) (1 0 0) ({x2} 1 0) ({x3} {y3} 0) (0 0 0.4) (1 0 0.4) ({x2} 1 0.4) ({x3} {y3} 0.4) );
+blocks ( hex (0 1 2 3 4 5 6 7) (20 20 8) simpleGrading (1 1 1) );
+boundary ( walls {{ type wall; faces ( (0 3 2 1) (0 4 7 3) (1 2 6 5) (0 1 5 4) (3 7 6 2) ); }}
+           lid {{ type wall; faces ( (4 5 6 7) ); }} );""")
+    w("system/controlDict", "dictionary", f"""application {app}; startFrom startTime; startTime 0; stopAt endTime;
+endTime {steps * 1e-3:g}; deltaT 1e-3; writeControl timeStep; writeInterval 100000; purgeWrite 0;
+writeFormat ascii; writePrecision 6; writeCompression off; timeFormat general; timePrecision 6;
+runTimeModifiable no; adjustTimeStep no; maxCo 1; maxAlphaCo 1; maxDeltaT 1;""")
+    w("0/U", "volVectorField", "dimensions [0 1 -1 0 0 0 0]; internalField uniform (0 0 0);\n"
+      "boundaryField { walls { type noSlip; } lid { type fixedValue; value uniform (0.01 0 0); } }")
+    lap = "laplacianSchemes { default Gauss linear limited corrected 0.33; }\n" \
+          "snGradSchemes { default limited corrected 0.33; }\ninterpolationSchemes { default linear; }\n" \
+          "ddtSchemes { default Euler; }\ngradSchemes { default Gauss linear; }\n"
+    if app == "pimpleFoam":
+        w("0/p", "volScalarField", "dimensions [0 2 -2 0 0 0 0]; internalField uniform 0;\n"
+          "boundaryField { \".*\" { type zeroGradient; } }")
+        w("constant/transportProperties", "dictionary", "transportModel Newtonian; nu 1.5e-05;")
+        w("constant/turbulenceProperties", "dictionary", "simulationType laminar;")
+        w("system/fvSchemes", "dictionary", lap + "divSchemes { default none; div(phi,U) Gauss linearUpwind grad(U); "
+          "div((nuEff*dev2(T(grad(U))))) Gauss linear; }")
+        w("system/fvSolution", "dictionary", "solvers { p { solver GAMG; smoother GaussSeidel; tolerance 1e-6; "
+          "relTol 0.05; } pFinal { $p; relTol 0; } \"(U|UFinal)\" { solver PBiCGStab; preconditioner DILU; "
+          "tolerance 1e-6; relTol 0; } }\nPIMPLE { momentumPredictor no; nCorrectors 3; nNonOrthogonalCorrectors 2; "
+          "pRefCell 0; pRefValue 0; }")
+    else:
+        w("0/p_rgh", "volScalarField", "dimensions [1 -1 -2 0 0 0 0]; internalField uniform 0;\n"
+          "boundaryField { \".*\" { type fixedFluxPressure; value uniform 0; } }")
+        w("0/alpha.particles", "volScalarField", "dimensions [0 0 0 0 0 0 0]; internalField uniform 0;\n"
+          "boundaryField { \".*\" { type zeroGradient; } }")
+        w("constant/g", "uniformDimensionedVectorField", "dimensions [0 1 -2 0 0 0 0]; value (0 0 0);")
+        w("constant/turbulenceProperties", "dictionary", "simulationType laminar;")
+        w("constant/transportProperties", "dictionary", """phases (particles air);
+particles { transportModel slurry; rho 2330; }
+air { transportModel Newtonian; nu 1.5e-05; rho 1.2; }
+relativeVelocityModel simple;
+"(simple|general)Coeffs" { V0 (0 0 0); a 0; a1 0.1; residualAlpha 0; }""")
+        w("system/fvSchemes", "dictionary", lap + """divSchemes { default none; div(rhoPhi,U) Gauss linearUpwind grad(U);
+div(tauDm) Gauss linear; "div\\(phi,alpha.*\\)" Gauss vanLeer; "div\\(phirb,alpha.*\\)" Gauss linear;
+div(((rho*nuEff)*dev2(T(grad(U))))) Gauss linear; }""")
+        w("system/fvSolution", "dictionary", """solvers {
+"alpha.*" { nAlphaCorr 2; nAlphaSubCycles 1; MULESCorr yes; nLimiterIter 3; alphaApplyPrevCorr yes;
+            solver smoothSolver; smoother symGaussSeidel; tolerance 1e-6; relTol 0; minIter 1; }
+"alpha.*Diffusion" { solver PCG; preconditioner DIC; tolerance 1e-6; relTol 0; minIter 1; }
+p_rgh { solver GAMG; tolerance 1e-6; relTol 0.05; smoother GaussSeidel; nCellsInCoarsestLevel 20; }
+p_rghFinal { $p_rgh; relTol 0; }
+"(U|k|epsilon)" { solver PBiCGStab; preconditioner DILU; tolerance 1e-6; relTol 0.1; }
+"(U|k|epsilon)Final" { $U; relTol 0; } }
+PIMPLE { momentumPredictor no; nCorrectors 3; nNonOrthogonalCorrectors 2; pRefCell 0; pRefValue 0; }""")
+    run(case, "blockMesh", log="blockMesh")
+    nonorth, ok = non_orthogonality(case)
+    return case, nonorth, ok, app
+
+
+def verdict(co, rc):
+    if not co:
+        return f"FAILED before the first step (exit {rc})"
+    if rc != 0 or max(co) > 1e3:
+        k = next((i for i, c in enumerate(co) if c > 1e3), len(co) - 1)
+        return f"DIVERGED at step {k + 1}"
+    return "stable"
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--steps", type=int, default=30)
+    a = ap.parse_args(argv)
+    if os.path.exists(a.out) and os.listdir(a.out):
+        print(f"drift_probe: {a.out} is not empty: give a new folder", file=sys.stderr)
+        return 2
+    if not os.path.isdir(DAMBREAK):
+        print(f"drift_probe: {DAMBREAK} is missing: install the Debian package openfoam-examples", file=sys.stderr)
+        return 2
+    os.makedirs(a.out, exist_ok=True)
+    cases = [dambreak(a.out, False, a.steps), dambreak(a.out, True, a.steps),
+             lid_box(a.out, "driftFluxFoam", False, a.steps), lid_box(a.out, "driftFluxFoam", True, a.steps),
+             lid_box(a.out, "pimpleFoam", True, a.steps)]
+    rows = []
+    for case, nonorth, ok, app in cases:
+        r = run(case, app, log=app)
+        co = courant(case, app)[: a.steps + 1]
+        v = verdict(co, r.returncode)
+        rows.append({"case": os.path.basename(case), "solver": app, "non_orthogonality_max_deg": nonorth,
+                     "checkMesh_ok": ok, "exit_code": r.returncode, "max_courant_per_step": co, "verdict": v})
+        print(f"{os.path.basename(case):28s} {app:14s} non-orthogonality {nonorth:5.1f} deg, mesh "
+              f"{'OK' if ok else 'NOT OK'}: {v}; max Co at steps 1-5: " + " ".join(f"{c:.3g}" for c in co[1:6]))
+    json.dump(rows, open(os.path.join(a.out, "probe.json"), "w"), indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,35 @@
+"""The mixture route's known obstacle, kept measured (openfoam-cases/MIXTURE.md): Debian's
+OpenFOAM v1912 interFoam and driftFluxFoam diverge on non-orthogonal meshes (the shipped
+damBreak tutorial sheared by 14 deg; a sheared lid-driven box) while they run on the
+orthogonal originals and pimpleFoam runs on the sheared box. This test fails on the day an
+installed OpenFOAM runs the sheared cases: then the drift-flux cases can be built on
+drycoat's meshes and MIXTURE.md must be rewritten."""
+import json
+import os
+import subprocess
+import tempfile
+import unittest
+
+from common import ROOT
+
+
+class DriftProbe(unittest.TestCase):
+    def test_p_rgh_solvers_need_orthogonal_meshes_here(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            out = os.path.join(tmp, "probe")
+            r = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "openfoam-cases/drift_probe.py"), "--out", out,
+                                "--steps", "20"], capture_output=True, text=True, timeout=600)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+            rows = {x["case"]: x for x in json.load(open(os.path.join(out, "probe.json")))}
+        print("\n" + r.stdout)
+        for case in ("damBreak", "lid-driftFluxFoam", "lid-pimpleFoam-sheared"):
+            self.assertEqual(rows[case]["verdict"], "stable", rows[case])
+            self.assertLess(max(rows[case]["max_courant_per_step"]), 1.0)
+        for case in ("damBreak-sheared", "lid-driftFluxFoam-sheared"):
+            self.assertTrue(rows[case]["checkMesh_ok"])
+            self.assertGreater(rows[case]["non_orthogonality_max_deg"], 10)
+            self.assertTrue(rows[case]["verdict"].startswith("DIVERGED"), rows[case])
+
+
+if __name__ == "__main__":
+    unittest.main()
