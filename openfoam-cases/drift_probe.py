@@ -28,7 +28,16 @@ on any mesh that is not orthogonal, in this build. We cannot rebuild the solvers
 headers ship). Routes: an orthogonal (Cartesian, staircase) hex mesh of the chamber, or
 another shipped solver (docs: openfoam-cases/MIXTURE.md).
 
-Usage: drift_probe.py --out DIR [--steps 30]
+  6 (with --chamber MESH_DIR, the folder of meshes/hybridizer.py) the route: drycoat's
+    chamber + pipe walls (the Gmsh model's STL) meshed by snappyHexMesh's castellated stage
+    only (hexes, no snapping; cells of 4 mm, one refinement level at the walls), the MRF
+    zone a cylinder cell zone; driftFluxFoam with the MRF zone at 5000 rpm, 1 % silicon
+    particles (2330 kg/m3), g = -9.81 y, the Stokes settling velocity of 20 um particles,
+    laminar, dt = 20 us. Measured: 97 443 cells (91 084 hexes), non-orthogonality 25.5 deg
+    at most (refinement interfaces), 100 steps stable (Co 1.3-1.9), alpha within
+    0.00999647-0.0100037 and its volume mean 0.01.
+
+Usage: drift_probe.py --out DIR [--steps 30] [--chamber MESH_DIR [--chamber-steps 100]]
 Prints one line per case and writes DIR/probe.json.
 """
 import argparse
@@ -169,6 +178,79 @@ PIMPLE { momentumPredictor no; nCorrectors 3; nNonOrthogonalCorrectors 2; pRefCe
     return case, nonorth, ok, app
 
 
+def castellated_chamber(out, mesh_dir, steps):
+    """Case 6 (module docstring): a castellated hex mesh of the hybridizer from its STL walls,
+    driftFluxFoam with MRF, particles and gravity."""
+    geo = json.load(open(os.path.join(mesh_dir, "geometry.json")))
+    reg, sc = geo["regions"], geo["scaled"]
+    case = os.path.join(out, "chamber-castellated-driftFluxFoam")
+    for d in ("0", "constant/triSurface", "system"):
+        os.makedirs(os.path.join(case, d))
+    for f in ("chamber.stl", "rotor.stl"):
+        shutil.copy(os.path.join(mesh_dir, f), os.path.join(case, "constant/triSurface", f))
+    w = lambda rel, cls, body: open(os.path.join(case, rel), "w").write(  # noqa: E731
+        HEADER.format(cls=cls, obj=os.path.basename(rel)) + body + "\n")
+    x0, x1, y0, y1, z0, z1 = reg["dem_box"]
+    h = 0.04 * sc["casing_radius"]                  # 4 mm at scale 1
+    n = [max(1, int(round((b - a) / h))) for a, b in ((x0, x1), (y0, y1), (z0, z1))]
+    w("system/blockMeshDict", "dictionary", f"""convertToMeters 1;
+vertices ( ({x0} {y0} {z0}) ({x1} {y0} {z0}) ({x1} {y1} {z0}) ({x0} {y1} {z0})
+           ({x0} {y0} {z1}) ({x1} {y0} {z1}) ({x1} {y1} {z1}) ({x0} {y1} {z1}) );
+blocks ( hex (0 1 2 3 4 5 6 7) ({n[0]} {n[1]} {n[2]}) simpleGrading (1 1 1) );
+boundary ( outside {{ type patch; faces ( (0 3 2 1) (4 5 6 7) (0 4 7 3) (1 2 6 5) (0 1 5 4) (3 7 6 2) ); }} );""")
+    zt = sc["chamber_depth"] - sc["zone_front_gap"]
+    inside = reg["probes"]["chamber_centre"]
+    w("system/snappyHexMeshDict", "dictionary", f"""castellatedMesh true; snap false; addLayers false;
+geometry {{ chamber.stl {{ type triSurfaceMesh; name chamber; }} rotor.stl {{ type triSurfaceMesh; name rotor; }}
+    zone {{ type searchableCylinder; point1 (0 0 {-0.001 * sc["casing_radius"]}); point2 (0 0 {zt}); radius {sc["zone_radius"]}; }} }}
+castellatedMeshControls {{ maxLocalCells 2000000; maxGlobalCells 4000000; minRefinementCells 0; maxLoadUnbalance 0.1;
+    nCellsBetweenLevels 2; features (); resolveFeatureAngle 30; refinementRegions {{}}; allowFreeStandingZoneFaces true;
+    refinementSurfaces {{ chamber {{ level (1 1); patchInfo {{ type wall; }} }} rotor {{ level (1 1); patchInfo {{ type wall; }} }}
+        zone {{ level (0 0); faceZone rotor_zone; cellZone rotor_zone; cellZoneInside inside; }} }}
+    locationInMesh ({inside[0]} {inside[1]} {inside[2]}); }}
+snapControls {{ nSmoothPatch 3; tolerance 2.0; nSolveIter 30; nRelaxIter 5; }}
+addLayersControls {{ relativeSizes true; layers {{}} expansionRatio 1.0; finalLayerThickness 0.3; minThickness 0.1;
+    nGrow 0; featureAngle 60; nRelaxIter 3; nSmoothSurfaceNormals 1; nSmoothNormals 3; nSmoothThickness 10;
+    maxFaceThicknessRatio 0.5; maxThicknessToMedialRatio 0.3; minMedianAxisAngle 90; nBufferCellsNoExtrude 0; nLayerIter 50; }}
+meshQualityControls {{ maxNonOrtho 65; maxBoundarySkewness 20; maxInternalSkewness 4; maxConcave 80; minVol 1e-13;
+    minTetQuality 1e-15; minArea -1; minTwist 0.02; minDeterminant 0.001; minFaceWeight 0.05; minVolRatio 0.01;
+    minTriangleTwist -1; nSmoothScale 4; errorReduction 0.75; }}
+mergeTolerance 1e-6;""")
+    tau = 2330 * (20e-6) ** 2 / (18 * 1.8e-5)        # Stokes relaxation time of a 20 um silicon particle
+    w("system/controlDict", "dictionary", f"""application driftFluxFoam; startFrom startTime; startTime 0; stopAt endTime;
+endTime {steps * 2e-5:g}; deltaT 2e-5; writeControl timeStep; writeInterval 100000; purgeWrite 0;
+writeFormat ascii; writePrecision 6; writeCompression off; timeFormat general; timePrecision 6;
+runTimeModifiable no; adjustTimeStep no; maxCo 1; maxDeltaT 1;""")
+    w("0/U", "volVectorField", "dimensions [0 1 -1 0 0 0 0]; internalField uniform (0 0 0);\n"
+      "boundaryField { \".*\" { type noSlip; } }")
+    w("0/p_rgh", "volScalarField", "dimensions [1 -1 -2 0 0 0 0]; internalField uniform 0;\n"
+      "boundaryField { \".*\" { type fixedFluxPressure; value uniform 0; } }")
+    w("0/alpha.particles", "volScalarField", "dimensions [0 0 0 0 0 0 0]; internalField uniform 0.01;\n"
+      "boundaryField { \".*\" { type zeroGradient; } }")
+    w("constant/g", "uniformDimensionedVectorField", "dimensions [0 1 -2 0 0 0 0]; value (0 -9.81 0);")
+    w("constant/turbulenceProperties", "dictionary", "simulationType laminar;")
+    w("constant/MRFProperties", "dictionary", "MRF1 { cellZone rotor_zone; active yes; nonRotatingPatches (chamber); "
+      "origin (0 0 0); axis (0 0 1); omega 523.598775598; }")
+    w("constant/transportProperties", "dictionary", f"""phases (particles air);
+particles {{ transportModel slurry; rho 2330; }}
+air {{ transportModel Newtonian; nu 1.5e-05; rho 1.2; }}
+relativeVelocityModel simple;
+"(simple|general)Coeffs" {{ V0 (0 {-tau * 9.81:.6g} 0); a 0; a1 0.1; residualAlpha 0; }}""")
+    lid = os.path.join(out, "lid-driftFluxFoam")
+    for f in ("fvSchemes", "fvSolution"):
+        shutil.copy(os.path.join(lid, "system", f), os.path.join(case, "system", f))
+    run(case, "blockMesh", log="blockMesh")
+    run(case, "snappyHexMesh", "-overwrite", log="snappyHexMesh")
+    nonorth, ok = non_orthogonality(case)
+    return case, nonorth, ok, "driftFluxFoam"
+
+
+def alpha_range(case, app):
+    text = open(os.path.join(case, f"log.{app}"), errors="replace").read()
+    m = re.findall(r"Min\(alpha\.particles\) = (\S+)\s+Max\(alpha\.particles\) = (\S+)", text)
+    return (min(float(a) for a, _ in m), max(float(b) for _, b in m)) if m else None
+
+
 def verdict(co, rc):
     if not co:
         return f"FAILED before the first step (exit {rc})"
@@ -182,6 +264,9 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", required=True)
     ap.add_argument("--steps", type=int, default=30)
+    ap.add_argument("--chamber", help="a folder written by meshes/hybridizer.py: also case 6 (about 1 min a step "
+                    "hundred on one core)")
+    ap.add_argument("--chamber-steps", type=int, default=100)
     a = ap.parse_args(argv)
     if os.path.exists(a.out) and os.listdir(a.out):
         print(f"drift_probe: {a.out} is not empty: give a new folder", file=sys.stderr)
@@ -193,15 +278,22 @@ def main(argv=None):
     cases = [dambreak(a.out, False, a.steps), dambreak(a.out, True, a.steps),
              lid_box(a.out, "driftFluxFoam", False, a.steps), lid_box(a.out, "driftFluxFoam", True, a.steps),
              lid_box(a.out, "pimpleFoam", True, a.steps)]
+    if a.chamber:
+        cases.append(castellated_chamber(a.out, a.chamber, a.chamber_steps))
     rows = []
     for case, nonorth, ok, app in cases:
         r = run(case, app, log=app)
-        co = courant(case, app)[: a.steps + 1]
+        co = courant(case, app)
+        co = co if case.endswith("castellated-driftFluxFoam") else co[: a.steps + 1]
         v = verdict(co, r.returncode)
         rows.append({"case": os.path.basename(case), "solver": app, "non_orthogonality_max_deg": nonorth,
-                     "checkMesh_ok": ok, "exit_code": r.returncode, "max_courant_per_step": co, "verdict": v})
+                     "checkMesh_ok": ok, "exit_code": r.returncode, "max_courant_per_step": co, "verdict": v,
+                     "alpha_range": alpha_range(case, app) if app == "driftFluxFoam" else None})
         print(f"{os.path.basename(case):28s} {app:14s} non-orthogonality {nonorth:5.1f} deg, mesh "
-              f"{'OK' if ok else 'NOT OK'}: {v}; max Co at steps 1-5: " + " ".join(f"{c:.3g}" for c in co[1:6]))
+              f"{'OK' if ok else 'NOT OK'}: {v}; max Co at steps 1-5: " + " ".join(f"{c:.3g}" for c in co[1:6])
+              + (f"; largest over {len(co)} steps {max(co):.3g}" if len(co) > 6 else "")
+              + (f"; alpha in [{rows[-1]['alpha_range'][0]:.6g}, {rows[-1]['alpha_range'][1]:.6g}]"
+                 if rows[-1]["alpha_range"] else ""))
     json.dump(rows, open(os.path.join(a.out, "probe.json"), "w"), indent=1)
     return 0
 
