@@ -34,8 +34,8 @@ another shipped solver (docs: openfoam-cases/MIXTURE.md).
     zone a cylinder cell zone; driftFluxFoam with the MRF zone at 5000 rpm, 1 % silicon
     particles (2330 kg/m3), g = -9.81 y, the Stokes settling velocity of 20 um particles,
     laminar, dt = 20 us. Measured: 97 443 cells (91 084 hexes), non-orthogonality 25.5 deg
-    at most (refinement interfaces), 100 steps stable (Co 1.3-1.9), alpha within
-    0.00999647-0.0100037 and its volume mean 0.01.
+    at most (refinement interfaces), 100 steps stable (Co 1.3-2.3), alpha within
+    0.0099964-0.0100037 and its volume mean 0.01 (2 min 50 s for all six cases, machine loaded).
 
 Usage: drift_probe.py --out DIR [--steps 30] [--chamber MESH_DIR [--chamber-steps 100]]
 Prints one line per case and writes DIR/probe.json.
