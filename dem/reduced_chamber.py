@@ -127,8 +127,22 @@ def air_source(p):
     if abs(rc - p["outer_radius"]) > 0.01 * p["outer_radius"]:
         raise ParamError(f"outer_radius={p['outer_radius']:g}: the air field {p['air_field']} has a casing of "
                          f"radius {rc:g} m (more than 1 % apart)")
+    gp = geo.get("params", {})
+    if gp.get("n_blades", p["n_blades"]) != p["n_blades"] or abs(gp.get("blade_start_angle_deg", 0.0)) > 1e-9:
+        raise ParamError(f"air_field={p['air_field']}: its rotor has {gp.get('n_blades')} blades starting at "
+                         f"{gp.get('blade_start_angle_deg')} deg; the scene's {p['n_blades']} blades start at 0 deg "
+                         "(the field's frozen blade wakes would not sit behind the DEM's blades)")
     z = p["air_z"] if p["air_z"] >= 0 else 0.5 * geo["regions"]["chamber_depth"]
     return {"case": os.path.abspath(case), "mesh": os.path.abspath(mesh), "geo": geo, "air": air, "z": z}
+
+
+def field_stamp(src):
+    """A fingerprint of an air field (its convergence record), or None without air."""
+    if not src:
+        return None
+    import hashlib
+    with open(os.path.join(src["case"], "convergence.json"), "rb") as f:
+        return hashlib.sha1(f.read()).hexdigest()[:16]
 
 
 def check(p):
@@ -437,7 +451,7 @@ def main(argv=None):
     src = air_source(p)
     if src:
         rec["air"] = {"case": src["case"], "z_plane": src["z"], "rpm": src["air"]["rpm"],
-                      "geometry_id": src["geo"]["geometry_id"]}
+                      "geometry_id": src["geo"]["geometry_id"], "field_stamp": field_stamp(src)}
         m = [l for l in log.splitlines() if l.startswith("fix air/drag summary:")]
         rec["air"]["summary"] = m[-1] if m else None
     json.dump(rec, open(os.path.join(a.out, "chamber.json"), "w"), indent=1)

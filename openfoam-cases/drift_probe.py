@@ -7,13 +7,14 @@ each run for a few dozen time steps, the largest Courant number per step recorde
     non-orthogonal, checkMesh OK), nothing else changed
   3 driftFluxFoam, a closed box with a moving lid (orthogonal hexes, blockMesh), pure carrier
     (alpha = 0), g = 0, laminar: the flow the lid drives must develop smoothly
-  4 the same with the box sheared into a parallelepiped (skewed hexes, 28 deg non-orthogonal
-    at most, checkMesh OK)
+  4 the same with the box's top and bottom made a skewed quadrilateral (0,0) (1,0) (1.25,1)
+    (0.3,0.85) (x 0.1 m; skewed hexes, 28 deg non-orthogonal at most, checkMesh OK)
   5 pimpleFoam on the sheared box of 4 (the same lid, fluid and schemes)
 
-Measured here (2026-12-17, the project's VM): 1 stable, 2 diverges at step 2-3 (Co 0.13 ->
-6.6e6 -> 5e22, floating-point exception), 3 stable, 4 diverges at step 2 (Co ~1e28), 5
-stable. Also measured by hand with the same dictionaries (drycoat's coarse hybridizer mesh,
+Measured here (2026-12-17, the project's VM; the largest Courant numbers as the logs print
+them, one line per step after the solver's initial one): 1 stable (0, 0, 0.107, 0.057,
+0.054), 2 diverges (0, 0, 0.128, 6.6e6, 5.2e22, then a floating-point exception), 3 stable
+(2.1e-6 ... 1e-5), 4 diverges (7.8e-5, 1.99, 1.3e9, 1.1e19), 5 stable (0, 2.5e-6 ... 1e-5). Also measured by hand with the same dictionaries (drycoat's coarse hybridizer mesh,
 56 544 tets; a gmsh tet box; its polyDualMesh; extruded-triangle prisms): driftFluxFoam
 diverges on every non-orthogonal mesh within 1-9 steps -- pure carrier or sludge/water,
 g = 0 or not, MRF on or off, laminar or k-epsilon, fixedFluxPressure or zeroGradient
@@ -24,8 +25,9 @@ hybridizer mesh with the limited laplacian and 2 correctors (it diverges there w
 corrected and none). So the divergence is not the air/particle density ratio, nor the
 MRF zone, nor the closed loop, nor the blades: it is these p_rgh solvers (interFoam and
 driftFluxFoam reconstruct the cell velocity from the face fluxes, pimpleFoam does not)
-on any mesh that is not orthogonal, in this build. We cannot rebuild the solvers (no
-headers ship). Routes: an orthogonal (Cartesian, staircase) hex mesh of the chamber, or
+on meshes whose cells are widely non-orthogonal or skewed, in this build; case 6, whose
+cells are orthogonal but at its refinement interfaces (25.5 deg at most, 8.5 mean), runs. We cannot rebuild the solvers (no
+headers ship). Route: a castellated (Cartesian, staircase) hex mesh of the chamber (case 6), or
 another shipped solver (docs: openfoam-cases/MIXTURE.md).
 
   6 (with --chamber MESH_DIR, the folder of meshes/hybridizer.py) the route: drycoat's
@@ -251,12 +253,18 @@ def alpha_range(case, app):
     return (min(float(a) for a, _ in m), max(float(b) for _, b in m)) if m else None
 
 
-def verdict(co, rc):
-    if not co:
-        return f"FAILED before the first step (exit {rc})"
-    if rc != 0 or max(co) > 1e3:
-        k = next((i for i, c in enumerate(co) if c > 1e3), len(co) - 1)
-        return f"DIVERGED at step {k + 1}"
+def verdict(co, rc, log_text):
+    """'stable', 'DIVERGED at Courant print k' (the k-th 'Courant Number' line of the log,
+    one per time step after the solver's initial one(s), beyond 1e3 or NaN, or a
+    floating-point exception), or 'FAILED' (any other stop: a missing keyword, a bad mesh --
+    not a divergence)."""
+    k = next((i for i, c in enumerate(co) if not c < 1e3), None)
+    if k is not None:
+        return f"DIVERGED at Courant print {k + 1}"
+    if rc != 0 and "sigFpe" in log_text:
+        return f"DIVERGED after Courant print {len(co)} (floating-point exception)"
+    if rc != 0 or not co:
+        return f"FAILED (exit {rc}): see the log"
     return "stable"
 
 
@@ -285,12 +293,12 @@ def main(argv=None):
         r = run(case, app, log=app)
         co = courant(case, app)
         co = co if case.endswith("castellated-driftFluxFoam") else co[: a.steps + 1]
-        v = verdict(co, r.returncode)
+        v = verdict(co, r.returncode, open(os.path.join(case, f"log.{app}"), errors="replace").read())
         rows.append({"case": os.path.basename(case), "solver": app, "non_orthogonality_max_deg": nonorth,
                      "checkMesh_ok": ok, "exit_code": r.returncode, "max_courant_per_step": co, "verdict": v,
                      "alpha_range": alpha_range(case, app) if app == "driftFluxFoam" else None})
         print(f"{os.path.basename(case):28s} {app:14s} non-orthogonality {nonorth:5.1f} deg, mesh "
-              f"{'OK' if ok else 'NOT OK'}: {v}; max Co at steps 1-5: " + " ".join(f"{c:.3g}" for c in co[1:6])
+              f"{'OK' if ok else 'NOT OK'}: {v}; max Co as printed: " + " ".join(f"{c:.3g}" for c in co[:5])
               + (f"; largest over {len(co)} steps {max(co):.3g}" if len(co) > 6 else "")
               + (f"; alpha in [{rows[-1]['alpha_range'][0]:.6g}, {rows[-1]['alpha_range'][1]:.6g}]"
                  if rows[-1]["alpha_range"] else ""))

@@ -45,6 +45,7 @@ import csv
 import json
 import math
 import os
+import re
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -133,8 +134,8 @@ def trends(rows, rpms):
         text = f"{min(ratios):.3g} .. {max(ratios):.3g}" if ratios else ""
         if no_pp:
             text += ("; " if text else "") + f"no particle-particle event in {no_pp} run(s)"
-        ok = not ratios or min(ratios) > 1
-        out.append(("T1", "particle-wall events / particle-particle events", text, "far above 1",
+        ok = not ratios or min(ratios) > 10
+        out.append(("T1", "particle-wall events / particle-particle events", text, "far above 1 (judged: > 10)",
                     "consistent" if ok else "DIFFERS"))
     lo, hi = min(rpms), max(rpms)
     if hi > lo:
@@ -160,10 +161,19 @@ def trends(rows, rpms):
         ft_hi = {n: next((r["mean_tangential_force_N"] for r in rows if r["n"] == n and r["rpm"] == hi), None)
                  for n in {r["n"] for r in rows}}
         rising = all(ft_hi[n] and ft_lo[n] and ft_hi[n] > ft_lo[n] for n in ft_lo) if hi > lo else None
-        out.append(("T5", "mean tangential contact force (N); rises with rpm", f"{min(ft):.3g} .. {max(ft):.3g}"
-                    + ("" if rising is None else f"; {'rises' if rising else 'does not rise'} with rpm at every loading"),
+        loads = sorted({r["n"] for r in rows})
+        by_load = None
+        if len(loads) > 1:
+            def ft_at(n, rpm):
+                return next((r["mean_tangential_force_N"] for r in rows if r["n"] == n and r["rpm"] == rpm), None)
+            by_load = all((ft_at(loads[-1], rpm) or 0) > (ft_at(loads[0], rpm) or 0) for rpm in rpms)
+        said = [] if rising is None else [f"{'rises' if rising else 'does not rise'} with rpm at every loading"]
+        said += [] if by_load is None else [f"{'rises' if by_load else 'does not rise'} with loading at every rpm"]
+        out.append(("T5", "mean tangential contact force (N), against rpm and loading",
+                    f"{min(ft):.3g} .. {max(ft):.3g}" + "".join("; " + x for x in said),
                     "~1e-3 N, rising with loading and rpm",
-                    "consistent" if 3e-4 <= min(ft) and max(ft) <= 3e-3 and rising is not False else "DIFFERS"))
+                    "consistent" if 3e-4 <= min(ft) and max(ft) <= 3e-3 and rising is not False and by_load is not False
+                    else "DIFFERS"))
     shares = [r["outer_zone_share_end"] for r in rows]
     t_end = max(r["t_end"] for r in rows)
     out.append(("T3", f"share in the outermost zone (tip gap) at t = {t_end:g} s",
@@ -200,6 +210,14 @@ def air_trends(rows):
     return out
 
 
+def air_outside_pct(rec):
+    """The share of particle-steps with no air (outside the field: in its hub or blades, or
+    beyond its mesh), from fix air/drag's summary line; None without air."""
+    line = (rec.get("air") or {}).get("summary") or ""
+    m = re.search(r"outside the field \(([0-9.eE+-]+) %\)", line)
+    return float(m.group(1)) if m else None
+
+
 def analyse_run(out):
     s = chamber_zones.analyse(out, os.path.join(out, "report"))
     rec = json.load(open(os.path.join(out, "chamber.json")))
@@ -218,6 +236,7 @@ def analyse_run(out):
             "reentries_per_s": s.get("reentries", 0) / T if T > 0 else None,
             "mean_normal_force_N": s.get("mean_normal_force_N"), "mean_tangential_force_N": s.get("mean_tangential_force_N"),
             "max_overlap_pw_d": s.get("max_overlap_pw_d"), "rebound_overlap_d": rec.get("rebound_overlap_over_d"),
+            "outside_field_pct": air_outside_pct(rec),
             "tip_overlap_d": rec.get("tip_speed_overlap_over_d"),
             "particle_steps_per_s": s["particle_steps_per_s"], "wall_s": rec.get("wall_s"), "lost": s["lost"]}
 
@@ -227,7 +246,8 @@ COLUMNS = [("n", "{:d}", "n"), ("rpm", "{:g}", "rpm"), ("air", "{}", "air"), ("p
            ("steps_per_pp_contact", "{:.1f}", "steps/pp"), ("steps_per_pw_contact", "{:.1f}", "steps/pw"),
            ("blade_region_share_end", "{:.2f}", "Blade share"), ("outer_zone_share_end", "{:.2f}", "zone 7 share"),
            ("reentries_per_s", "{:.4g}", "exits/s"), ("mean_normal_force_N", "{:.3g}", "<F_n> (N)"),
-           ("mean_tangential_force_N", "{:.3g}", "<F_t> (N)"), ("max_overlap_pw_d", "{:.2f}", "max pw overlap/d"), ("particle_steps_per_s", "{:.3g}", "p-steps/s"),
+           ("mean_tangential_force_N", "{:.3g}", "<F_t> (N)"), ("max_overlap_pw_d", "{:.2f}", "max pw overlap/d"),
+           ("outside_field_pct", "{:.2f}", "no air (% p-steps)"), ("particle_steps_per_s", "{:.3g}", "p-steps/s"),
            ("wall_s", "{:.0f}", "wall s")]
 
 
@@ -308,11 +328,15 @@ def main(argv=None):
     os.makedirs(a.out, exist_ok=True)
 
     def done(out, targs):
-        mine = [x for x in targs if x.partition("=")[0] in reduced_chamber.PARAMS]
-        if not (concurrent_runs.finished(out, "chamber.json", reduced_chamber.PARAMS.parse(mine))
+        mine = reduced_chamber.PARAMS.parse([x for x in targs if x.partition("=")[0] in reduced_chamber.PARAMS])
+        if not (concurrent_runs.finished(out, "chamber.json", mine)
                 and os.path.exists(os.path.join(out, "dump.chamber"))):
             return False
-        return json.load(open(os.path.join(out, "chamber.json"))).get("contacts") == c
+        rec = json.load(open(os.path.join(out, "chamber.json")))
+        # the same contacts, and the same air field (one made again under the same name is
+        # another field: its convergence record differs)
+        return rec.get("contacts") == c and (rec.get("air") or {}).get("field_stamp") == \
+            reduced_chamber.field_stamp(reduced_chamber.air_source(mine))
     codes = concurrent_runs.run_many(o["jobs"], tasks, os.path.join(ROOT, "dem/reduced_chamber.py"), done)
     bad = [out for out, code in codes.items() if code != 0]
     if bad:

@@ -23,23 +23,23 @@ PHYSICS.md section 4):
                contact-steps (a contact lasting n steps counts n) separately -- "collisions
                per particle" in drycoat are events
   exit         re-entries through the exit zone (fix exit/zone) over time
-  coating      the thesis' coating-time estimate (SPEC/PHYSICS.md section 4): every
-               particle-particle contact, when it ends, adds pi a^2 with a^2 = delta_max R*
+  coating      the thesis' coating-time estimate (PHYSICS.md section 4): every
+               particle-particle contact, when it ends, adds pi a^2 with a^2 = 2 delta_max R*
                (its largest overlap, R* = r_i r_j / (r_i + r_j): the circle where two
-               overlapping spheres meet) -- summed by fix contact/events in the run, per
-               particle in the dump (f_events[3]); the coating time is when the sum
-               reaches N S (N particles, S = 4 pi r^2 each), interpolated between dumps;
-               if the run ends before, the time at the run's mean rate is given as an
-               extrapolation. (The thesis writes a = sqrt(d R); with d the total overlap
-               that is twice this area, i.e. half the time.)
+               overlapping spheres meet; for equal spheres delta_max R, the thesis'
+               a = sqrt(d R)) -- summed by fix contact/events in the run, per particle in
+               the dump (f_events[3]); the coating time is when the sum reaches N S (N
+               particles, S = 4 pi r^2 each), interpolated between dumps; if the run ends
+               before, the time at the run's mean rate is given as an extrapolation.
   contacts     every contact sampled every contact_every steps (dem/reduced_chamber.py's
                dump.contacts_pp / dump.contacts_pw: LIGGGHTS' compute pair/gran/local and
                wall/gran/local): mean normal and tangential force, particle-particle,
                particle-wall and over all contacts (the thesis' "average normal and
                tangential contact force"), mean and largest overlap; and per zone the
                contact part of the granular pressure, P_c = (1/3V_k) <sum_(i>j) F_ij . R_ij>
-               over the samples, F_ij . R_ij = |F_n| (r_i + r_j - delta) (the tangential
-               force is normal to the branch vector), a contact in the zone of its midpoint
+               over the samples, F_ij the force on i, R_ij = x_i - x_j (only the normal
+               force contributes; positive for repulsion), a contact in the zone of its
+               midpoint
 
 Writes zones.csv, regions.csv, collisions.csv, summary.json and zones.png, collisions.png.
 Usage: chamber_zones.py RUN_DIR --out DIR [--zones 7]
@@ -166,21 +166,25 @@ def analyse(run, out, n_zones=7):
                # may come a few steps before it)
                "t_end": rec.get("nsteps", frames[-1][0]) * dt, "t_last_dump": frames[-1][0] * dt, "zones": n_zones, "zone_radii_m": radii, "dt": dt,
                "particle_steps_per_s": rec.get("particle_steps_per_s")}
+    # the totals since the fixes were defined: a run resumed from a restart file has in its
+    # log only the part after the restart (the counts of that part are the first numbers)
     for line in log.splitlines():
         if line.startswith("fix contact/events summary:"):
             import re
-            m = re.search(r"particle-particle: (\d+) events.*?, (\d+) contact-steps.*particle-wall: (\d+) events"
-                          r".*?, (\d+) contact-steps", line)
+            m = re.search(r"particle-particle: \d+ events \((\d+) since the fix was defined\), \d+ contact-steps "
+                          r"\((\d+)\).*particle-wall: \d+ events \((\d+)\), \d+ contact-steps \((\d+)\)", line)
             if m:
                 summary.update(pp_events=int(m.group(1)), pp_contact_steps=int(m.group(2)),
                                pw_events=int(m.group(3)), pw_contact_steps=int(m.group(4)))
         if line.startswith("fix exit/zone summary:"):
-            summary["reentries"] = int(line.split(":")[1].split()[0])
+            import re
+            m = re.search(r"re-entries in \d+ steps \((\d+) since the fix was defined\)", line)
+            summary["reentries"] = int(m.group(1)) if m else int(line.split(":")[1].split()[0])
     T = summary["t_end"]
     if "pp_events" in summary and T > 0:
         summary["pp_events_per_particle_per_s"] = summary["pp_events"] * 2 / p["n"] / T
         summary["pw_events_per_particle_per_s"] = summary["pw_events"] / p["n"] / T
-    cstats, czones = contact_statistics(run, d, radii, vol)
+    cstats, czones = contact_statistics(run, d, radii, vol, D)
     summary.update(cstats)
     if czones:
         for row in czones:        # beside it the kinetic part, averaged over the dumps
@@ -231,7 +235,7 @@ def coating_time(crows, n, r, t_end):
     return out
 
 
-def contact_statistics(run, d, radii, vol):
+def contact_statistics(run, d, radii, vol, depth=None):
     """From the contact samples (reduced_chamber.CONTACT_COLUMNS): {key: value} for the
     summary and the per-zone contact pressure rows; {} and [] without samples."""
     res, zone_rows = {}, []
@@ -258,7 +262,13 @@ def contact_statistics(run, d, radii, vol):
         if kind == "pp":
             mid = 0.5 * np.hypot(data[:, 0] + data[:, 3], data[:, 1] + data[:, 4])
             k = np.clip(np.searchsorted(radii, mid) - 1, 0, len(vol) - 1)
-            virial = np.bincount(k, weights=fn * (d - delta), minlength=len(vol))
+            # F_ij . R_ij with R_ij = x_i - x_j (the dump's positions are remapped into the
+            # periodic slab: z is unwrapped by the slab's depth) and F the force on i: positive
+            # for a repulsive contact, negative for an attractive one (a damped unloading)
+            R = data[:, 0:3] - data[:, 3:6]
+            if depth:
+                R[:, 2] -= depth * np.round(R[:, 2] / depth)
+            virial = np.bincount(k, weights=np.einsum("ij,ij->i", data[:, 9:12], R), minlength=len(vol))
             n_samp = max(len(frames), 1)
             for z in range(len(vol)):
                 zone_rows.append({"zone": z + 1, "r_lo": radii[z], "r_hi": radii[z + 1],

@@ -156,6 +156,12 @@ void FixAirDrag::init() {
   if (!frame_fix_ || std::strcmp(modify->fix[i]->style, "frame/rotating") != 0)
     error->all(FLERR, ("fix air/drag: frame_fix " + frame_fix_id_ + " is a " + modify->fix[i]->style +
                        ", not a frame/rotating fix").c_str());
+  // one clock: the field's rotor angle (MRF) and the frame's angle follow the same time
+  const double frame_offset = frame_fix_->frame_time() - update->get_cur_time();
+  if (std::fabs(frame_offset - time_offset_) > 1e-12 * (1.0 + std::fabs(time_offset_)))
+    error->all(FLERR, ("fix air/drag: time_offset " + std::to_string(time_offset_) + " differs from frame_fix " +
+                       frame_fix_id_ + "'s time_offset " + std::to_string(frame_offset) +
+                       ": give both the same (the field's rotor and the frame must turn on one clock)").c_str());
 }
 
 void FixAirDrag::setup(int vflag) {
@@ -188,8 +194,12 @@ void FixAirDrag::post_force(int) {
     drycoat::Vec3 xi{x[i][0], x[i][1], x[i][2]};
     drycoat::Vec3 vi{v[i][0], v[i][1], v[i][2]};
     if (fr) {
-      const drycoat::Vec3 xh = drycoat::operator-(xi, drycoat::operator*(0.5 * dt, vi));
-      vi = fr->to_lab(xh, vi, {0, 0, 0}, tf - 0.5 * dt).v;
+      if (update->setupflag) {   // at setup the velocities are the full-step v(n), at the clock's time
+        vi = fr->to_lab(xi, vi, {0, 0, 0}, tf).v;
+      } else {
+        const drycoat::Vec3 xh = drycoat::operator-(xi, drycoat::operator*(0.5 * dt, vi));
+        vi = fr->to_lab(xh, vi, {0, 0, 0}, tf - 0.5 * dt).v;
+      }
       xi = fr->to_lab_position(xi, tf);
     }
     if (has_z_plane_) xi[2] = z_plane_;

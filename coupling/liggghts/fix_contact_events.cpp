@@ -238,9 +238,11 @@ void FixContactEvents::count(bool is_step) {
         if (tag[i] == tag[j]) continue;   // an atom's own periodic image
         // newton off: a pair of two owned atoms is listed once (record both sides); a pair with
         // a ghost is listed by each owner (record the owned side; the other listing does the rest)
-        // contact area pi a^2 with a^2 = delta R*: two overlapping spheres' circle of
-        // intersection for small overlaps (thesis coating time, PHYSICS.md section 4)
-        const double area = M_PI * (rs - std::sqrt(r2)) * ri * radius[j] / rs;
+        // contact area pi a^2 with a^2 = 2 delta R* (R* = r_i r_j / (r_i + r_j)): the circle
+        // where two overlapping spheres meet, for small overlaps; equal spheres: a^2 = delta R,
+        // the thesis' a = sqrt(d R) (coating time, PHYSICS.md section 4). Hertz's contact
+        // circle would be half of it
+        const double area = 2.0 * M_PI * (rs - std::sqrt(r2)) * ri * radius[j] / rs;
         if (gi) add_partner(i, tag[j], gj, area, pp_now, pp_new);
         if (gj && j < nlocal) add_partner(j, tag[i], gi, area, pp_now, pp_new);
       }
@@ -346,11 +348,11 @@ void FixContactEvents::post_run() {
   char buf[1024];
   std::snprintf(buf, sizeof buf,
                 "fix contact/events summary: %.0f steps, %.0f particles in the group; particle-particle: %.0f "
-                "events (%.0f since the fix was defined), %.0f contact-steps, %.4g steps per contact; "
-                "particle-wall: %.0f events (%.0f), %.0f contact-steps, %.4g steps per contact; up to %.0f "
+                "events (%.0f since the fix was defined), %.0f contact-steps (%.0f), %.4g steps per contact; "
+                "particle-wall: %.0f events (%.0f), %.0f contact-steps (%.0f), %.4g steps per contact; up to %.0f "
                 "partners of one particle; contact area of the ended particle-particle contacts %.6g m2 (%.6g "
                 "since the fix was defined); time in the fix %.4g s of %.4g s (%.3g %%, slowest rank)\n",
-                steps, sum_out[0], epp, g[2], cpp, epp > 0 ? cpp / epp : 0.0, epw, g[3], cpw,
+                steps, sum_out[0], epp, g[2], cpp, g[4], epp > 0 ? cpp / epp : 0.0, epw, g[3], cpw, g[5],
                 epw > 0 ? cpw / epw : 0.0, max_out[0], g[8] - run0_[8], g[8], max_out[1], elapsed,
                 elapsed > 0 ? 100.0 * max_out[1] / elapsed : 0.0);
   if (screen) fputs(buf, screen);

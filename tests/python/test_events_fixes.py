@@ -111,11 +111,16 @@ class PairEvents(unittest.TestCase):
         self.assertEqual(counts[:, 2].tolist(), [0, 0])
         self.assertIn("fix contact/events summary: 400 steps, 2 particles in the group; particle-particle: 1 "
                       "events", out)
-        # contact area of the ended contact (coating time): pi delta_max R*, R* = (D/2)/2, with
+        # contact area of the ended contact (coating time): pi a^2, a^2 = 2 delta_max R* = delta_max
+        # D/2 for equal spheres (the circle where they meet; the thesis' a = sqrt(d R)), with
         # delta_max the largest overlap the dump shows (every step), itself within 2 % of the
         # damped spring's v/w0 exp(-z/s atan(s/z)) (z = gn / (2 sqrt(k m*)), s = sqrt(1 - z^2))
         delta_max = float(-self.last_gap[touch].min())
-        self.assertAlmostEqual(ev["pp_area"], math.pi * delta_max * D / 4, delta=1e-9 * ev["pp_area"])
+        self.assertAlmostEqual(ev["pp_area"], math.pi * delta_max * D / 2, delta=1e-9 * ev["pp_area"])
+        # the same circle from the two spheres' geometry at the largest overlap (exact)
+        dc = D - delta_max
+        a2 = (D / 2) ** 2 - (dc / 2) ** 2
+        self.assertAlmostEqual(ev["pp_area"] / (math.pi * a2), 1.0, delta=delta_max / D)   # first order in delta/R
         z = gn / (2 * math.sqrt(KN * M / 2))
         s = math.sqrt(1 - z * z)
         analytic = 0.2 * math.sqrt(M / 2 / KN) * math.exp(-z / s * math.atan(s / z))
