@@ -104,7 +104,10 @@ def check_time_step(p, tip_speed):
 
 def zone_capacity(zone, d):
     """How many particles fit in a start zone at the spacing 2 d (a sphere of diameter 2 d
-    each, random close packing 0.64 of the zone's volume shrunk by d at every face)."""
+    each, random close packing 0.64 of the zone's volume shrunk by d at every face). For a
+    zone with avoid_rotor the rotor's volume is counted as room (an overestimate of about
+    10 % for the default device): write_start_positions then stops with a clear error if
+    the particles do not fit."""
     r0, r1 = zone["r_min"] + d, zone["r_max"] - d
     h = zone["z_max"] - zone["z_min"] - 2 * d
     if r1 <= r0 or h <= 0:
