@@ -173,6 +173,9 @@ def analyse(run, out, n_zones=7):
             import re
             m = re.search(r"particle-particle: \d+ events \((\d+) since the fix was defined\), \d+ contact-steps "
                           r"\((\d+)\).*particle-wall: \d+ events \((\d+)\), \d+ contact-steps \((\d+)\)", line)
+            if not m:    # written before the cumulative contact-steps were printed: this run's
+                m = re.search(r"particle-particle: \d+ events \((\d+) since the fix was defined\), (\d+) "
+                              r"contact-steps.*particle-wall: \d+ events \((\d+)\), (\d+) contact-steps", line)
             if m:
                 summary.update(pp_events=int(m.group(1)), pp_contact_steps=int(m.group(2)),
                                pw_events=int(m.group(3)), pw_contact_steps=int(m.group(4)))
