@@ -3,6 +3,7 @@ equal-volume zones and the spherical-cap split against a direct volume count, th
 scene's checks, one particle struck by a blade in the rotor frame against the same
 particle in the lab frame with the rotor mesh turning, and the study runner
 (postprocess/chamber_study.py)."""
+import csv
 import json
 import math
 import os
@@ -250,6 +251,24 @@ class CoatingTime(unittest.TestCase):
         self.assertTrue(out["coating_time_extrapolated"])
         self.assertAlmostEqual(out["coating_time_s"], target / c, places=12)
         self.assertEqual(cz.coating_time([{"t": 0.0, "contact_area": None}], n, r, 0.1), {})
+
+
+class TimeStepStudy(unittest.TestCase):
+    def test_steps_stiffness_and_the_refused_extreme(self):
+        # thesis eq. 3.1: dt = pi e sqrt(m / 2 kn) / n -- 8x between 10 and 80 steps per
+        # collision, 1/sqrt(10) for 10x the stiffness; 15000 rpm at the thesis' kn is refused
+        # before it runs, naming the kn that would do, and runs at 10x the stiffness
+        import chamber_dt_study as cdt
+        with tempfile.TemporaryDirectory() as tmp:
+            self.assertEqual(cdt.main(["--out", tmp, "n=20", "t_end=0.0001", "jobs=1", "contact_samples=10"]), 0)
+            rows = {r["case"]: r for r in csv.DictReader(open(os.path.join(tmp, "dt_study.csv")))}
+        dt = {k: float(r["dt_s"]) for k, r in rows.items() if r["status"] == "ok"}
+        self.assertAlmostEqual(dt["spc10"] / dt["spc80"], 8.0, places=9)
+        self.assertAlmostEqual(dt["spc40"] / dt["stiff10x"], math.sqrt(10), places=9)
+        self.assertAlmostEqual(dt["spc40"] / dt["stiff100x"], 10.0, places=9)
+        self.assertTrue(rows["rpm15000"]["status"].startswith("refused: kn=2000"), rows["rpm15000"]["status"])
+        self.assertIn("kn >= 5450 N/m", rows["rpm15000"]["status"])
+        self.assertEqual(rows["rpm15000-stiff10x"]["status"], "ok")
 
 
 class ChamberStudy(unittest.TestCase):
