@@ -19,10 +19,9 @@ PARAVIEW_PYTHON = os.environ.get("DRYCOAT_PARAVIEW_PYTHON",
                                  "/opt/drycoat/python3-paraview/usr/lib/python3/dist-packages")
 
 
-def render(view_py, png, timeout=600):
-    """Returns (exit code, pvbatch output). Xvfb -displayfd picks a free display and
-    writes its number only once it accepts connections."""
-    view_py = os.path.abspath(view_py)
+def render_once(view_py, png, timeout):
+    """One pvbatch run under a fresh Xvfb: (exit code, output). Xvfb -displayfd picks a free
+    display and writes its number only once it accepts connections."""
     xvfb = subprocess.Popen(["Xvfb", "-displayfd", "1", "-screen", "0", "1280x1024x24", "-nolisten", "tcp"],
                             stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
     try:
@@ -35,11 +34,28 @@ def render(view_py, png, timeout=600):
                            timeout=timeout, cwd=os.path.dirname(view_py))
         return r.returncode, r.stdout + r.stderr
     finally:
+        xvfb.stdout.close()
         xvfb.terminate()
         try:
             xvfb.wait(timeout=10)
         except subprocess.TimeoutExpired:
             xvfb.kill()
+
+
+def render(view_py, png, timeout=600):
+    """Returns (exit code, pvbatch output). pvbatch killed by a signal while creating its
+    window (seen once in a CI run on a loaded machine: SIGABRT in
+    vtkXOpenGLRenderWindow::CreateAWindow; the same view rendered 3 of 3 times alone) is
+    tried once more under a new X server, and the output says so; a view that fails twice,
+    or fails with an exit code, is a failure."""
+    view_py = os.path.abspath(view_py)
+    rc, out = render_once(view_py, png, timeout)
+    if rc < 0:
+        first_rc, first = rc, out
+        rc, out = render_once(view_py, png, timeout)
+        out = (f"render_view: pvbatch died by signal {-first_rc} on the first try; tried again under a new X "
+               f"server (first try's output, its head: {first[:600]!r})\n") + out
+    return rc, out
 
 
 def main(argv=None):
