@@ -357,7 +357,7 @@ def main(argv=None):
     json.dump(rec, open(os.path.join(a.out, "chamber.json"), "w"), indent=1)
     if r_code != 0:
         err = [l for l in out.splitlines() if "ERROR" in l][:3]
-        why = contacts.lost_particle_message(out, kn_reb)
+        why = contacts.lost_particle_message(out, kn_reb, c["kn"])
         print(f"chamber: LIGGGHTS failed (exit {r_code}): {' '.join(err)}" + (f": {why}" if why else "")
               + f"; see {a.out}/log.liggghts.run", file=sys.stderr)
         return 3

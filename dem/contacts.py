@@ -199,10 +199,18 @@ def rebound_warning(c, v, ratio, kn_min):
             + (f"; kn >= {kn_min:.0f} N/m keeps it below d/2" if kn_min else ""))
 
 
-def lost_particle_message(log_text, kn_min=None):
-    """'' or the explanation of LIGGGHTS' 'Lost atoms' error in a chamber scene."""
+def lost_particle_message(log_text, kn_min=None, kn_now=None):
+    """'' or the explanation of LIGGGHTS' 'Lost atoms' error in a chamber scene. When the
+    contact already meets the worst-rebound bound (kn_now >= kn_min) the particle passed
+    through elsewhere: said so, not a lower kn suggested. Measured: original-size at 10000
+    rpm with kn 2e5 N/m (bound 177 356) lost one at ~0.016 s; a rerun without the restart
+    file (whose re-neighbouring changes the chaotic path) did not lose it by 0.019 s."""
     if "Lost atoms" not in log_text:
         return ""
+    if kn_min and kn_now and kn_now >= kn_min:
+        return ("a particle left the chamber (it passed through a wall although kn=" + f"{kn_now:g}"
+                + f" N/m meets the worst single rebound impact's bound {kn_min:.0f} N/m: repeated impacts, or an "
+                "edge or corner of the wall mesh); raise kn further or lower the rpm, and report it")
     return ("a particle left the chamber (it passed through a wall: the contact is too soft for the impact "
             "speed, thesis eq. 3.1's kn is soft at tip speed)"
             + (f"; kn >= {kn_min:.0f} N/m keeps the worst rebound impact below d/2" if kn_min else "")

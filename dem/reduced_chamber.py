@@ -457,7 +457,7 @@ def main(argv=None):
     json.dump(rec, open(os.path.join(a.out, "chamber.json"), "w"), indent=1)
     if rc != 0 or "ERROR" in log:
         err = [l for l in (log + out).splitlines() if "ERROR" in l][:3]
-        why = contacts.lost_particle_message(log, kn_reb)
+        why = contacts.lost_particle_message(log, kn_reb, c["kn"])
         print(f"reduced_chamber: LIGGGHTS failed (exit {rc}): {' '.join(err)}" + (f": {why}" if why else "")
               + f"; see {a.out}/log.liggghts.run", file=sys.stderr)
         return 3

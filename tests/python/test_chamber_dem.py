@@ -115,6 +115,14 @@ class Checks(unittest.TestCase):
         self.assertIn("passed through a wall", r.stderr)
         self.assertIn("kn >= 4890 N/m", r.stderr)
 
+    def test_lost_particle_message_does_not_suggest_the_kn_in_use(self):
+        log = "ERROR: Lost atoms: original 999 current 999"
+        self.assertIn("kn >= 4890 N/m", contacts.lost_particle_message(log, 4890.0, 2000.0))
+        m = contacts.lost_particle_message(log, 177356.0, 2e5)
+        self.assertIn("although kn=200000", m)
+        self.assertNotIn("kn >= ", m)
+        self.assertEqual(contacts.lost_particle_message("all fine", 1.0, 2.0), "")
+
     def test_blade_cylinders_overlap_by_a_third(self):
         p = self.params()
         cyl = rc.blade_cylinders(p)
