@@ -186,21 +186,21 @@ void FixAirDrag::post_force(int) {
   // velocity here is Verlet's half-step one, v(n+1/2), while x and the clock are at n+1: it is mapped
   // with the frame at n+1/2 (theta(t - dt/2), x - v dt/2), v_lab = R(theta_h)(v + Omega x (x_h - o)),
   // the velocity a lab-frame run would hold (mapping it at n+1 makes the drag first order in dt)
+  // The frame's states are computed once per step; at setup the velocities are the full-step
+  // v(n), at the clock's time
   const drycoat::RotatingFrame *fr = frame_fix_ ? &frame_fix_->frame() : nullptr;
   const double tf = frame_fix_ ? frame_fix_->frame_time() : 0.0;
-  const double theta = fr ? fr->theta(tf) : 0.0;
+  const bool setup = update->setupflag;
+  const drycoat::FrameState s_now = fr ? fr->state(tf) : drycoat::FrameState{};
+  const drycoat::FrameState s_v = fr && !setup ? fr->state(tf - 0.5 * dt) : s_now;
+  const double h = setup ? 0.0 : 0.5 * dt;
   for (int i = 0; i < nlocal; ++i) {
     if (!(mask[i] & groupbit)) continue;
     drycoat::Vec3 xi{x[i][0], x[i][1], x[i][2]};
     drycoat::Vec3 vi{v[i][0], v[i][1], v[i][2]};
     if (fr) {
-      if (update->setupflag) {   // at setup the velocities are the full-step v(n), at the clock's time
-        vi = fr->to_lab(xi, vi, {0, 0, 0}, tf).v;
-      } else {
-        const drycoat::Vec3 xh = drycoat::operator-(xi, drycoat::operator*(0.5 * dt, vi));
-        vi = fr->to_lab(xh, vi, {0, 0, 0}, tf - 0.5 * dt).v;
-      }
-      xi = fr->to_lab_position(xi, tf);
+      vi = fr->to_lab(s_v, drycoat::operator-(xi, drycoat::operator*(h, vi)), vi, {0, 0, 0}).v;
+      xi = fr->to_lab_position(s_now, xi);
     }
     if (has_z_plane_) xi[2] = z_plane_;
     const drycoat::Sample s = sampler_->sample(xi, t, state_[i]);
@@ -210,7 +210,7 @@ void FixAirDrag::post_force(int) {
       continue;
     }
     const auto st = drycoat::drag_step(s.U, vi, rmass[i], 2 * radius[i], dt, gas_, law_, integration_);
-    const drycoat::Vec3 F = fr ? drycoat::rotate(st.force, fr->axis(), -theta) : st.force;
+    const drycoat::Vec3 F = fr ? fr->lab_to_frame_vector(s_now, st.force) : st.force;
     f[i][0] += F[0];
     f[i][1] += F[1];
     f[i][2] += F[2];

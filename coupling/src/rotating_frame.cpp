@@ -58,12 +58,7 @@ FrameState RotatingFrame::state(double t) const {
   return s;
 }
 
-Vec3 RotatingFrame::to_lab_position(const Vec3& x, double t) const {
-  return p_.origin + rotate(x - p_.origin, p_.axis, theta(t));
-}
-
-RotatingFrame::Motion RotatingFrame::to_lab(const Vec3& x, const Vec3& v, const Vec3& w, double t) const {
-  const FrameState s = state(t);
+RotatingFrame::Motion RotatingFrame::to_lab(const FrameState& s, const Vec3& x, const Vec3& v, const Vec3& w) const {
   const Vec3 r = x - p_.origin;
   const auto R = [&](const Vec3& a) { return rotate_cs(a, p_.axis, s.cos_theta, s.sin_theta); };
   return {p_.origin + R(r), R(v + cross(s.Omega, r)), R(w + s.Omega)};

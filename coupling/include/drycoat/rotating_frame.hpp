@@ -195,9 +195,17 @@ class RotatingFrame {
   struct Motion {
     Vec3 x, v, w;
   };
-  Motion to_lab(const Vec3& x, const Vec3& v, const Vec3& w, double t) const;
+  Motion to_lab(const Vec3& x, const Vec3& v, const Vec3& w, double t) const { return to_lab(state(t), x, v, w); }
   Motion from_lab(const Vec3& x_lab, const Vec3& v_lab, const Vec3& w_lab, double t) const;
-  Vec3 to_lab_position(const Vec3& x, double t) const;
+  Vec3 to_lab_position(const Vec3& x, double t) const { return to_lab_position(state(t), x); }
+  // The same at a frame state computed once (a loop over particles at one time)
+  Motion to_lab(const FrameState& s, const Vec3& x, const Vec3& v, const Vec3& w) const;
+  Vec3 to_lab_position(const FrameState& s, const Vec3& x) const {
+    return p_.origin + rotate_cs(x - p_.origin, p_.axis, s.cos_theta, s.sin_theta);
+  }
+  Vec3 lab_to_frame_vector(const FrameState& s, const Vec3& a) const {   // R(-theta) a
+    return rotate_cs(a, p_.axis, s.cos_theta, -s.sin_theta);
+  }
 
   // One line: the motion, axis, origin and gravity.
   std::string describe() const;
