@@ -186,36 +186,19 @@ class AirSmoke(unittest.TestCase):
         # the air; the rotor-frame run (static blades, frozen MRF zone) mapped to the lab must
         # follow the lab-frame run (turning blade mesh, MRF zone turning in the lab)
         import contacts
-        import liggghts_dump
         import reduced_chamber as rc
-        from common import liggghts
+        from common import one_particle_lab_path
         lab = {}
         for frame in ("lab", "rotor"):
             p = rc.PARAMS.parse(["n=1", "t_end=0.0003", f"frame={frame}", "dumps=30", "outer_radius=0.1",
                                  "inner_radius=0.03", f"air_field={self.tmp}"])
             c = contacts.PARAMS.parse([])
             rc.check(dict(p, **c))
-            out = os.path.join(self.tmp, f"reduced-{frame}")
-            os.makedirs(out, exist_ok=True)
-            rc.write_walls(out, p)
             a = math.radians(30)
-            rc.write_data(os.path.join(out, "initial.data"), p, [(0.06 * math.cos(a), 0.06 * math.sin(a), 0.002)],
-                          [(0.0, 0.0, 0.0)])
-            dt = rc.time_step(p, c)
-            nsteps = int(round(p["t_end"] / dt))
-            with open(os.path.join(out, "in.chamber"), "w") as f:
-                f.write(rc.input_script(p, c, dt, nsteps, nsteps // p["dumps"]))
-            r = liggghts(os.path.join(out, "in.chamber"), {}, cwd=out)
-            self.assertIn("0 outside the field", r.stdout)
-            W = rc.omega(p)
-            rows = []
-            for step, fr in liggghts_dump.read_dump(os.path.join(out, "dump.chamber")):
-                x, y = fr["x"][0], fr["y"][0]
-                if frame == "rotor":
-                    th = W * step * dt
-                    x, y = x * math.cos(th) - y * math.sin(th), x * math.sin(th) + y * math.cos(th)
-                rows.append((x, y))
-            lab[frame] = rows
+            path, stdout = one_particle_lab_path(p, c, os.path.join(self.tmp, f"reduced-{frame}"),
+                                                 (0.06 * math.cos(a), 0.06 * math.sin(a), 0.002))
+            self.assertIn("0 outside the field", stdout)
+            lab[frame] = [(x, y) for _, x, y in path]
         moved = math.dist(lab["lab"][0], lab["lab"][-1])
         worst = max(math.dist(u, v) for u, v in zip(lab["lab"], lab["rotor"]))
         print(f"\nreduced chamber in the air, 0.3 ms: the particle moved {moved * 1e6:.1f} um in the lab; "

@@ -13,7 +13,7 @@ import unittest
 
 import numpy as np
 
-from common import ROOT, liggghts
+from common import ROOT, liggghts, one_particle_lab_path
 
 import chamber_zones as cz
 import contacts
@@ -140,28 +140,9 @@ class FrameAgainstLab(unittest.TestCase):
         pairs = ["particles=light", "n=1", "t_end=0.0005", f"frame={frame}", "dumps=50", "rpm=5000"]
         p = rc.PARAMS.parse(pairs)
         c = contacts.PARAMS.parse([])
-        out = os.path.join(tmp, frame)
-        os.makedirs(out)
-        rc.write_walls(out, p)
         a = math.radians(20)
-        rc.write_data(os.path.join(out, "initial.data"), p, [(0.05 * math.cos(a), 0.05 * math.sin(a), 0.002)],
-                      [(0.0, 0.0, 0.0)])
-        dt = rc.time_step(p, c)
-        nsteps = int(round(p["t_end"] / dt))
-        every = nsteps // p["dumps"]
-        with open(os.path.join(out, "in.chamber"), "w") as f:
-            f.write(rc.input_script(p, c, dt, nsteps, every))
-        liggghts(os.path.join(out, "in.chamber"), {}, cwd=out)
-        import liggghts_dump
-        W = rc.omega(p)
-        lab = []
-        for step, fr in liggghts_dump.read_dump(os.path.join(out, "dump.chamber")):
-            x, y = fr["x"][0], fr["y"][0]
-            if frame == "rotor":
-                th = W * step * dt
-                x, y = x * math.cos(th) - y * math.sin(th), x * math.sin(th) + y * math.cos(th)
-            lab.append((step * dt, x, y))
-        return lab
+        start = (0.05 * math.cos(a), 0.05 * math.sin(a), 0.002)
+        return one_particle_lab_path(p, c, os.path.join(tmp, frame), start)[0]
 
     def test_one_particle_struck_by_a_blade(self):
         with tempfile.TemporaryDirectory() as tmp:
