@@ -115,6 +115,24 @@ def dambreak(out, sheared, steps):
     return case, nonorth, ok, "interFoam"
 
 
+def drift_flux_fields(w, alpha, g_y, v0_y):
+    """The driftFluxFoam dictionaries both probe cases share: p_rgh (fixedFluxPressure) and a
+    uniform particle fraction alpha on every wall, gravity g_y along y, laminar, silicon in
+    air (slurry mixture viscosity) settling at v0_y along y (relative-velocity model simple,
+    no hindering: a = 0). w(rel, class, body) writes one file of the case."""
+    w("0/p_rgh", "volScalarField", "dimensions [1 -1 -2 0 0 0 0]; internalField uniform 0;\n"
+      "boundaryField { \".*\" { type fixedFluxPressure; value uniform 0; } }")
+    w("0/alpha.particles", "volScalarField", f"dimensions [0 0 0 0 0 0 0]; internalField uniform {alpha:g};\n"
+      "boundaryField { \".*\" { type zeroGradient; } }")
+    w("constant/g", "uniformDimensionedVectorField", f"dimensions [0 1 -2 0 0 0 0]; value (0 {g_y:g} 0);")
+    w("constant/turbulenceProperties", "dictionary", "simulationType laminar;")
+    w("constant/transportProperties", "dictionary", f"""phases (particles air);
+particles {{ transportModel slurry; rho 2330; }}
+air {{ transportModel Newtonian; nu 1.5e-05; rho 1.2; }}
+relativeVelocityModel simple;
+"(simple|general)Coeffs" {{ V0 (0 {v0_y:.6g} 0); a 0; a1 0.1; residualAlpha 0; }}""")
+
+
 def lid_box(out, app, skew, steps):
     """A closed 10 x 10 x 4 cm box, 20 x 20 x 8 hexes, the top wall moving at 0.01 m/s in x,
     the rest no-slip; air; driftFluxFoam (pure carrier, alpha = 0, g = 0, laminar) or
@@ -152,17 +170,7 @@ runTimeModifiable no; adjustTimeStep no; maxCo 1; maxAlphaCo 1; maxDeltaT 1;""")
           "tolerance 1e-6; relTol 0; } }\nPIMPLE { momentumPredictor no; nCorrectors 3; nNonOrthogonalCorrectors 2; "
           "pRefCell 0; pRefValue 0; }")
     else:
-        w("0/p_rgh", "volScalarField", "dimensions [1 -1 -2 0 0 0 0]; internalField uniform 0;\n"
-          "boundaryField { \".*\" { type fixedFluxPressure; value uniform 0; } }")
-        w("0/alpha.particles", "volScalarField", "dimensions [0 0 0 0 0 0 0]; internalField uniform 0;\n"
-          "boundaryField { \".*\" { type zeroGradient; } }")
-        w("constant/g", "uniformDimensionedVectorField", "dimensions [0 1 -2 0 0 0 0]; value (0 0 0);")
-        w("constant/turbulenceProperties", "dictionary", "simulationType laminar;")
-        w("constant/transportProperties", "dictionary", """phases (particles air);
-particles { transportModel slurry; rho 2330; }
-air { transportModel Newtonian; nu 1.5e-05; rho 1.2; }
-relativeVelocityModel simple;
-"(simple|general)Coeffs" { V0 (0 0 0); a 0; a1 0.1; residualAlpha 0; }""")
+        drift_flux_fields(w, alpha=0.0, g_y=0.0, v0_y=0.0)
         w("system/fvSchemes", "dictionary", lap + """divSchemes { default none; div(rhoPhi,U) Gauss linearUpwind grad(U);
 div(tauDm) Gauss linear; "div\\(phi,alpha.*\\)" Gauss vanLeer; "div\\(phirb,alpha.*\\)" Gauss linear;
 div(((rho*nuEff)*dev2(T(grad(U))))) Gauss linear; }""")
@@ -225,19 +233,9 @@ writeFormat ascii; writePrecision 6; writeCompression off; timeFormat general; t
 runTimeModifiable no; adjustTimeStep no; maxCo 1; maxDeltaT 1;""")
     w("0/U", "volVectorField", "dimensions [0 1 -1 0 0 0 0]; internalField uniform (0 0 0);\n"
       "boundaryField { \".*\" { type noSlip; } }")
-    w("0/p_rgh", "volScalarField", "dimensions [1 -1 -2 0 0 0 0]; internalField uniform 0;\n"
-      "boundaryField { \".*\" { type fixedFluxPressure; value uniform 0; } }")
-    w("0/alpha.particles", "volScalarField", "dimensions [0 0 0 0 0 0 0]; internalField uniform 0.01;\n"
-      "boundaryField { \".*\" { type zeroGradient; } }")
-    w("constant/g", "uniformDimensionedVectorField", "dimensions [0 1 -2 0 0 0 0]; value (0 -9.81 0);")
-    w("constant/turbulenceProperties", "dictionary", "simulationType laminar;")
+    drift_flux_fields(w, alpha=0.01, g_y=-9.81, v0_y=-tau * 9.81)
     w("constant/MRFProperties", "dictionary", "MRF1 { cellZone rotor_zone; active yes; nonRotatingPatches (chamber); "
       "origin (0 0 0); axis (0 0 1); omega 523.598775598; }")
-    w("constant/transportProperties", "dictionary", f"""phases (particles air);
-particles {{ transportModel slurry; rho 2330; }}
-air {{ transportModel Newtonian; nu 1.5e-05; rho 1.2; }}
-relativeVelocityModel simple;
-"(simple|general)Coeffs" {{ V0 (0 {-tau * 9.81:.6g} 0); a 0; a1 0.1; residualAlpha 0; }}""")
     lid = os.path.join(out, "lid-driftFluxFoam")
     for f in ("fvSchemes", "fvSolution"):
         shutil.copy(os.path.join(lid, "system", f), os.path.join(case, "system", f))
