@@ -28,6 +28,8 @@ import caserunner  # noqa: E402
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "postprocess"))
 from params import Param, ParamError, ParamSet  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "meshes"))
+import hybridizer  # noqa: E402  (the scale parameter's range)
 
 TEMPLATE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "hybridizer-mrf")
 CORES = os.cpu_count() or 1
@@ -66,6 +68,21 @@ def omega(rpm):
 def tip_speed(p, geo_scaled):
     """Blade tip speed (m/s) at rpm for the scaled geometry."""
     return omega(p["rpm"]) * geo_scaled["blade_tip_radius"]
+
+
+def rpm_for_scale(rpm_1x, scale):
+    """Rotor speed of the device with every length multiplied by `scale` that keeps the
+    blade-tip speed of the 1x device at rpm_1x (the thesis' scale study, section 5.4):
+    U_tip = Omega R_tip, R_tip proportional to scale, so rpm = rpm_1x / scale.
+    Refuses (ParamError naming `scale` and the accepted range) a scale outside the
+    geometry's range, or one whose rpm would leave the air stage's rpm range."""
+    s_lo, s_hi = hybridizer.PARAMS.params["scale"].range
+    r_lo, r_hi = PARAMS.params["rpm"].range
+    lo, hi = max(s_lo, rpm_1x / r_hi), min(s_hi, rpm_1x / r_lo)
+    if not (isinstance(scale, (int, float)) and math.isfinite(scale) and lo <= scale <= hi):
+        raise ParamError(f"scale={scale!r}: at constant tip speed (1x at {rpm_1x:g} rpm) the accepted range is "
+                         f"{lo:.4g}..{hi:.4g} (geometry scale {s_lo:g}..{s_hi:g}, rpm {r_lo:g}..{r_hi:g})")
+    return rpm_1x / scale
 
 
 # ----------------------------------------------------------------------------------
@@ -270,6 +287,7 @@ def main(argv=None):
     if verdict["status"] in ("converged", "not-converged"):
         caserunner.write_paraview(case)
         caserunner.remove_decomposition(case)
+        verdict["y_plus"] = caserunner.y_plus(case, "simpleFoam")
     open(os.path.join(case, "case.foam"), "w").close()
     verdict["total_wall_s"] = time.time() - t0
     with open(os.path.join(case, "convergence.json"), "w") as f:

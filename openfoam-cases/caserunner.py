@@ -205,6 +205,21 @@ def write_paraview(case):
     open(os.path.join(case, "case.foam"), "w").close()
 
 
+YPLUS_RE = re.compile(r"patch (\S+) y\+ : min = ([-+0-9.eE]+), max = ([-+0-9.eE]+), average = ([-+0-9.eE]+)")
+
+
+def y_plus(case, app):
+    """y+ of the first cell centre on every wall patch at the latest time: OpenFOAM's yPlus
+    function object run by `app -postProcess` (for k-epsilon with wall functions y+ =
+    C_mu^(1/4) k^(1/2) y / nu at the first cell). Returns {patch: {"min", "max", "mean"}}
+    (mean: arithmetic over the patch's faces, as the function object prints it); {} when
+    the tool printed none."""
+    run_app(case, [app, "-postProcess", "-func", "yPlus", "-latestTime"], log_name="yPlus", check=False)
+    text = open(os.path.join(case, "log.yPlus"), errors="replace").read()
+    return {m.group(1): {"min": float(m.group(2)), "max": float(m.group(3)), "mean": float(m.group(4))}
+            for m in YPLUS_RE.finditer(text)}
+
+
 def remove_decomposition(case):
     """The processor folders, once reconstructed (they hold a copy of every field)."""
     for d in os.listdir(case):

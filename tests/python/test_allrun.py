@@ -78,6 +78,9 @@ class BadInput(unittest.TestCase):
         ("sector-dt", "jobs=0", "jobs=0"), ("air", "name=../escaped", "run name"),
         ("air", "name=/an/absolute/path", "run name"), ("air", "name=", "run name"), ("air", "name=a/b", "run name"),
         ("air", "name=.hidden", "run name"),
+        ("air-scale", "scales=0.1,1", "scale=0.1"), ("air-scale", "scales=0.5,2", "one scale must be 1"),
+        ("air-scale", "scales=1,1", "each scale once"), ("air-scale", "rpm=5000", "no parameter 'rpm'"),
+        ("air-scale", "scale=2", "no parameter 'scale'"),
     )
 
     def test_refused_before_any_work_naming_the_parameter(self):

@@ -7,7 +7,9 @@ import unittest
 import common  # noqa: F401  (sets the import path)
 import airflow
 import grid_convergence
+import hybridizer
 import pitot
+import scale_study
 
 
 class GridConvergence(unittest.TestCase):
@@ -134,6 +136,67 @@ ExecutionTime = 0.9 s  ClockTime = 1 s
         self.assertIn("100", str(cm.exception))
         with self.assertRaises(airflow.ParamError):
             airflow.parse_params(["nprocs=two"])
+
+
+class ScaleStudy(unittest.TestCase):
+    def test_rpm_for_scale_keeps_the_tip_speed(self):
+        """Omega R_tip of the scaled device (R_tip from the geometry's own scaling) equals the
+        1x device's at rpm_1x; analytic: U_tip = 2 pi rpm / 60 * R_tip."""
+        p1 = hybridizer.parse_params([])
+        u1 = 2 * math.pi * 5000 / 60 * hybridizer.scaled(p1)["blade_tip_radius"]
+        for sc in (0.2, 0.75, 1.0, 5.0):
+            rpm = airflow.rpm_for_scale(5000.0, sc)
+            r_tip = hybridizer.scaled(dict(p1, scale=sc))["blade_tip_radius"]
+            self.assertAlmostEqual(2 * math.pi * rpm / 60 * r_tip / u1, 1.0, places=12)
+        self.assertAlmostEqual(airflow.rpm_for_scale(5000.0, 0.2), 25000.0)
+
+    def test_nonsensical_scales_refused_with_the_range(self):
+        for sc in (0.0, -1.0, float("nan"), float("inf"), 0.1, 60.0, 1e6):
+            with self.assertRaises(airflow.ParamError) as cm:
+                airflow.rpm_for_scale(5000.0, sc)
+            self.assertIn("scale=", str(cm.exception))
+            self.assertIn("0.1667..50", str(cm.exception))   # rpm 100..30000 at 5000 rpm for 1x
+
+    def test_y_plus_lines_of_the_function_object(self):
+        """The lines OpenFOAM v1912's yPlus function object prints (copied from a run's log)."""
+        import caserunner
+        text = ("    patch chamber_walls y+ : min = 13.728301, max = 391.1084, average = 67.190547\n"
+                "    patch rotor_walls y+ : min = 9.9853386, max = 377.53426, average = 89.147363\n")
+        got = {m.group(1): [float(m.group(i)) for i in (2, 3, 4)] for m in caserunner.YPLUS_RE.finditer(text)}
+        self.assertEqual(got, {"chamber_walls": [13.728301, 391.1084, 67.190547],
+                               "rotor_walls": [9.9853386, 377.53426, 89.147363]})
+
+    def test_departure_of_known_profiles(self):
+        """Profiles differing by a known function: largest and rms difference."""
+        s = [i / 100 for i in range(101)]
+        ref = {"s": s, "q": [x * x for x in s]}
+        other = {"s": [i / 40 for i in range(41)], "q": [x * x + 0.1 * x for x in (i / 40 for i in range(41))]}
+        mx, rms = scale_study.departure(ref, other)
+        self.assertAlmostEqual(mx, 0.1, delta=1e-3)                 # at s = 1
+        self.assertAlmostEqual(rms, 0.1 * math.sqrt(sum(x * x for x in s) / len(s)), delta=1e-3)
+
+    def test_normalised_profiles_of_a_synthetic_case(self):
+        """Samples written as OpenFOAM's sets function object writes them: |U| = 2 U_tip,
+        k = 1.5 (0.1 U_tip)^2 (intensity 0.1), p = 0.3 U_tip^2 -> 2, 0.1, 0.3 at s/L = d/L."""
+        import json
+        import tempfile
+        u_tip, L = 12.5, 0.04
+        with tempfile.TemporaryDirectory() as case:
+            d = os.path.join(case, "postProcessing", "radialLines", "700")
+            os.makedirs(d)
+            cuts = {c: [[0.0, 0.0, 0.01], [L, 0.0, 0.01]] for c in scale_study.CUTS}
+            json.dump({"regions": {"radial_cuts": cuts}}, open(os.path.join(case, "drycoat-case.json"), "w"))
+            for c in scale_study.CUTS:
+                with open(os.path.join(d, f"{c}_U.csv"), "w") as f:
+                    f.write("distance,U_0,U_1,U_2\n0.004,0,20,15\n0.02,-15,20,0\n")
+                with open(os.path.join(d, f"{c}_k_p.csv"), "w") as f:
+                    f.write(f"distance,k,p\n0.004,{1.5 * (0.1 * u_tip) ** 2},{0.3 * u_tip ** 2}\n"
+                            f"0.02,{1.5 * (0.1 * u_tip) ** 2},{0.3 * u_tip ** 2}\n")
+            pr = scale_study.normalised_profiles(case, u_tip)["radial_front"]
+            self.assertEqual([round(x, 12) for x in pr["s"]], [0.1, 0.5])
+            for q, v in (("speed", 2.0), ("intensity", 0.1), ("pressure", 0.3)):
+                for x in pr[q]:
+                    self.assertAlmostEqual(x, v, places=12)
 
 
 if __name__ == "__main__":
