@@ -251,6 +251,7 @@ def main(argv=None):
         v = analyse(os.path.abspath(a.case), p, names, omega(p["rpm"]) * geo["scaled"]["blade_tip_radius"])
         for k in ("exit_code", "solver_wall_s", "cells", "nprocs", "rpm", "probe_names", "pipe_direction", "total_wall_s"):
             v[k] = old[k]
+        v["y_plus"] = old.get("y_plus") or caserunner.y_plus(os.path.abspath(a.case), "simpleFoam")
         json.dump(v, open(os.path.join(a.case, "convergence.json"), "w"), indent=1)
         print(f"airflow: {v['status']} ({v['reason']})")
         return 0 if v["status"] == "converged" else 3

@@ -32,9 +32,8 @@ import os
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path[:0] = [HERE, os.path.join(os.path.dirname(HERE), "openfoam-cases")]
+sys.path.insert(0, HERE)
 import pitot  # noqa: E402
-import caserunner  # noqa: E402
 
 CUTS = ("radial_mid_depth", "radial_front")
 QUANTITIES = ("speed", "pressure", "intensity")
@@ -78,11 +77,18 @@ def normalised_profiles(case, tip_speed):
 
 
 def interp(xs, ys, x):
-    """Linear interpolation of the sampled profile at x (None outside its range)."""
+    """Linear interpolation of the sampled profile at x; None outside its range or inside a
+    gap (two neighbouring samples more than 1.5 sample spacings apart: points the sets
+    function object left out because they lie in a solid, a blade)."""
     if not xs or x < xs[0] or x > xs[-1]:
         return None
+    if len(xs) == 1:
+        return ys[0]
+    h = min(b - a for a, b in zip(xs, xs[1:]) if b > a)
     for i in range(1, len(xs)):
         if xs[i] >= x:
+            if xs[i] - xs[i - 1] > 1.5 * h:
+                return None
             w = (x - xs[i - 1]) / (xs[i] - xs[i - 1]) if xs[i] > xs[i - 1] else 0.0
             return ys[i - 1] + w * (ys[i] - ys[i - 1])
     return ys[-1]
@@ -96,22 +102,48 @@ def departure(ref, other):
     return max(diffs, key=abs), math.sqrt(sum(d * d for d in diffs) / len(diffs))
 
 
-def case_summary(case):
+def case_record(case):
+    """What the case's own records say (no field read): scale, rpm, tip speed, Re, y+."""
     conv = json.load(open(os.path.join(case, "convergence.json")))
     rec = json.load(open(os.path.join(case, "drycoat-case.json")))
     u_tip = rec["tip_speed_m_per_s"]
     r_tip = rec["regions"]["tip_radius"]
-    nu = rec["air"]["nu_air"]
-    yp = conv.get("y_plus") or caserunner.y_plus(case, "simpleFoam")   # fields made before y+ was recorded
-    pit = pitot.evaluate(case)
     return {"case": case, "scale": rec["geometry"]["scale"], "rpm": rec["air"]["rpm"], "tip_speed": u_tip,
-            "tip_radius": r_tip, "reynolds": u_tip * r_tip / nu, "cells": conv["cells"], "status": conv["status"],
-            "iterations": conv["iterations"], "wall_s": conv["solver_wall_s"], "y_plus": yp,
-            "pitot": {f"{r['quantity']} ({r['location']})": r["computed"] / u_tip for r in pit["rows"]},
-            "profiles": normalised_profiles(case, u_tip)}
+            "tip_radius": r_tip, "reynolds": u_tip * r_tip / rec["air"]["nu_air"], "cells": conv["cells"],
+            "status": conv["status"], "iterations": conv["iterations"], "wall_s": conv["solver_wall_s"],
+            # fields made before y+ was recorded have none: `airflow.py --reanalyse` adds it
+            "y_plus": conv.get("y_plus") or {}}
 
 
-def plot(cases, path):
+def check_cases(cases):
+    """Refuses a set without a 1x case, or whose tip speeds differ; returns the 1x case."""
+    ref = [c for c in cases if c["scale"] == 1.0]
+    if not ref:
+        raise SystemExit("scale_study: one case must be at scale 1 (the reference the others are compared with); "
+                         "scales given: " + ", ".join(f"{c['scale']:g}" for c in cases))
+    tips = [c["tip_speed"] for c in cases]
+    if max(tips) - min(tips) > 1e-9 * max(tips):
+        raise SystemExit("scale_study: the cases' tip speeds differ (" + ", ".join(f"{t:.6g}" for t in tips)
+                         + " m/s): this compares cases at constant tip speed")
+    return ref[0]
+
+
+def add_fields(c):
+    pit = pitot.evaluate(c["case"])
+    c["pitot"] = {f"{r['quantity']} ({r['location']})": r["computed"] / c["tip_speed"] for r in pit["rows"]}
+    c["profiles"] = normalised_profiles(c["case"], c["tip_speed"])
+    return c
+
+
+def label(c, ref):
+    return "1x remeshed" if c is not ref and abs(c["scale"] - 1.0) < 1e-3 else f"{c['scale']:g}x"
+
+
+def finite_or_none(x):
+    return x if isinstance(x, (int, float)) and math.isfinite(x) else None
+
+
+def plot(cases, ref, path):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -122,7 +154,7 @@ def plot(cases, path):
             for k, c in enumerate(cases):
                 pr = c["profiles"][cut]
                 ax.plot(pr["s"], pr[q], color=f"C{k}", lw=1.2,
-                        label=f"{c['scale']:g}x, {c['rpm']:g} rpm, Re {c['reynolds']:.2g}")
+                        label=f"{label(c, ref)}, {c['rpm']:.6g} rpm, Re {c['reynolds']:.2g}")
             ax.set_ylabel(LABELS[q])
             if i == 0:
                 ax.set_title(cut.replace("_", " "))
@@ -141,15 +173,10 @@ def main(argv=None):
     ap.add_argument("cases", nargs="+")
     a = ap.parse_args(argv)
     os.makedirs(a.out, exist_ok=True)
-    cases = sorted((case_summary(c) for c in a.cases), key=lambda c: c["scale"])
-    ref = [c for c in cases if abs(c["scale"] - 1.0) < 1e-12]
-    if not ref:
-        raise SystemExit("scale_study: one case must be at scale 1 (the reference the others are compared with)")
-    ref = ref[0]
-    tips = [c["tip_speed"] for c in cases]
-    if max(tips) - min(tips) > 1e-9 * max(tips):
-        raise SystemExit("scale_study: the cases' tip speeds differ (" + ", ".join(f"{t:.6g}" for t in tips)
-                         + " m/s): this compares cases at constant tip speed")
+    cases = sorted((case_record(c) for c in a.cases), key=lambda c: c["scale"])
+    ref = check_cases(cases)
+    for c in cases:
+        add_fields(c)
     with open(os.path.join(a.out, "scale_study.csv"), "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(["scale", "rpm", "cut", "s_over_L", "speed_over_Utip", "p_over_Utip2", "intensity"])
@@ -166,30 +193,35 @@ def main(argv=None):
             for q in QUANTITIES:
                 mx, rms = departure({"s": ref["profiles"][cut]["s"], "q": ref["profiles"][cut][q]},
                                     {"s": c["profiles"][cut]["s"], "q": c["profiles"][cut][q]})
-                deps.append({"scale": c["scale"], "cut": cut, "quantity": q, "max_diff": mx, "rms_diff": rms})
+                deps.append({"scale": c["scale"], "case": label(c, ref), "cut": cut, "quantity": q, "max_diff": mx,
+                             "rms_diff": rms})
         for k, v in c["pitot"].items():
             r = ref["pitot"][k]
-            deps.append({"scale": c["scale"], "cut": "pitot", "quantity": k, "max_diff": v - r,
+            deps.append({"scale": c["scale"], "case": label(c, ref), "cut": "pitot", "quantity": k, "max_diff": v - r,
                          "rms_diff": abs(v - r), "relative": (v - r) / r if r else float("nan")})
     with open(os.path.join(a.out, "scale_departures.csv"), "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["scale", "cut", "quantity", "largest_diff_vs_1x", "rms_diff_vs_1x", "relative"])
+        w.writerow(["scale", "case", "cut", "quantity", "largest_diff_vs_1x", "rms_diff_vs_1x", "relative"])
         for d in deps:
-            w.writerow([f"{d['scale']:g}", d["cut"], d["quantity"], f"{d['max_diff']:.5g}", f"{d['rms_diff']:.5g}",
+            w.writerow([f"{d['scale']:.6g}", d["case"], d["cut"], d["quantity"], f"{d['max_diff']:.5g}", f"{d['rms_diff']:.5g}",
                         f"{d['relative']:.4g}" if "relative" in d else ""])
     print(f"{'scale':>6} {'rpm':>7} {'U_tip':>7} {'Re':>9} {'cells':>7} {'it':>5} {'status':>13}  y+ mean (min-max) per wall")
     for c in cases:
         yp = "; ".join(f"{k} {v['mean']:.1f} ({v['min']:.1f}-{v['max']:.1f})" for k, v in sorted(c["y_plus"].items()))
-        print(f"{c['scale']:6g} {c['rpm']:7g} {c['tip_speed']:7.2f} {c['reynolds']:9.3g} {c['cells']:7d} "
+        yp = yp or "not recorded (airflow.py --reanalyse records it)"
+        print(f"{c['scale']:6.6g} {c['rpm']:7.6g} {c['tip_speed']:7.2f} {c['reynolds']:9.3g} {c['cells']:7d} "
               f"{c['iterations']:5d} {c['status']:>13}  {yp}")
-    print("\ndeparture from 1x (normalised): largest / rms difference along the cut; pitot quantities over U_tip")
+    print("\ndeparture from 1x (normalised): largest / rms difference along the cut; pitot quantities over U_tip"
+          + ("; '1x remeshed' is what another mesh of the same device gives (the floor)"
+             if any(d["case"] == "1x remeshed" for d in deps) else ""))
     for d in deps:
         rel = f"  ({100 * d['relative']:+.1f} %)" if "relative" in d else ""
-        print(f"  {d['scale']:5g}x {d['cut']:17s} {d['quantity']:44s} {d['max_diff']:+.4f} / {d['rms_diff']:.4f}{rel}")
-    summary = {"cases": [{k: v for k, v in c.items() if k != "profiles"} for c in cases], "departures": deps}
+        print(f"  {d['case']:>11s} {d['cut']:17s} {d['quantity']:44s} {d['max_diff']:+.4f} / {d['rms_diff']:.4f}{rel}")
+    deps_json = [{k: finite_or_none(v) if isinstance(v, float) else v for k, v in d.items()} for d in deps]
+    summary = {"cases": [{k: v for k, v in c.items() if k != "profiles"} for c in cases], "departures": deps_json}
     with open(os.path.join(a.out, "scale_study.json"), "w") as f:
         json.dump(summary, f, indent=1)
-    plot(cases, os.path.join(a.out, "scale_profiles.png"))
+    plot(cases, ref, os.path.join(a.out, "scale_profiles.png"))
     bad = [c for c in cases if c["status"] != "converged"]
     for c in bad:
         print(f"scale_study: the {c['scale']:g}x case did not converge ({c['status']}): its departures are not a "

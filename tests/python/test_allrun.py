@@ -57,7 +57,7 @@ class Declarations(unittest.TestCase):
         with tempfile.TemporaryDirectory() as d:
             r = allrun("--list", runs=d)
         self.assertEqual(r.returncode, 0)
-        for s in ("air", "air-sweep", "air-gci", "chamber-air", "sector", "sector-fcrit", "sector-dt"):
+        for s in ("air", "air-sweep", "air-gci", "air-scale", "chamber-air", "sector", "sector-fcrit", "sector-dt"):
             self.assertRegex(r.stdout, rf"(?m)^{s}\s+\S")
 
 
@@ -80,7 +80,8 @@ class BadInput(unittest.TestCase):
         ("air", "name=.hidden", "run name"),
         ("air-scale", "scales=0.1,1", "scale=0.1"), ("air-scale", "scales=0.5,2", "one scale must be 1"),
         ("air-scale", "scales=1,1", "each scale once"), ("air-scale", "rpm=5000", "no parameter 'rpm'"),
-        ("air-scale", "scale=2", "no parameter 'scale'"),
+        ("air-scale", "scale=2", "no parameter 'scale'"), ("air-scale", "rpm_1x=50", "rpm_1x"),
+        ("air-scale", "scales=1,1.0000001", "each scale once"), ("air-scale", "baseline=maybe", "baseline"),
     )
 
     def test_refused_before_any_work_naming_the_parameter(self):

@@ -175,6 +175,24 @@ class ScaleStudy(unittest.TestCase):
         self.assertAlmostEqual(mx, 0.1, delta=1e-3)                 # at s = 1
         self.assertAlmostEqual(rms, 0.1 * math.sqrt(sum(x * x for x in s) / len(s)), delta=1e-3)
 
+    def test_no_interpolation_across_a_gap(self):
+        """Samples missing inside the profile (a blade on the cut): no value there, values
+        elsewhere; the departure is taken only where both profiles have samples."""
+        xs = [i / 10 for i in range(11) if i not in (4, 5, 6)]
+        ys = [1.0] * len(xs)
+        self.assertIsNone(scale_study.interp(xs, ys, 0.5))
+        self.assertEqual(scale_study.interp(xs, ys, 0.25), 1.0)
+        ref = {"s": [i / 10 for i in range(11)], "q": [0.0 if i in (4, 5, 6) else 1.0 for i in range(11)]}
+        self.assertEqual(scale_study.departure(ref, {"s": xs, "q": ys}), (0.0, 0.0))
+
+    def test_cases_without_1x_or_at_other_tip_speeds_refused(self):
+        c = lambda scale, tip: {"scale": scale, "tip_speed": tip}  # noqa: E731
+        self.assertEqual(scale_study.check_cases([c(0.2, 49.7), c(1.0, 49.7)])["scale"], 1.0)
+        with self.assertRaisesRegex(SystemExit, "scale 1"):
+            scale_study.check_cases([c(0.2, 49.7), c(5.0, 49.7)])
+        with self.assertRaisesRegex(SystemExit, "tip speeds differ"):
+            scale_study.check_cases([c(0.2, 49.7), c(1.0, 49.8)])
+
     def test_normalised_profiles_of_a_synthetic_case(self):
         """Samples written as OpenFOAM's sets function object writes them: |U| = 2 U_tip,
         k = 1.5 (0.1 U_tip)^2 (intensity 0.1), p = 0.3 U_tip^2 -> 2, 0.1, 0.3 at s/L = d/L."""
