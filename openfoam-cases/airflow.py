@@ -235,6 +235,10 @@ def main(argv=None):
     ap.add_argument("--case", required=True, help="case folder to create")
     ap.add_argument("--force", action="store_true",
                     help="start afresh even if the case holds a run with the same parameters (default: continue it)")
+    ap.add_argument("--keep-not-converged", action="store_true",
+                    help="exit 0 for a field that ran to max_iter without meeting the convergence criteria (its "
+                         "convergence.json still says not-converged, and every DEM stage refuses it); a study that "
+                         "compares fields reports it flagged instead of losing the others (diverged/failed: exit 3)")
     ap.add_argument("--reanalyse", action="store_true",
                     help="judge an existing case's log again (no solver run) and rewrite convergence.json")
     ap.add_argument("params", nargs="*")
@@ -296,6 +300,9 @@ def main(argv=None):
     print(f"airflow: {verdict['status']} ({verdict['reason']}) after {verdict['iterations']} iterations, "
           f"{verdict['solver_wall_s']:.0f} s on {n} rank(s), {geo['cells']} cells"
           + (f" (restarted from {restarted})" if restarted else "") + f"; ParaView: {os.path.join(case, 'case.foam')}")
+    if verdict["status"] == "not-converged" and a.keep_not_converged:
+        print("airflow: kept, flagged not-converged (--keep-not-converged)")
+        return 0
     return 0 if verdict["status"] == "converged" else 3
 
 

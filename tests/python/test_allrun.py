@@ -104,6 +104,24 @@ class BadInput(unittest.TestCase):
             self.assertEqual(open(os.path.join(d, "mine", "precious.txt")).read(), "user data")
 
 
+class AirCache(unittest.TestCase):
+    def test_a_kept_not_converged_field_is_never_reused(self):
+        """air-scale keeps a field that ended short of the criteria (flagged); the air-field
+        cache that chamber-air and original-size search must skip it."""
+        m = load_allrun()
+        with tempfile.TemporaryDirectory() as run:
+            mesh_dir, cfd_dir = os.path.join(run, "mesh"), os.path.join(run, "cfd")
+            os.makedirs(mesh_dir)
+            os.makedirs(cfd_dir)
+            open(os.path.join(mesh_dir, "hybridizer.msh"), "w").write("mesh")
+            mrec = m.write_record(run, m.Stage("mesh", "mesh", None, kind="mesh", identity={}), mesh_dir, ["m"], {}, 1.0)
+            for status, found in (("converged", 1), ("not-converged", 0)):
+                json.dump({"status": status}, open(os.path.join(cfd_dir, "convergence.json"), "w"))
+                m.write_record(run, m.Stage("cfd", "cfd", None, deps=["mesh"], kind="cfd", identity={"rpm": 1}),
+                               cfd_dir, ["c"], {"mesh": mrec["digest"]}, 1.0)
+                self.assertEqual(len(m.air_field_in(run)), found, status)
+
+
 class Resume(unittest.TestCase):
     def test_resume_checks_outputs_and_parameters_compare_as_typed_values(self):
         with tempfile.TemporaryDirectory() as d:
