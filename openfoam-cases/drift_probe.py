@@ -10,6 +10,10 @@ each run for a few dozen time steps, the largest Courant number per step recorde
   4 the same with the box's top and bottom made a skewed quadrilateral (0,0) (1,0) (1.25,1)
     (0.3,0.85) (x 0.1 m; skewed hexes, 28 deg non-orthogonal at most, checkMesh OK)
   5 pimpleFoam on the sheared box of 4 (the same lid, fluid and schemes)
+  7, 8 buoyantBoussinesqPimpleFoam (single phase: no MULES, no volume fraction; g = 0,
+    uniform T) on the box of 3 and on the sheared box of 4: like interFoam and driftFluxFoam
+    (and unlike pimpleFoam) it sets the cell velocity from the face fluxes,
+    U = HbyA + rAU fvc::reconstruct((phig - p_rghEqn.flux())/rAUf)
 
 Measured here (2026-12-17, the project's VM; the largest Courant numbers as the logs print
 them, one line per step after the solver's initial one): 1 stable (0, 0, 0.107, 0.057,
@@ -20,7 +24,12 @@ diverges on every non-orthogonal mesh within 1-9 steps -- pure carrier or sludge
 g = 0 or not, MRF on or off, laminar or k-epsilon, fixedFluxPressure or zeroGradient
 p_rgh, corrected / limited 0.33 / uncorrected laplacian with 0-2 non-orthogonal
 correctors, with or without momentum predictor, upwind or linearUpwind, dt from 1e-6 to
-1e-2 s, nu up to 1e-2 m2/s; at rest it stays at rest. pimpleFoam is stable on the
+1e-2 s, nu up to 1e-2 m2/s; at rest it stays at rest. Cases 7 / 8 (measured 2026-12-17):
+stable on the orthogonal box (Co 2.1e-6 ... 1.2e-5), diverging on the sheared one with
+the same Courant numbers as driftFluxFoam there (7.7e-5, 1.96, 1.2e9, 1.1e19): the
+defect is in the pressure-velocity algorithm these solvers share, not in any multiphase
+part. twoPhaseEulerFoam's own mixerVessel2D tutorial (by hand) also stops at its first
+step with a floating-point exception. pimpleFoam is stable on the
 hybridizer mesh with the limited laplacian and 2 correctors (it diverges there with
 corrected and none). So the divergence is not the air/particle density ratio, nor the
 MRF zone, nor the closed loop, nor the blades: it is these p_rgh solvers (interFoam and
@@ -158,7 +167,29 @@ runTimeModifiable no; adjustTimeStep no; maxCo 1; maxAlphaCo 1; maxDeltaT 1;""")
     lap = "laplacianSchemes { default Gauss linear limited corrected 0.33; }\n" \
           "snGradSchemes { default limited corrected 0.33; }\ninterpolationSchemes { default linear; }\n" \
           "ddtSchemes { default Euler; }\ngradSchemes { default Gauss linear; }\n"
-    if app == "pimpleFoam":
+    if app == "buoyantBoussinesqPimpleFoam":
+        # single phase, no MULES, no alpha: but, like interFoam and driftFluxFoam, it sets the
+        # cell velocity from the face fluxes (U = HbyA + rAU fvc::reconstruct(...)), where
+        # pimpleFoam takes U = HbyA - rAU grad(p)
+        w("0/p_rgh", "volScalarField", "dimensions [0 2 -2 0 0 0 0]; internalField uniform 0;\n"
+          "boundaryField { \".*\" { type fixedFluxPressure; value uniform 0; } }")
+        w("0/p", "volScalarField", "dimensions [0 2 -2 0 0 0 0]; internalField uniform 0;\n"
+          "boundaryField { \".*\" { type calculated; value uniform 0; } }")
+        w("0/T", "volScalarField", "dimensions [0 0 0 1 0 0 0]; internalField uniform 300;\n"
+          "boundaryField { \".*\" { type zeroGradient; } }")
+        w("0/alphat", "volScalarField", "dimensions [0 2 -1 0 0 0 0]; internalField uniform 0;\n"
+          "boundaryField { \".*\" { type calculated; value uniform 0; } }")
+        w("constant/g", "uniformDimensionedVectorField", "dimensions [0 1 -2 0 0 0 0]; value (0 0 0);")
+        w("constant/transportProperties", "dictionary",
+          "transportModel Newtonian; nu 1.5e-05; beta 3e-03; TRef 300; Pr 0.7; Prt 0.85;")
+        w("constant/turbulenceProperties", "dictionary", "simulationType laminar;")
+        w("system/fvSchemes", "dictionary", lap + "divSchemes { default none; div(phi,U) Gauss linearUpwind grad(U); "
+          "div(phi,T) Gauss upwind; div((nuEff*dev2(T(grad(U))))) Gauss linear; }")
+        w("system/fvSolution", "dictionary", "solvers { p_rgh { solver GAMG; smoother GaussSeidel; tolerance 1e-6; "
+          "relTol 0.05; } p_rghFinal { $p_rgh; relTol 0; } \"(U|T)\" { solver PBiCGStab; preconditioner DILU; "
+          "tolerance 1e-6; relTol 0; } \"(U|T)Final\" { $U; } }\nPIMPLE { momentumPredictor no; nCorrectors 3; "
+          "nNonOrthogonalCorrectors 2; pRefCell 0; pRefValue 0; }")
+    elif app == "pimpleFoam":
         w("0/p", "volScalarField", "dimensions [0 2 -2 0 0 0 0]; internalField uniform 0;\n"
           "boundaryField { \".*\" { type zeroGradient; } }")
         w("constant/transportProperties", "dictionary", "transportModel Newtonian; nu 1.5e-05;")
@@ -283,7 +314,9 @@ def main(argv=None):
     os.makedirs(a.out, exist_ok=True)
     cases = [dambreak(a.out, False, a.steps), dambreak(a.out, True, a.steps),
              lid_box(a.out, "driftFluxFoam", False, a.steps), lid_box(a.out, "driftFluxFoam", True, a.steps),
-             lid_box(a.out, "pimpleFoam", True, a.steps)]
+             lid_box(a.out, "pimpleFoam", True, a.steps),
+             lid_box(a.out, "buoyantBoussinesqPimpleFoam", False, a.steps),
+             lid_box(a.out, "buoyantBoussinesqPimpleFoam", True, a.steps)]
     if a.chamber:
         cases.append(castellated_chamber(a.out, a.chamber, a.chamber_steps))
     rows = []

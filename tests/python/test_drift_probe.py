@@ -1,7 +1,9 @@
 """The mixture route's known obstacle, kept measured (openfoam-cases/MIXTURE.md): Debian's
 OpenFOAM v1912 interFoam and driftFluxFoam diverge on non-orthogonal meshes (the shipped
 damBreak tutorial sheared by 14 deg; a sheared lid-driven box) while they run on the
-orthogonal originals and pimpleFoam runs on the sheared box. This test fails on the day an
+orthogonal originals and pimpleFoam runs on the sheared box; the single-phase
+buoyantBoussinesqPimpleFoam, which also rebuilds the cell velocity from the face fluxes,
+diverges there as driftFluxFoam does. This test fails on the day an
 installed OpenFOAM runs the sheared cases: then the drift-flux cases can be built on
 drycoat's meshes and MIXTURE.md must be rewritten."""
 import json
@@ -22,10 +24,11 @@ class DriftProbe(unittest.TestCase):
             self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
             rows = {x["case"]: x for x in json.load(open(os.path.join(out, "probe.json")))}
         print("\n" + r.stdout)
-        for case in ("damBreak", "lid-driftFluxFoam", "lid-pimpleFoam-sheared"):
+        for case in ("damBreak", "lid-driftFluxFoam", "lid-pimpleFoam-sheared", "lid-buoyantBoussinesqPimpleFoam"):
             self.assertEqual(rows[case]["verdict"], "stable", rows[case])
             self.assertLess(max(rows[case]["max_courant_per_step"]), 1.0)
-        for case in ("damBreak-sheared", "lid-driftFluxFoam-sheared"):
+        # the single-phase p_rgh solver too: the defect is not in the multiphase parts
+        for case in ("damBreak-sheared", "lid-driftFluxFoam-sheared", "lid-buoyantBoussinesqPimpleFoam-sheared"):
             self.assertTrue(rows[case]["checkMesh_ok"])
             self.assertGreater(rows[case]["non_orthogonality_max_deg"], 10)
             self.assertTrue(rows[case]["verdict"].startswith("DIVERGED"), rows[case])
