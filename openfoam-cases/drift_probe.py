@@ -167,6 +167,8 @@ runTimeModifiable no; adjustTimeStep no; maxCo 1; maxAlphaCo 1; maxDeltaT 1;""")
     lap = "laplacianSchemes { default Gauss linear limited corrected 0.33; }\n" \
           "snGradSchemes { default limited corrected 0.33; }\ninterpolationSchemes { default linear; }\n" \
           "ddtSchemes { default Euler; }\ngradSchemes { default Gauss linear; }\n"
+    # the same pressure-velocity loop for every solver compared on the box
+    pimple = "PIMPLE { momentumPredictor no; nCorrectors 3; nNonOrthogonalCorrectors 2; pRefCell 0; pRefValue 0; }"
     if app == "buoyantBoussinesqPimpleFoam":
         # single phase, no MULES, no alpha: but, like interFoam and driftFluxFoam, it sets the
         # cell velocity from the face fluxes (U = HbyA + rAU fvc::reconstruct(...)), where
@@ -187,8 +189,7 @@ runTimeModifiable no; adjustTimeStep no; maxCo 1; maxAlphaCo 1; maxDeltaT 1;""")
           "div(phi,T) Gauss upwind; div((nuEff*dev2(T(grad(U))))) Gauss linear; }")
         w("system/fvSolution", "dictionary", "solvers { p_rgh { solver GAMG; smoother GaussSeidel; tolerance 1e-6; "
           "relTol 0.05; } p_rghFinal { $p_rgh; relTol 0; } \"(U|T)\" { solver PBiCGStab; preconditioner DILU; "
-          "tolerance 1e-6; relTol 0; } \"(U|T)Final\" { $U; } }\nPIMPLE { momentumPredictor no; nCorrectors 3; "
-          "nNonOrthogonalCorrectors 2; pRefCell 0; pRefValue 0; }")
+          "tolerance 1e-6; relTol 0; } \"(U|T)Final\" { $U; } }\n" + pimple)
     elif app == "pimpleFoam":
         w("0/p", "volScalarField", "dimensions [0 2 -2 0 0 0 0]; internalField uniform 0;\n"
           "boundaryField { \".*\" { type zeroGradient; } }")
@@ -198,8 +199,7 @@ runTimeModifiable no; adjustTimeStep no; maxCo 1; maxAlphaCo 1; maxDeltaT 1;""")
           "div((nuEff*dev2(T(grad(U))))) Gauss linear; }")
         w("system/fvSolution", "dictionary", "solvers { p { solver GAMG; smoother GaussSeidel; tolerance 1e-6; "
           "relTol 0.05; } pFinal { $p; relTol 0; } \"(U|UFinal)\" { solver PBiCGStab; preconditioner DILU; "
-          "tolerance 1e-6; relTol 0; } }\nPIMPLE { momentumPredictor no; nCorrectors 3; nNonOrthogonalCorrectors 2; "
-          "pRefCell 0; pRefValue 0; }")
+          "tolerance 1e-6; relTol 0; } }\n" + pimple)
     else:
         drift_flux_fields(w, alpha=0.0, g_y=0.0, v0_y=0.0)
         w("system/fvSchemes", "dictionary", lap + """divSchemes { default none; div(rhoPhi,U) Gauss linearUpwind grad(U);
@@ -213,7 +213,7 @@ p_rgh { solver GAMG; tolerance 1e-6; relTol 0.05; smoother GaussSeidel; nCellsIn
 p_rghFinal { $p_rgh; relTol 0; }
 "(U|k|epsilon)" { solver PBiCGStab; preconditioner DILU; tolerance 1e-6; relTol 0.1; }
 "(U|k|epsilon)Final" { $U; relTol 0; } }
-PIMPLE { momentumPredictor no; nCorrectors 3; nNonOrthogonalCorrectors 2; pRefCell 0; pRefValue 0; }""")
+""" + pimple)
     run(case, "blockMesh", log="blockMesh")
     nonorth, ok = non_orthogonality(case)
     return case, nonorth, ok, app
