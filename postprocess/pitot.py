@@ -229,13 +229,20 @@ def plot(results, path):
     plt.close(fig)
 
 
+def latest_line_dir(case):
+    """The folder of the latest radial line samples (postProcessing/radialLines/<time>), or None."""
+    base = os.path.join(case, "postProcessing", "radialLines")
+    if not os.path.isdir(base) or not os.listdir(base):
+        return None
+    return os.path.join(base, max(os.listdir(base), key=float))
+
+
 def read_line(case, name):
     """Latest radial line sample: (distance, |U|) from postProcessing/radialLines."""
-    base = os.path.join(case, "postProcessing", "radialLines")
-    if not os.path.isdir(base):
+    d = latest_line_dir(case)
+    if d is None:
         return None
-    t = max(os.listdir(base), key=float)
-    path = os.path.join(base, t, f"{name}_U.csv")
+    path = os.path.join(d, f"{name}_U.csv")
     if not os.path.exists(path):
         return None
     dist, speed = [], []

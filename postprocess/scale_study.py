@@ -40,13 +40,6 @@ QUANTITIES = ("speed", "pressure", "intensity")
 LABELS = {"speed": "|U| / U_tip", "pressure": "p / U_tip²  (kinematic)", "intensity": "√(2k/3) / U_tip"}
 
 
-def latest_line_dir(case):
-    base = os.path.join(case, "postProcessing", "radialLines")
-    if not os.path.isdir(base):
-        raise SystemExit(f"scale_study: {case} has no radial line samples (postProcessing/radialLines)")
-    return os.path.join(base, max(os.listdir(base), key=float))
-
-
 def read_csv_columns(path):
     with open(path) as f:
         head = next(f).strip().split(",")
@@ -59,7 +52,9 @@ def normalised_profiles(case, tip_speed):
     sets function object leaves out points outside the mesh (inside a blade), so s/L is
     taken from the sample's own distance over the cut's full length."""
     rec = json.load(open(os.path.join(case, "drycoat-case.json")))
-    d = latest_line_dir(case)
+    d = pitot.latest_line_dir(case)
+    if d is None:
+        raise SystemExit(f"scale_study: {case} has no radial line samples (postProcessing/radialLines)")
     out = {}
     for cut in CUTS:
         a, b = rec["regions"]["radial_cuts"][cut]
@@ -69,22 +64,26 @@ def normalised_profiles(case, tip_speed):
         if u["distance"] != sc["distance"]:
             raise SystemExit(f"scale_study: {case}: the U and k/p samples of {cut} are at different points")
         out[cut] = {"s": [x / length for x in u["distance"]],
-                    "speed": [math.sqrt(x * x + y * y + z * z) / tip_speed
-                              for x, y, z in zip(u["U_0"], u["U_1"], u["U_2"])],
+                    "speed": [pitot.mag(v) / tip_speed for v in zip(u["U_0"], u["U_1"], u["U_2"])],
                     "pressure": [p / tip_speed ** 2 for p in sc["p"]],
                     "intensity": [math.sqrt(2 * max(k, 0.0) / 3) / tip_speed for k in sc["k"]]}
     return out
 
 
-def interp(xs, ys, x):
+def spacing(xs):
+    """The profile's sample spacing (the smallest step between samples)."""
+    return min((b - a for a, b in zip(xs, xs[1:]) if b > a), default=0.0)
+
+
+def interp(xs, ys, x, h=None):
     """Linear interpolation of the sampled profile at x; None outside its range or inside a
-    gap (two neighbouring samples more than 1.5 sample spacings apart: points the sets
-    function object left out because they lie in a solid, a blade)."""
+    gap (two neighbouring samples more than 1.5 sample spacings h apart: points the sets
+    function object left out because they lie in a solid, a blade). h: spacing(xs)."""
     if not xs or x < xs[0] or x > xs[-1]:
         return None
     if len(xs) == 1:
         return ys[0]
-    h = min(b - a for a, b in zip(xs, xs[1:]) if b > a)
+    h = spacing(xs) if h is None else h
     for i in range(1, len(xs)):
         if xs[i] >= x:
             if xs[i] - xs[i - 1] > 1.5 * h:
@@ -96,7 +95,8 @@ def interp(xs, ys, x):
 
 def departure(ref, other):
     """Largest and rms difference of other - ref at ref's sample positions where both exist."""
-    diffs = [v - r for x, r in zip(ref["s"], ref["q"]) if (v := interp(other["s"], other["q"], x)) is not None]
+    h = spacing(other["s"])
+    diffs = [v - r for x, r in zip(ref["s"], ref["q"]) if (v := interp(other["s"], other["q"], x, h)) is not None]
     if not diffs:
         return float("nan"), float("nan")
     return max(diffs, key=abs), math.sqrt(sum(d * d for d in diffs) / len(diffs))
