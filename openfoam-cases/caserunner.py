@@ -141,10 +141,10 @@ def complete_time(case, t, fields):
                else False for d in dirs for f in fields)
 
 
-def latest_restart_time(case, fields):
-    """The latest written time > 0 with all fields complete, or None."""
+def latest_restart_time(case, fields, initial_time=0.0):
+    """The latest written time > initial_time with all fields complete, or None."""
     for t in reversed(written_times(case)):
-        if float(t) > 0 and complete_time(case, t, fields):
+        if float(t) > initial_time * (1 + 1e-9) and complete_time(case, t, fields):
             return t
     return None
 
@@ -169,15 +169,16 @@ def set_start(case, start):
         f.write(txt)
 
 
-def run_solver(case, app, nprocs, restart_fields, monitor=None):
+def run_solver(case, app, nprocs, restart_fields, monitor=None, initial_time=0.0):
     """Decompose (fresh runs), run `app` (on nprocs ranks), reconstruct the latest time.
-    If the case holds a complete written time > 0, the solver continues from it
+    If the case holds a complete written time after its initial time (0, or the time a
+    case started from another's fields was given), the solver continues from it
     (startFrom latestTime) and logs to log.<app>.<n>. Returns (rc, solver wall s, restart
     time or None)."""
     # solver ranks a killed run left writing time folders into this case (an Open MPI rank
     # can outlive its mpirun): stopped before the case is resumed or cleared
     liggghts_run.stop_orphans(case, exes=(app, "orterun", "mpirun"), label="cfd")
-    start = latest_restart_time(case, restart_fields)
+    start = latest_restart_time(case, restart_fields, initial_time)
     set_start(case, start)
     logs = solver_logs(case, app)
     if start is None:

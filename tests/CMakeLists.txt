@@ -14,7 +14,7 @@ gtest_discover_tests(coupling_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS 
 set(DRYCOAT_PY /usr/bin/python3)
 set(DRYCOAT_PY_UNIT geometry postprocess allrun regression_runner orphans)
 set(DRYCOAT_PY_INTEGRATION liggghts_drag sector air_smoke paraview frame_fix contacts events_fixes chamber_dem
-    fix_restart drift_probe)
+    fix_restart drift_probe mixture)
 foreach(t ${DRYCOAT_PY_UNIT} ${DRYCOAT_PY_INTEGRATION})
   add_test(NAME python_${t}
            COMMAND ${DRYCOAT_PY} -m unittest -v test_${t}
@@ -27,7 +27,7 @@ endforeach()
 foreach(t ${DRYCOAT_PY_INTEGRATION})
   set_tests_properties(python_${t} PROPERTIES LABELS integration)
 endforeach()
-set_tests_properties(python_air_smoke PROPERTIES RUN_SERIAL TRUE)
+set_tests_properties(python_air_smoke python_mixture PROPERTIES RUN_SERIAL TRUE)
 # fix frame/rotating through LIGGGHTS (a lab-frame moving-mesh run among them, ~1 min)
 set_tests_properties(python_frame_fix PROPERTIES LABELS integration)
 # fixes contact/events and exit/zone through LIGGGHTS (some runs on 2 MPI ranks, ~1.5 min)

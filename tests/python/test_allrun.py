@@ -57,7 +57,7 @@ class Declarations(unittest.TestCase):
         with tempfile.TemporaryDirectory() as d:
             r = allrun("--list", runs=d)
         self.assertEqual(r.returncode, 0)
-        for s in ("air", "air-sweep", "air-gci", "air-scale", "chamber-air", "sector", "sector-fcrit", "sector-dt"):
+        for s in ("air", "air-sweep", "air-gci", "air-scale", "air-mixture", "chamber-air", "sector", "sector-fcrit", "sector-dt"):
             self.assertRegex(r.stdout, rf"(?m)^{s}\s+\S")
 
 
@@ -82,6 +82,11 @@ class BadInput(unittest.TestCase):
         ("air-scale", "scales=1,1", "each scale once"), ("air-scale", "rpm=5000", "no parameter 'rpm'"),
         ("air-scale", "scale=2", "no parameter 'scale'"), ("air-scale", "rpm_1x=50", "rpm_1x"),
         ("air-scale", "scales=1,1.0000001", "each scale once"), ("air-scale", "baseline=maybe", "baseline"),
+        ("air-mixture", "fractions=0.01,0.03", "one fraction must be 0"), ("air-mixture", "fractions=0,0.5", "fractions"),
+        ("air-mixture", "fractions=0,0.01,0.0100000001", "each fraction once"),
+        ("air-mixture", "t_avg=0.03", "t_avg=0.03"), ("air-mixture", "write_dt=0.03", "write_dt=0.03"),
+        ("air-mixture", "cells_per_radius=5", "cells_per_radius"), ("air-mixture", "alpha=0.01", "no parameter 'alpha'"),
+        ("air-mixture", "d_p=1", "d_p"), ("air-mixture", "max_co=50", "max_co"),
     )
 
     def test_refused_before_any_work_naming_the_parameter(self):
