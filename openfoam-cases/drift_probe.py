@@ -61,6 +61,9 @@ import shutil
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import castellated  # noqa: E402  (the castellated mesh's dictionaries)
+
 EXAMPLES = "/usr/share/doc/openfoam-examples/examples"
 DAMBREAK = os.path.join(EXAMPLES, "multiphase/interFoam/laminar/damBreak/damBreak")
 ENV = dict(os.environ, WM_PROJECT_DIR="/usr/share/openfoam")
@@ -223,40 +226,12 @@ def castellated_chamber(out, mesh_dir, steps):
     """Case 6 (module docstring): a castellated hex mesh of the hybridizer from its STL walls,
     driftFluxFoam with MRF, particles and gravity."""
     geo = json.load(open(os.path.join(mesh_dir, "geometry.json")))
-    reg, sc = geo["regions"], geo["scaled"]
     case = os.path.join(out, "chamber-castellated-driftFluxFoam")
-    for d in ("0", "constant/triSurface", "system"):
-        os.makedirs(os.path.join(case, d))
-    for f in ("chamber.stl", "rotor.stl"):
-        shutil.copy(os.path.join(mesh_dir, f), os.path.join(case, "constant/triSurface", f))
+    os.makedirs(os.path.join(case, "0"))
+    castellated.write_dicts(case, geo, 25)        # 4 mm cubes at scale 1, the mixture cases' mesh
+    castellated.copy_surfaces(mesh_dir, case)
     w = lambda rel, cls, body: open(os.path.join(case, rel), "w").write(  # noqa: E731
         HEADER.format(cls=cls, obj=os.path.basename(rel)) + body + "\n")
-    x0, x1, y0, y1, z0, z1 = reg["dem_box"]
-    h = 0.04 * sc["casing_radius"]                  # 4 mm at scale 1
-    n = [max(1, int(round((b - a) / h))) for a, b in ((x0, x1), (y0, y1), (z0, z1))]
-    w("system/blockMeshDict", "dictionary", f"""convertToMeters 1;
-vertices ( ({x0} {y0} {z0}) ({x1} {y0} {z0}) ({x1} {y1} {z0}) ({x0} {y1} {z0})
-           ({x0} {y0} {z1}) ({x1} {y0} {z1}) ({x1} {y1} {z1}) ({x0} {y1} {z1}) );
-blocks ( hex (0 1 2 3 4 5 6 7) ({n[0]} {n[1]} {n[2]}) simpleGrading (1 1 1) );
-boundary ( outside {{ type patch; faces ( (0 3 2 1) (4 5 6 7) (0 4 7 3) (1 2 6 5) (0 1 5 4) (3 7 6 2) ); }} );""")
-    zt = sc["chamber_depth"] - sc["zone_front_gap"]
-    inside = reg["probes"]["chamber_centre"]
-    w("system/snappyHexMeshDict", "dictionary", f"""castellatedMesh true; snap false; addLayers false;
-geometry {{ chamber.stl {{ type triSurfaceMesh; name chamber; }} rotor.stl {{ type triSurfaceMesh; name rotor; }}
-    zone {{ type searchableCylinder; point1 (0 0 {-0.001 * sc["casing_radius"]}); point2 (0 0 {zt}); radius {sc["zone_radius"]}; }} }}
-castellatedMeshControls {{ maxLocalCells 2000000; maxGlobalCells 4000000; minRefinementCells 0; maxLoadUnbalance 0.1;
-    nCellsBetweenLevels 2; features (); resolveFeatureAngle 30; refinementRegions {{}}; allowFreeStandingZoneFaces true;
-    refinementSurfaces {{ chamber {{ level (1 1); patchInfo {{ type wall; }} }} rotor {{ level (1 1); patchInfo {{ type wall; }} }}
-        zone {{ level (0 0); faceZone rotor_zone; cellZone rotor_zone; cellZoneInside inside; }} }}
-    locationInMesh ({inside[0]} {inside[1]} {inside[2]}); }}
-snapControls {{ nSmoothPatch 3; tolerance 2.0; nSolveIter 30; nRelaxIter 5; }}
-addLayersControls {{ relativeSizes true; layers {{}} expansionRatio 1.0; finalLayerThickness 0.3; minThickness 0.1;
-    nGrow 0; featureAngle 60; nRelaxIter 3; nSmoothSurfaceNormals 1; nSmoothNormals 3; nSmoothThickness 10;
-    maxFaceThicknessRatio 0.5; maxThicknessToMedialRatio 0.3; minMedianAxisAngle 90; nBufferCellsNoExtrude 0; nLayerIter 50; }}
-meshQualityControls {{ maxNonOrtho 65; maxBoundarySkewness 20; maxInternalSkewness 4; maxConcave 80; minVol 1e-13;
-    minTetQuality 1e-15; minArea -1; minTwist 0.02; minDeterminant 0.001; minFaceWeight 0.05; minVolRatio 0.01;
-    minTriangleTwist -1; nSmoothScale 4; errorReduction 0.75; }}
-mergeTolerance 1e-6;""")
     tau = 2330 * (20e-6) ** 2 / (18 * 1.8e-5)        # Stokes relaxation time of a 20 um silicon particle
     w("system/controlDict", "dictionary", f"""application driftFluxFoam; startFrom startTime; startTime 0; stopAt endTime;
 endTime {steps * 2e-5:g}; deltaT 2e-5; writeControl timeStep; writeInterval 100000; purgeWrite 0;
