@@ -284,13 +284,15 @@ def monitor(case, t_end):
         if not steps["t"]:
             caserunner.progress(f"{APP}: starting")
             return
-        t = steps["t"][-1]
+        done = [i for i, a in enumerate(steps["alpha_max"]) if math.isfinite(a)]   # the last step may be mid-way
+        i = done[-1] if done else -1
+        t = steps["t"][i]
         if state["t_first"] is None:
             state["t_first"] = t
         rate = (t - state["t_first"]) / max(time.time() - t0, 1e-9)
         left = (t_end - t) / rate if rate > 0 else float("nan")
-        caserunner.progress(f"{APP}: t = {t:.6g} of {t_end:g} s, Co max {steps['co_max'][-1]:.3g}, alpha in "
-                            f"[{steps['alpha_min'][-1]:.6g}, {steps['alpha_max'][-1]:.6g}]; about {left:.0f} s left")
+        caserunner.progress(f"{APP}: t = {t:.6g} of {t_end:g} s, Co max {steps['co_max'][i]:.3g}, alpha in "
+                            f"[{steps['alpha_min'][i]:.6g}, {steps['alpha_max'][i]:.6g}]; about {left:.0f} s left")
     return mon
 
 
