@@ -152,20 +152,32 @@ def summarise(c):
     return s
 
 
-def profiles(c):
-    rec = c["rec"]
-    tip = rec["tip_speed_m_per_s"]
+def read_cut(c, cut):
+    """The latest radial-line samples of a mixture case along `cut`: (cut length, the vector
+    columns (U, UMean), the scalar columns (alpha, k, p and their means)), both sampled at the
+    same points."""
     d = pitot.latest_line_dir(c["case"])
+    if d is None:
+        raise SystemExit(f"mixture_study: {c['case']} has no radial line samples (postProcessing/radialLines)")
+    a, b = c["rec"]["regions"]["radial_cuts"][cut]
+    u = read_csv_columns(os.path.join(d, f"{cut}_U_UMean.csv"))
+    sc = read_csv_columns(os.path.join(d, f"{cut}_alpha.particles_alpha.particlesMean_k_kMean_p_pMean.csv"))
+    if u["distance"] != sc["distance"]:
+        raise SystemExit(f"mixture_study: {c['case']}: the vector and scalar samples of {cut} differ in position")
+    return math.dist(a, b), u, sc
+
+
+def mean_speed(u):
+    return [pitot.mag(v) for v in zip(u["UMean_0"], u["UMean_1"], u["UMean_2"])]
+
+
+def profiles(c):
+    tip = c["rec"]["tip_speed_m_per_s"]
+    a0 = c["rec"]["mixture"]["alpha"]
     out = {}
     for cut in CUTS:
-        a, b = rec["regions"]["radial_cuts"][cut]
-        length = math.dist(a, b)
-        u = read_csv_columns(os.path.join(d, f"{cut}_U_UMean.csv"))
-        sc = read_csv_columns(os.path.join(d, f"{cut}_alpha.particles_alpha.particlesMean_k_kMean_p_pMean.csv"))
-        a0 = rec["mixture"]["alpha"]
-        out[cut] = {"s": [x / length for x in u["distance"]],
-                    "speed": [pitot.mag(v) / tip for v in zip(u["UMean_0"], u["UMean_1"], u["UMean_2"])],
-                    "s_scalar": [x / length for x in sc["distance"]],
+        length, u, sc = read_cut(c, cut)
+        out[cut] = {"s": [x / length for x in u["distance"]], "speed": [x / tip for x in mean_speed(u)],
                     "p_kPa": [x / 1e3 for x in sc["pMean"]],
                     "alpha_rel": [x / a0 for x in sc["alpha.particlesMean"]] if a0 > 0 else None}
     return out
@@ -233,9 +245,9 @@ def plot(cases, profs, out):
         lab = f"α = {c['alpha']:g}" + (" (air alone)" if c["alpha"] == 0 else "")
         for i, cut in enumerate(CUTS):
             ax[i][0].plot(pr[cut]["s"], pr[cut]["speed"], label=lab)
-            ax[i][1].plot(pr[cut]["s_scalar"], pr[cut]["p_kPa"], label=lab)
+            ax[i][1].plot(pr[cut]["s"], pr[cut]["p_kPa"], label=lab)
             if pr[cut]["alpha_rel"]:
-                ax[i][2].plot(pr[cut]["s_scalar"], pr[cut]["alpha_rel"], label=lab)
+                ax[i][2].plot(pr[cut]["s"], pr[cut]["alpha_rel"], label=lab)
     for i, cut in enumerate(CUTS):
         for j, yl in enumerate(("|UMean| / U_tip", "pMean (kPa)", "alphaMean / α at the start")):
             ax[i][j].set_xlabel(f"s / L along {cut}")
