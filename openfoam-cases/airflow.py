@@ -6,8 +6,12 @@ Steps (each writes log.<app> in the case folder):
   simpleFoam (mpirun when nprocs > 1) -> reconstructPar -> foamToVTK + case.foam
 then the convergence check: the SIMPLE residual targets (residualControl) must be
 reached with the probe speeds steady (largest change of a probe speed over the last
-20 % of the iterations, relative to the fastest probe, below `probe_tol`), or, failing that, every initial residual must have
-fallen by 2.5 decades with the probes steady to a fifth of `probe_tol`. A NaN, a floating-point exception or a residual blow-up is
+20 % of the iterations, relative to the fastest probe, below `probe_tol`), or the probes
+must have settled (the probe-stop rule, `probe_stop`: their range over the last max(150,
+30 %) iterations below probe_stop x the fastest, every initial residual 2.5 decades down;
+the runner stops the solver when it holds: stopAt writeNow), or, failing both, every
+initial residual must have fallen by 2.5 decades with the probes steady to a fifth of
+`probe_tol`. A NaN, a floating-point exception or a residual blow-up is
 reported as divergence. The verdict goes to convergence.json; a run that diverged or
 did not converge exits with status 3.
 
@@ -34,6 +38,11 @@ import hybridizer  # noqa: E402  (the scale parameter's range)
 TEMPLATE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "hybridizer-mrf")
 CORES = os.cpu_count() or 1
 
+# relaxation of each pressure-velocity algorithm: (consistent, p field factor, U/k/epsilon equation factor).
+# SIMPLEC's usual U 0.9 stalls on the coarse tet mesh at 5000 rpm (initial residuals 0.05-0.1 and the
+# probes swinging 17 % after 600 iterations, measured 2026-12-17): 0.7 as SIMPLE's
+ALGORITHMS = {"simple": ("no", 0.3, 0.7), "simplec": ("yes", 1.0, 0.7)}
+
 # The air stage owns rpm, air density and viscosity: it writes them into the case
 # (MRFProperties omega, transportProperties nu and rho), where the drag fix and the DEM
 # rotor read them; nothing downstream takes them as parameters of its own.
@@ -46,6 +55,12 @@ PARAMS = ParamSet("cfd", [
     Param("tol_p", 2e-3, "-", "initial-residual target of p (residualControl)", (1e-12, 1e-1)),
     Param("tol_U", 2e-4, "-", "initial-residual target of U, k and epsilon", (1e-12, 1e-1)),
     Param("probe_tol", 0.01, "-", "allowed relative probe drift over the last 20 % of iterations", (1e-6, 0.5)),
+    Param("probe_stop", 0.005, "-", "stop a run whose probe speeds ranged less than this fraction of the fastest "
+          "probe over the last max(150, 30 %) iterations, every initial residual down 2.5 decades (0: run to the "
+          "residual targets or max_iter)", (0.0, 0.1)),
+    Param("algorithm", "simple", "-", "pressure-velocity coupling: simple (p relaxed 0.3, U, k, epsilon 0.7) or "
+          "simplec (consistent SIMPLE, the thesis' own code's: p unrelaxed, U, k, epsilon 0.7)",
+          choices=tuple(ALGORITHMS)),
     Param("nu_air", 1.5e-5, "m2/s", "kinematic viscosity of the air (20 C)", (1e-7, 1e-3)),
     Param("rho_air", 1.2, "kg/m3", "density of the air (20 C); for the drag and pressures in Pa", (0.01, 100.0)),
 ])
@@ -118,6 +133,8 @@ def fill_template(case, p, geo):
         "OMEGA": f"{omega(p['rpm']):.15g}", "RPM": f"{p['rpm']:g}", "NPROCS": str(p["nprocs"]),
         "MAX_ITER": str(p["max_iter"]), "TOL_P": f"{p['tol_p']:g}", "TOL_U": f"{p['tol_U']:g}",
         "WRITE_EVERY": str(p["write_every"]),
+        "CONSISTENT": ALGORITHMS[p["algorithm"]][0], "RELAX_P": f"{ALGORITHMS[p['algorithm']][1]:g}",
+        "RELAX_U": f"{ALGORITHMS[p['algorithm']][2]:g}",
         "PREF_POINT": "(%.6g %.6g %.6g)" % tuple(pref),
         "PROBES": "\n".join(f"            ({x:.6g} {y:.6g} {z:.6g})  // {n}" for n, (x, y, z) in probe_points(geo)),
         "LINES": line_sets(geo),
@@ -184,6 +201,49 @@ parse_residuals = caserunner.parse_residuals
 read_probes = caserunner.read_probes
 
 
+STOP_WINDOW_MIN, STOP_WINDOW_FRACTION, STOP_DECADES = 150, 0.3, 2.5
+
+
+def probes_settled(speeds, res, tol):
+    """The probe-stop rule at the last iteration: over the last max(150, 0.3 n) iterations
+    every probe speed ranged by less than tol x the fastest probe's latest speed, and every
+    equation's initial residual is below 10^-2.5 x the largest of its first five. Measured
+    on the runs of 2026-12 (tests/bench/history.md): where the residual targets are never
+    reached (a plateau: 10000-15000 rpm, the scaled devices) it stops at 20-31 % of the
+    2000 iterations with the probes within 0.2 % (of the fastest) of the 2000th's."""
+    n = len(speeds)
+    w = max(STOP_WINDOW_MIN, int(STOP_WINDOW_FRACTION * n))
+    if tol <= 0 or n <= w or not res:
+        return False
+    win = speeds[n - 1 - w:]
+    fast = max(max(speeds[-1]), 1e-12)
+    spread = max(max(x[k] for x in win) - min(x[k] for x in win) for k in range(len(speeds[-1]))) / fast
+    return spread < tol and all(v[-1] < 10 ** -STOP_DECADES * max(v[:5]) for v in res.values() if v)
+
+
+def stop_monitor(case, p, progress_monitor):
+    """The progress monitor, and request_stop once the probe-stop rule holds."""
+    state = {"asked": False}
+
+    def mon(log):
+        progress_monitor(log)
+        if state["asked"] or p["probe_stop"] <= 0:
+            return
+        try:
+            res, _ = parse_residuals(open(log, errors="replace").read())
+            _, U = read_probes(case)
+        except (OSError, ValueError, IndexError):
+            return
+        speeds = [[math.sqrt(sum(c * c for c in u)) for u in row] for row in U]
+        if probes_settled(speeds, res, p["probe_stop"]):
+            caserunner.progress(f"simpleFoam: probes settled at iteration {len(speeds)} (range < {p['probe_stop']:g} "
+                                f"of the fastest over the last max({STOP_WINDOW_MIN}, "
+                                f"{STOP_WINDOW_FRACTION:.0%}) iterations): stopping")
+            caserunner.request_stop(case)
+            state["asked"] = True
+    return mon
+
+
 def analyse(case, p, names, tip_speed):
     text = caserunner.read_logs(case, "simpleFoam")
     res, _ = parse_residuals(text)
@@ -218,6 +278,10 @@ def analyse(case, p, names, tip_speed):
         verdict.update(status="diverged", reason="residuals or probe speeds grew without bound")
     elif reached and drift < p["probe_tol"]:
         verdict.update(status="converged", reason="residual targets reached and probes steady")
+    elif probes_settled(speeds, res, p["probe_stop"]):
+        verdict.update(status="converged", reason=f"probes settled (range < {p['probe_stop']:g} of the fastest over the "
+                       f"last max({STOP_WINDOW_MIN}, {STOP_WINDOW_FRACTION:.0%}) iterations) and residuals "
+                       f">= {STOP_DECADES:g} decades down")
     elif drift < 0.2 * p["probe_tol"] and all(final[f] < 10 ** -2.5 * first[f] for f in final):
         # steady RANS on tets often ends on a residual plateau (small unsteadiness near
         # the blade edges) just above the targets: accepted only if every residual fell
@@ -269,7 +333,7 @@ def main(argv=None):
         fill_template(case, p, geo)
         write_case_record(case, p, geo, a.mesh)
     n = p["nprocs"]
-    mon = caserunner.monitor_steady("simpleFoam", p["max_iter"], case=case)
+    mon = stop_monitor(case, p, caserunner.monitor_steady("simpleFoam", p["max_iter"], case=case))
     try:
         if fresh:
             caserunner.import_gmsh(case, os.path.join(a.mesh, "hybridizer.msh"), WALLS, ZONES)

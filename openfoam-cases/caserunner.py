@@ -169,6 +169,27 @@ def set_start(case, start):
         f.write(txt)
 
 
+def request_stop(case):
+    """Ask the running solver to write its current time and stop (stopAt writeNow in
+    system/controlDict; the case's controlDict must have runTimeModifiable true, and the
+    solver reads it again before its next iteration)."""
+    path = os.path.join(case, "system", "controlDict")
+    txt = open(path).read()
+    new = re.sub(r"(?m)^stopAt\s+\S+;", "stopAt          writeNow;", txt)
+    if new != txt:
+        tmp = path + ".tmp"
+        with open(tmp, "w") as f:
+            f.write(new)
+        os.replace(tmp, path)
+
+
+def clear_stop(case):
+    path = os.path.join(case, "system", "controlDict")
+    txt = open(path).read()
+    with open(path, "w") as f:
+        f.write(re.sub(r"(?m)^stopAt\s+writeNow;", "stopAt          endTime;", txt))
+
+
 def run_solver(case, app, nprocs, restart_fields, monitor=None, initial_time=0.0):
     """Decompose (fresh runs), run `app` (on nprocs ranks), reconstruct the latest time.
     If the case holds a complete written time after its initial time (0, or the time a
@@ -180,6 +201,7 @@ def run_solver(case, app, nprocs, restart_fields, monitor=None, initial_time=0.0
     liggghts_run.stop_orphans(case, exes=(app, "orterun", "mpirun"), label="cfd")
     start = latest_restart_time(case, restart_fields, initial_time)
     set_start(case, start)
+    clear_stop(case)          # a run stopped by request_stop continues to its end time when rerun
     logs = solver_logs(case, app)
     if start is None:
         for d in os.listdir(case):

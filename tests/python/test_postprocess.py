@@ -129,6 +129,26 @@ ExecutionTime = 0.9 s  ClockTime = 1 s
         self.assertTrue(math.isnan(res["p"][1]))
         self.assertEqual(times, [0.5, 0.9])
 
+    def test_probe_stop_rule_on_a_decaying_history(self):
+        # probe speeds 10 + 5 exp(-i/50): over the window [n-w, n] (w = max(150, 0.3 n)) the
+        # range is 5 (exp(-(n-w)/50) - exp(-n/50)); with tol 0.005 of the fastest (~10) the rule
+        # first holds at the smallest n with that range < 0.05 x 10: 5 (1 - e^-3) e^(-(n-151)/50) < 0.05,
+        # n = 379 (w = 150 up to n = 500).
+        def speeds(n):
+            return [[10 + 5 * math.exp(-i / 50), 3.0] for i in range(n)]
+        res = {"Ux": [1.0] * 5 + [1e-3] * 995}
+        first = next(n for n in range(151, 1000) if airflow.probes_settled(speeds(n), res, 0.005))
+        expect = next(n for n in range(151, 1000) if 5 * (math.exp(-(n - 1 - 150) / 50) - math.exp(-(n - 1) / 50))
+                      < 0.005 * (10 + 5 * math.exp(-(n - 1) / 50)))
+        self.assertEqual(first, expect)
+        self.assertEqual(first, 379)
+        # residuals only 2 decades down: not settled; probe_stop 0: never
+        self.assertFalse(airflow.probes_settled(speeds(600), {"Ux": [1.0] * 5 + [1e-2] * 595}, 0.005))
+        self.assertFalse(airflow.probes_settled(speeds(600), res, 0.0))
+        # a slow drift of 1 % per 100 iterations never settles at 0.5 %
+        drift = [[10 * (1 + 1e-4 * i)] for i in range(2000)]
+        self.assertFalse(airflow.probes_settled(drift, res, 0.005))
+
     def test_parameters_refused_with_range(self):
         with self.assertRaises(airflow.ParamError) as cm:
             airflow.parse_params(["rpm=-5"])
