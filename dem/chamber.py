@@ -289,6 +289,21 @@ def read_json(path, what):
         raise ParamError(f"{path}: not a JSON record ({e}); {what}")
 
 
+def check_field_finished(case):
+    """A converged single-phase field (convergence.json) or a statistically steady mixture
+    field (mixture.json, openfoam-cases/mixture.py: the particles feel the mixture velocity
+    U of its last written time, with the air's rho and mu); anything else is refused."""
+    conv_path, mix_path = os.path.join(case, "convergence.json"), os.path.join(case, "mixture.json")
+    if os.path.exists(conv_path):
+        status, want = read_json(conv_path, "the air stage writes it").get("status"), "converged"
+    elif os.path.exists(mix_path):
+        status, want = read_json(mix_path, "the mixture stage writes it").get("status"), "steady"
+    else:
+        raise ParamError(f"{conv_path} is missing: the air field {case} has not finished")
+    if status != want:
+        raise ParamError(f"the air field {case} is {status}: refusing to couple to it")
+
+
 def field_of(case, mesh):
     """The air field's own quantities, and a refusal if it was made on other walls."""
     import airflow
@@ -316,12 +331,7 @@ def main(argv=None):
     a = ap.parse_args(argv)
     try:
         p = parse_params(a.params)
-        conv_path = os.path.join(a.case, "convergence.json")
-        if not os.path.exists(conv_path):
-            raise ParamError(f"{conv_path} is missing: the air field {a.case} has not finished")
-        conv = read_json(conv_path, "the air stage writes it")
-        if conv.get("status") != "converged":
-            raise ParamError(f"the air field {a.case} is {conv.get('status')}: refusing to couple to it")
+        check_field_finished(a.case)
         geo, air = field_of(a.case, a.mesh)
         reg = geo["regions"]
         tip = abs(air["omega"]) * geo["scaled"]["blade_tip_radius"]

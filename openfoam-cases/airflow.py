@@ -167,13 +167,31 @@ def write_case_record(case, p, geo, mesh_dir):
         json.dump(rec, f, indent=1)
 
 
-def read_foam_entry(path, key):
-    """Value text of a top-level `key value;` entry of an OpenFOAM dictionary."""
-    text = re.sub(r"//.*", "", open(path).read())
+def foam_entry(text, key, path):
+    """Value text of the first `key value;` entry of a dictionary's text (comments removed)."""
     m = re.search(r"(?m)^\s*" + re.escape(key) + r"\s+([^;]+);", text)
     if not m:
         raise caserunner.FoamError(f"{path}: no entry '{key}'")
     return m.group(1).strip()
+
+
+def read_foam_entry(path, key):
+    """Value text of a top-level `key value;` entry of an OpenFOAM dictionary."""
+    return foam_entry(re.sub(r"//.*", "", open(path).read()), key, path)
+
+
+def air_block(tp):
+    """The text of transportProperties that holds the air's nu and rho: the whole file for
+    the single-phase case; for a two-phase (drift-flux) case, `phases (dispersed continuous);`,
+    the continuous phase's sub-dictionary (the air, whose rho and mu the drag takes)."""
+    text = re.sub(r"(?s)/\*.*?\*/", "", re.sub(r"//.*", "", open(tp).read()))
+    m = re.search(r"(?m)^\s*phases\s*\(\s*(\w+)\s+(\w+)\s*\)\s*;", text)
+    if not m:
+        return text
+    b = re.search(r"(?m)^\s*" + re.escape(m.group(2)) + r"\s*\{([^{}]*)\}", text)
+    if not b:
+        raise caserunner.FoamError(f"{tp}: phases ({m.group(1)} {m.group(2)}) but no '{m.group(2)}' sub-dictionary")
+    return b.group(1)
 
 
 def case_air(case):
@@ -189,8 +207,9 @@ def case_air(case):
     w = float(read_foam_entry(mrf, "omega").split()[-1])
     n = math.sqrt(sum(a * a for a in axis))
     w_z = w * axis[2] / n          # the signed rate about +z
-    nu = float(read_foam_entry(tp, "nu").split()[-1])
-    rho = float(read_foam_entry(tp, "rho").split()[-1])
+    text = air_block(tp)
+    nu = float(foam_entry(text, "nu", tp).split()[-1])
+    rho = float(foam_entry(text, "rho", tp).split()[-1])
     return {"omega": w_z, "rpm": w_z * 60 / (2 * math.pi), "nu": nu, "rho": rho, "mu": rho * nu}
 
 

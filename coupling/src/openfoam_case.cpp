@@ -14,6 +14,8 @@
 #include <vtkSmartPointer.h>
 #include <vtkUnstructuredGrid.h>
 
+#include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <cstring>
@@ -108,8 +110,38 @@ MrfZone parse_mrf_properties(const std::string& text, std::string* zone_name) {
   return z;
 }
 
+// The continuous phase's sub-dictionary of a two-phase (drift-flux) transportProperties,
+// "phases (dispersed continuous);" -> the text between the braces of "continuous { ... }";
+// the whole text for a single-phase file (no phases entry).
+static std::string continuous_phase(const std::string& t) {
+  std::string v;
+  if (!entry(t, "phases", v)) return t;
+  for (auto& c : v)
+    if (c == '(' || c == ')') c = ' ';
+  std::istringstream in(v);
+  std::string dispersed, continuous;
+  if (!(in >> dispersed >> continuous)) throw std::runtime_error("transportProperties: cannot read phases '" + v + "'");
+  size_t p = 0;
+  while ((p = t.find(continuous, p)) != std::string::npos) {
+    const bool left = p == 0 || std::isspace(static_cast<unsigned char>(t[p - 1]));
+    size_t q = p + continuous.size();
+    while (q < t.size() && std::isspace(static_cast<unsigned char>(t[q]))) ++q;
+    if (left && q < t.size() && t[q] == '{') {
+      int depth = 0;
+      for (size_t e = q; e < t.size(); ++e) {
+        depth += t[e] == '{' ? 1 : t[e] == '}' ? -1 : 0;
+        if (depth == 0) return t.substr(q + 1, e - q - 1);
+      }
+      break;
+    }
+    p += continuous.size();
+  }
+  throw std::runtime_error("transportProperties: phases (" + dispersed + " " + continuous + ") but no '" + continuous +
+                           "' sub-dictionary");
+}
+
 bool parse_transport_properties(const std::string& text, Gas* gas) {
-  const std::string t = strip_comments(text);
+  const std::string t = continuous_phase(strip_comments(text));
   std::string v_rho, v_nu;
   if (!entry(t, "rho", v_rho) || !entry(t, "nu", v_nu)) return false;
   // the value is the last word: "1.2" or "[1 -3 0 0 0 0 0] 1.2" (with dimensions)
@@ -243,8 +275,15 @@ OpenFoamField read_openfoam_case(const std::string& case_dir, double time) {
     } else {
       cell->Triangulate(0, ids, pts);   // ids: global point ids, 4 per tet
       for (vtkIdType k = 0; k + 3 < ids->GetNumberOfIds(); k += 4) {
-        m.tets.push_back({static_cast<int>(ids->GetId(k)), static_cast<int>(ids->GetId(k + 1)),
-                          static_cast<int>(ids->GetId(k + 2)), static_cast<int>(ids->GetId(k + 3))});
+        const std::array<int, 4> t{static_cast<int>(ids->GetId(k)), static_cast<int>(ids->GetId(k + 1)),
+                                   static_cast<int>(ids->GetId(k + 2)), static_cast<int>(ids->GetId(k + 3))};
+        // a split hex of a castellated mesh (a refinement interface: points in the middle of
+        // its faces) triangulates into some flat tets of four coplanar points; they hold no
+        // volume and are left out (a point on them lies in a neighbouring tet)
+        const Vec3 p0 = m.points[t[0]], a = m.points[t[1]] - p0, b = m.points[t[2]] - p0, e = m.points[t[3]] - p0;
+        const double l = std::max({norm(a), norm(b), norm(e)});
+        if (std::abs(dot(a, cross(b, e))) <= 1e-9 * l * l * l) continue;
+        m.tets.push_back(t);
         m.tet_cell.push_back(static_cast<int>(c));
       }
     }

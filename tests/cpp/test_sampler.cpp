@@ -260,4 +260,14 @@ TEST(OpenFoamParsers, TransportPropertiesGiveRhoAndMu) {
   ASSERT_TRUE(parse_transport_properties("nu [0 2 -1 0 0 0 0] 1e-6 ;\nrho [1 -3 0 0 0 0 0] 1000\t;\n", &g));
   EXPECT_NEAR(g.mu, 1e-3, 1e-15);
   EXPECT_FALSE(parse_transport_properties("transportModel Newtonian;\nnu 1.5e-05;\n", &g));
+  // a drift-flux mixture (driftFluxFoam): the continuous phase's (the air's) rho and nu, not the
+  // particles' rho that comes first in the file
+  const std::string drift =
+      "phases (particles air);\nparticles\n{\n    transportModel  plastic;\n    \"(plastic|BinghamPlastic)Coeffs\"\n"
+      "    {\n        coeff 0; exponent 1; muMax 1;\n    }\n    rho         2330;\n}\nair\n{\n    transportModel  Newtonian;\n"
+      "    nu              1.5e-05;   // m2/s\n    rho             1.2;\n}\nrelativeVelocityModel simple;\n";
+  ASSERT_TRUE(parse_transport_properties(drift, &g));
+  EXPECT_DOUBLE_EQ(g.rho, 1.2);
+  EXPECT_NEAR(g.mu, 1.8e-5, 1e-18);
+  EXPECT_THROW(parse_transport_properties("phases (particles gas);\nparticles { rho 2330; }\n", &g), std::runtime_error);
 }

@@ -38,7 +38,9 @@ class MixtureSmoke(unittest.TestCase):
         assert r.returncode == 0, r.stderr
         cls.cast = run(CAST, "--mesh", t("mesh"), "--out", t("cmesh"), "cells_per_radius=15")
         assert cls.cast.returncode == 0, cls.cast.stdout + cls.cast.stderr
+        # steady_tol 0.5: a run of a few dozen steps is judged for stability and mass, not steadiness
         common = ["--cmesh", t("cmesh"), "--mesh", t("mesh"), "--keep-unsteady", "write_dt=0.0004", "t_avg=0.0004",
+                  "steady_tol=0.5",
                   "nprocs=2"]
         cls.spin = run(MIX, "--case", t("spin"), *common, "alpha=0", "t_end=0.0008")
         cls.air = run(MIX, "--case", t("air"), "--init", t("spin"), *common, "alpha=0", "t_end=0.0016")
@@ -90,6 +92,31 @@ class MixtureSmoke(unittest.TestCase):
         for f in ("mixture_table.csv", "mixture.md", "profiles.png", "probes.png"):
             self.assertGreater(os.path.getsize(os.path.join(out, f)), 100, f)
         self.assertIn("| 0.1 | 234.1 |", open(os.path.join(out, "mixture.md")).read())
+
+    def test_particles_take_the_mixture_velocity_with_the_air_properties(self):
+        # the DEM chamber scene's input on the mixture case: fix air/drag reads the castellated
+        # field and the air's (continuous phase's) rho and mu, not the particles' rho that comes
+        # first in the two-phase transportProperties; light particles released at rest in the
+        # gap in front of the blades swirl with the mixture (+z) within 0.45 ms
+        import airflow
+        import chamber
+        from common import liggghts
+        air = airflow.case_air(self.t("mix"))
+        self.assertEqual((air["rho"], air["nu"]), (1.2, 1.5e-5))
+        chamber.check_field_finished(self.t("mix"))   # steady: accepted (a not-steady one is refused)
+        out = self.t("dem")
+        os.makedirs(out)
+        geo = json.load(open(self.t("mesh", "geometry.json")))
+        p = chamber.parse_params(["n=100", "dt=9e-8", "drag=1", "start=front_gap"])
+        path = chamber.prepare(out, p, geo, air, self.t("mesh"), self.t("mix"), 5000, 5000)
+        r = liggghts(path, {}, nprocs=1, cwd=out)
+        self.assertRegex(r.stdout, r"rho_g 1\.20*, mu_g 0\.0000180* \(from the case\)")
+        from test_air_smoke import read_last_frame
+        frame = read_last_frame(os.path.join(out, "dump.chamber"))
+        self.assertEqual(len(frame), 100, "particles lost")
+        vt = [(x * vy - y * vx) / math.hypot(x, y) for x, y, z, vx, vy, vz in frame.values()]
+        print(f"\nmean swirl after 0.45 ms in the mixture field: {sum(vt) / len(vt):.3f} m/s")
+        self.assertGreater(sum(vt) / len(vt), 0.1)
 
     def test_bad_input_and_a_too_coarse_mesh_are_refused_with_the_cause(self):
         r = run(MIX, "--cmesh", self.t("cmesh"), "--mesh", self.t("mesh"), "--case", self.t("bad"), "t_end=0.001",
