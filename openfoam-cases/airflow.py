@@ -226,10 +226,12 @@ STOP_WINDOW_MIN, STOP_WINDOW_FRACTION, STOP_DECADES = 150, 0.3, 2.5
 def probes_settled(speeds, res, tol):
     """The probe-stop rule at the last iteration: over the last max(150, 0.3 n) iterations
     every probe speed ranged by less than tol x the fastest probe's latest speed, and every
-    equation's initial residual is below 10^-2.5 x the largest of its first five. Measured
-    on the runs of 2026-12 (tests/bench/history.md): where the residual targets are never
-    reached (a plateau: 10000-15000 rpm, the scaled devices) it stops at 20-31 % of the
-    2000 iterations with the probes within 0.2 % (of the fastest) of the 2000th's."""
+    equation's initial residual is below 10^-2.5 x the largest of its first five (the
+    window holds w + 1 samples). Replayed on the 9 recorded runs of 2026-12
+    (tests/bench/history.md): where the residual targets are never reached (a plateau:
+    10000 rpm, the scaled devices) it holds at 21-31 % of the 2000 iterations with the probes
+    within 0.13 % (of the fastest) of the 2000th's. A drift slower than tol per window passes
+    it; the residual-target rule and probe_tol stay as they were."""
     n = len(speeds)
     w = max(STOP_WINDOW_MIN, int(STOP_WINDOW_FRACTION * n))
     if tol <= 0 or n <= w or not res:
@@ -249,7 +251,7 @@ def stop_monitor(case, p, progress_monitor):
         if state["asked"] or p["probe_stop"] <= 0:
             return
         try:
-            res, _ = parse_residuals(open(log, errors="replace").read())
+            res, _ = parse_residuals(caserunner.read_logs(case, "simpleFoam"))   # over restarts too
             _, U = read_probes(case)
         except (OSError, ValueError, IndexError):
             return

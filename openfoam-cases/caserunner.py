@@ -305,10 +305,11 @@ def solver_wall(case, app):
     return total
 
 
-def read_probes(case, field="U", name="probes"):
+def read_probes(case, field="U", name="probes", vectors=None):
     """postProcessing/<name>/<start>/<field> over every start time (restarts write a new
     folder) -> (iterations, [[vector per probe] or [scalar per probe] per iteration]);
-    a restart's rows replace any later rows of the run before it."""
+    a restart's rows replace any later rows of the run before it. `vectors`: whether the
+    field is a vector (default: U is, the others are not)."""
     base = os.path.join(case, "postProcessing", name)
     rows = {}
     for start in _times(base):
@@ -321,7 +322,8 @@ def read_probes(case, field="U", name="probes"):
                 continue
             nums = [float(x) for x in line.replace("(", " ").replace(")", " ").split()]
             row = nums[1:]
-            new[nums[0]] = [row[i:i + 3] for i in range(0, len(row), 3)] if field == "U" else row
+            vec = field == "U" if vectors is None else vectors
+            new[nums[0]] = [row[i:i + 3] for i in range(0, len(row), 3)] if vec else row
         if new:               # the interrupted run's rows from here on are replaced, not mixed in
             first = min(new)
             rows = {k: v for k, v in rows.items() if k < first}

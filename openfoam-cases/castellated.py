@@ -115,11 +115,11 @@ def foam_body(path):
 
 def rotor_faces_outside_zone(case, zone="rotor_zone", patch="rotor"):
     """Faces of the rotor patch whose cell is not in the MRF zone (recorded). MRF gives the
-    patch's faces in the zone the rotor's speed and leaves the others at rest; faces facing
-    along the axis carry no flux either way, but a rotor surface split by the zone's edge on
-    a too-coarse mesh leaks a net flux through the closed device, and driftFluxFoam stops in
-    its first step (adjustPhi: 'Continuity error cannot be removed'; mixture.py names the
-    cause). Returns (outside, total)."""
+    patch's faces in the zone the rotor's speed and leaves the others at rest: at 25 cells
+    per radius 34 of 11 650 (cells beside the staircase blade tips whose centres lie beyond
+    the zone's 96.5 mm), at 15 and 18 none. Widening the zone to take them in brings its edge
+    to the casing and the outlet port, and the solver stops (adjustPhi), measured at 15 cells
+    per radius with 98.3 mm. Returns (outside, total)."""
     pm = os.path.join(case, "constant", "polyMesh")
     b = open(os.path.join(pm, "boundary")).read()
     m = re.search(patch + r"\s*\{[^}]*?nFaces\s+(\d+);[^}]*?startFace\s+(\d+);", b)

@@ -6,9 +6,13 @@ openfoam-cases/MIXTURE.md). The case layer on caserunner: template hybridizer-dr
 The model (thesis section 5.3; PHYSICS.md section 2, "Mixture cases"):
   mixture density  rho_m = alpha rho_p + (1 - alpha) rho_air
   mixture velocity U (mass averaged), drift velocity U_dm = (rho_air / rho_m) V0
-  relative velocity V0 = tau_p g,  tau_p = rho_p d_p^2 / (18 mu_air)   (algebraic slip
-  v_pq = tau_pq a with a = g: driftFluxFoam's 'simple' model with a = 0; its V0 is one
-  constant vector, so the centrifugal part of the thesis' a cannot be given to it)
+  V0 = (1 - alpha) v_pq,  v_pq = tau_p g,  tau_p = rho_p d_p^2 / (18 mu_air)
+  (the algebraic slip v_pq = tau_pq a with a = g, and the drift of the ASM,
+  U_dm = v_pq (1 - alpha rho_p / rho_m) = (1 - alpha) (rho_air / rho_m) v_pq (Manninen et al.
+  1996): driftFluxFoam's 'simple' model with a = 0; its V0 is one constant vector, so the
+  centrifugal part of the thesis' a cannot be given to it)
+  particle fraction  d(alpha)/dt + div(alpha U) + div(alpha U_dm) = div(nu_t grad alpha)
+  (the solver's turbulent diffusion of alpha, Schmidt number 1)
   mixture viscosity mu_m = mu_air ('plastic' with coefficient 0: no particle viscosity)
 
 A case starts either at rest (t = 0) or, with --init CASE, from another mixture case's
@@ -90,7 +94,7 @@ def check(p):
     return p
 
 
-def fill_template(case, p, geo, t_start):
+def fill_template(case, p, geo, t_start, t_name=None):
     tip = airflow.omega(p["rpm"]) * geo["scaled"]["blade_tip_radius"]
     k0 = 1.5 * (0.05 * tip) ** 2                   # 5 % intensity at tip speed, as the single-phase case
     eps0 = 0.09 ** 0.75 * k0 ** 1.5 / (0.1 * geo["scaled"]["chamber_depth"])
@@ -99,10 +103,10 @@ def fill_template(case, p, geo, t_start):
     tokens = {
         "ALPHA": f"{p['alpha']:.9g}", "K_INIT": f"{k0:.6g}", "EPSILON_INIT": f"{eps0:.6g}", "G_Y": f"{-g:g}",
         "OMEGA": f"{airflow.omega(p['rpm']):.15g}", "RPM": f"{p['rpm']:g}", "RHO_P": f"{p['rho_p']:.9g}",
-        "NU": f"{p['nu_air']:.9g}", "RHO": f"{p['rho_air']:.9g}", "V0_Y": f"{-tau_p(p) * g:.9g}",
+        "NU": f"{p['nu_air']:.9g}", "RHO": f"{p['rho_air']:.9g}", "V0_Y": f"{-(1 - p['alpha']) * tau_p(p) * g:.9g}",
         "TAU_P": f"{tau_p(p):.6g}", "D_P": f"{p['d_p']:.6g}", "NPROCS": str(p["nprocs"]),
         "PREF_POINT": "(%.6g %.6g %.6g)" % tuple(geo["regions"]["probes"]["chamber_centre"]),
-        "T_START": f"{t_start:.9g}", "T_END": f"{p['t_end']:.9g}", "T_AVG_START": f"{p['t_end'] - p['t_avg']:.9g}",
+        "T_START": t_name or f"{t_start:.9g}", "T_END": f"{p['t_end']:.9g}", "T_AVG_START": f"{p['t_end'] - p['t_avg']:.9g}",
         "DT_INIT": f"{0.1 * p['max_co'] * h_min / tip:.6g}", "DT_MAX": f"{10 * p['max_co'] * h_min / tip:.6g}",
         "MAX_CO": f"{p['max_co']:g}", "WRITE_DT": f"{p['write_dt']:.9g}",
         "PROBES": "\n".join(f"            ({x:.6g} {y:.6g} {z:.6g})  // {n}"
@@ -111,7 +115,7 @@ def fill_template(case, p, geo, t_start):
     }
     caserunner.fill_template(TEMPLATE, case, tokens)
     if t_start > 0:
-        os.rename(os.path.join(case, "0"), os.path.join(case, f"{t_start:.9g}"))
+        os.rename(os.path.join(case, "0"), os.path.join(case, t_name or f"{t_start:.9g}"))
 
 
 def copy_mesh(cmesh, case):
@@ -136,12 +140,13 @@ def latest_time(case):
     return ts[-1] if ts else None
 
 
-def same_case(case, p, geo, init):
+def same_case(case, p, geo, init, cm):
     try:
         rec = json.load(open(os.path.join(case, CASE_RECORD)))
     except (OSError, ValueError):
         return False
-    return rec.get("mixture") == p and rec.get("geometry_id") == geo["geometry_id"] and rec.get("init") == init
+    return (rec.get("mixture") == p and rec.get("geometry_id") == geo["geometry_id"] and rec.get("init") == init
+            and rec.get("castellated") == cm)
 
 
 def write_case_record(case, p, geo, mesh_dir, cmesh, init, t_start):
@@ -195,14 +200,14 @@ def read_series(case, name, column=1):
 
 
 def steadiness(times, speeds, t0, t1):
-    """Mean |U| per probe over [t0, (t0+t1)/2) and [(t0+t1)/2, t1], time-weighted (the time
+    """Mean |U| per probe over (t0, (t0+t1)/2] and ((t0+t1)/2, t1], time-weighted (the time
     step adjusts). -> (first-half means, second-half means, largest change / fastest mean)."""
     tm = 0.5 * (t0 + t1)
 
     def means(a, b):
         acc, tot = [0.0] * len(speeds[0]), 0.0
         for i in range(1, len(times)):
-            if a <= times[i] <= b:
+            if a < times[i] <= b:           # sample i stands for (t_i-1, t_i]: each counts in one half
                 w = times[i] - times[i - 1]
                 tot += w
                 for j, s in enumerate(speeds[i]):
@@ -214,22 +219,36 @@ def steadiness(times, speeds, t0, t1):
     return m1, m2, max(abs(x - y) for x, y in zip(m1, m2)) / max(max(m2), 1e-12)
 
 
+def solver_text(case):
+    """The solver's logs over restarts (caserunner.read_logs), with the first log's text
+    before its first 'Time =' line put back: driftFluxFoam prints a step's Courant number
+    (and deltaT) before its 'Time =' line, and read_logs keeps text from 'Time =' on."""
+    logs = caserunner.solver_logs(case, APP)
+    if not logs:
+        return ""
+    first = open(logs[0], errors="replace").read()
+    m = re.search(r"(?m)^Time = ", first)
+    return (first[:m.start()] if m else "") + caserunner.read_logs(case, APP)
+
+
 def analyse(case, p, geo, names):
-    text = caserunner.read_logs(case, APP)
+    text = solver_text(case)
     steps = parse_log(text)
     v = {"steps": len(steps["t"]), "solver_wall_s": caserunner.solver_wall(case, APP),
          "t_reached": steps["t"][-1] if steps["t"] else None}
+    if "Continuity error cannot be removed" in text:
+        v.update(status="failed", reason="the moving rotor faces leave a net flux through the closed device "
+                 "(adjustPhi: 'Continuity error cannot be removed'), as on every castellated mesh of 8-12 cells per "
+                 "radius tried; give more cells_per_radius (15 or more at the default geometry)")
+        return v
     co = steps["co_max"]
-    fpe = "sigFpe::sigHandler" in text or "Floating point exception" in text
-    nan = any(not math.isfinite(x) for x in co + steps["alpha_min"][-1:] + steps["alpha_max"][-1:])
+    # the banner's "trapFpe: Floating point exception trapping enabled" is not one
+    fpe = "sigFpe::sigHandler" in text or "Floating point exception (core dumped)" in text
+    nan = any(not math.isfinite(x) for x in co) or any(
+        not math.isfinite(x) for x in steps["alpha_min"][:-1] + steps["alpha_max"][:-1])   # the last may be mid-step
     if fpe or nan or any(c > 1e3 for c in co):
         v.update(status="diverged", reason="floating-point exception" if fpe else
                  "non-finite values" if nan else f"Courant number {max(co):.3g} > 1e3")
-        return v
-    if "Continuity error cannot be removed" in text:
-        v.update(status="failed", reason="the rotor's staircase surface is split by the MRF zone's edge (a net flux "
-                 "through the closed device: adjustPhi): the castellated mesh is too coarse; give more "
-                 "cells_per_radius (15 or more at the default geometry)")
         return v
     if "FOAM FATAL" in text or not steps["t"]:
         v.update(status="failed", reason=f"OpenFOAM fatal error or no time step, see log.{APP}")
@@ -239,11 +258,16 @@ def analyse(case, p, geo, names):
         return v
     v["courant_max"] = max(co)
     v["courant_max_last_step"] = co[-1]
-    a_min, a_max = min(steps["alpha_min"]), max(steps["alpha_max"])
+    a_min = min(x for x in steps["alpha_min"] if math.isfinite(x))
+    a_max = max(x for x in steps["alpha_max"] if math.isfinite(x))
     v["alpha_min"], v["alpha_max"] = a_min, a_max
     v["bounded"] = a_min >= -1e-6 and a_max <= 1.0
     vol = read_series(case, "particleVolume")
     ts = sorted(vol)
+    if len(ts) < 2:
+        v.update(status="failed", reason="no particle-volume record (postProcessing/particleVolume): the mass "
+                 "cannot be checked")
+        return v
     v0 = vol[ts[0]] if ts else 0.0
     v["particle_volume_m3"] = {"first": v0, "last": vol[ts[-1]] if ts else None}
     if p["alpha"] > 0 and v0 > 0:
@@ -323,24 +347,31 @@ def main(argv=None):
     t_start = 0.0
     if init:
         lt = latest_time(init)
+        try:
+            init_status = json.load(open(os.path.join(init, RECORD))).get("status")
+        except (OSError, ValueError):
+            init_status = None
+        if init_status not in ("steady", "not-steady"):
+            print(f"mixture: --init {init} has not run to its end (mixture.json: {init_status})", file=sys.stderr)
+            return 2
         if lt is None:
             print(f"mixture: --init {init} has no written time > 0", file=sys.stderr)
             return 2
-        t_start = float(lt)
+        t_start = float(lt)          # the case's start folder is named lt, as the init case's
         if not p["t_end"] - p["t_avg"] > t_start:
             print(f"mixture: t_end={p['t_end']:g} - t_avg={p['t_avg']:g} must lie after the init case's time "
                   f"{t_start:g} s (the average starts after the start)", file=sys.stderr)
             return 2
     case = os.path.abspath(a.case)
     t_wall = time.time()
-    fresh = os.environ.get("DRYCOAT_FRESH") == "1" or not same_case(case, p, geo, init)
+    fresh = os.environ.get("DRYCOAT_FRESH") == "1" or not same_case(case, p, geo, init, cm)
     try:
         if fresh:
             if os.path.exists(case):
                 shutil.rmtree(case)
             os.makedirs(case)
             copy_mesh(a.cmesh, case)
-            fill_template(case, p, geo, t_start)
+            fill_template(case, p, geo, t_start, lt if init else None)
             if init:
                 init_from(case, init, lt)
             write_case_record(case, p, geo, a.mesh, a.cmesh, init, t_start)

@@ -67,12 +67,20 @@ class MixtureSmoke(unittest.TestCase):
         self.assertAlmostEqual(m["particle_volume_m3"]["first"] / vol, 0.1, delta=1e-6)
         self.assertEqual(m["t_start"], 0.0008)
 
-    def test_the_stokes_settling_velocity_is_given_to_the_solver(self):
-        tau = 2330 * 20e-6 ** 2 / (18 * 1.2 * 1.5e-5)                 # rho_p d^2 / (18 mu_air)
-        tp = open(self.t("mix", "constant", "transportProperties")).read()
-        v0 = float(re.search(r"V0\s+\(0 (\S+) 0\)", tp).group(1))
-        self.assertAlmostEqual(v0, -tau * 9.81, delta=1e-9)
+    def test_the_solver_drifts_the_particles_as_the_asm_says(self):
+        # the algebraic-slip drift of the particles relative to the mixture (Manninen et al.
+        # 1996): U_dm = (1 - alpha) (rho_air / rho_m) v_pq, v_pq = tau_p g, tau_p = rho_p d^2 /
+        # (18 mu_air): straight down at 1.30e-4 m/s for 20 um silicon at 10 % in air; the
+        # solver's own Udm field at the probes (alpha there within 0.1 % of 0.1)
+        import caserunner
+        tau = 2330 * 20e-6 ** 2 / (18 * 1.2 * 1.5e-5)
         self.assertAlmostEqual(tau, 2.877e-3, delta=1e-6)
+        rho_m = 0.1 * 2330 + 0.9 * 1.2
+        expect = 0.9 * 1.2 / rho_m * tau * 9.81
+        _, udm = caserunner.read_probes(self.t("mix"), "Udm", vectors=True)
+        for u in udm[-1]:
+            self.assertAlmostEqual(u[1] / -expect, 1.0, delta=2e-3)
+            self.assertLess(math.hypot(u[0], u[2]), 1e-3 * expect)
 
     def test_a_homogeneous_mixture_is_a_fluid_of_density_rho_m(self):
         import mixture_study
