@@ -188,10 +188,15 @@ def air_block(tp):
     m = re.search(r"(?m)^\s*phases\s*\(\s*(\w+)\s+(\w+)\s*\)\s*;", text)
     if not m:
         return text
-    b = re.search(r"(?m)^\s*" + re.escape(m.group(2)) + r"\s*\{([^{}]*)\}", text)
+    b = re.search(r"(?m)^\s*" + re.escape(m.group(2)) + r"\s*\{", text)
     if not b:
         raise caserunner.FoamError(f"{tp}: phases ({m.group(1)} {m.group(2)}) but no '{m.group(2)}' sub-dictionary")
-    return b.group(1)
+    depth = 0
+    for i in range(b.end() - 1, len(text)):        # to the matching brace (sub-dictionaries nest)
+        depth += {"{": 1, "}": -1}.get(text[i], 0)
+        if depth == 0:
+            return text[b.end():i]
+    raise caserunner.FoamError(f"{tp}: the '{m.group(2)}' sub-dictionary is not closed")
 
 
 def case_air(case):

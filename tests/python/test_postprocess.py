@@ -149,6 +149,28 @@ ExecutionTime = 0.9 s  ClockTime = 1 s
         drift = [[10 * (1 + 1e-4 * i)] for i in range(2000)]
         self.assertFalse(airflow.probes_settled(drift, res, 0.005))
 
+    def test_the_air_of_a_two_phase_transport_dictionary(self):
+        # drift-flux layout: the continuous phase's (second) sub-dictionary, nested ones inside it
+        # skipped, the particles' rho (first in the file) not taken
+        import tempfile
+        text = """phases (particles air);
+particles { transportModel plastic; "(plastic|BinghamPlastic)Coeffs" { coeff 0; } rho 2330; }
+air
+{
+    transportModel  Newtonian;
+    "(plastic|BinghamPlastic)Coeffs" { coeff 0; muMax 1; }
+    nu              1.5e-05;   // m2/s
+    rho             1.2;
+}
+"""
+        with tempfile.NamedTemporaryFile("w", suffix="transportProperties", delete=False) as f:
+            f.write(text)
+        block = airflow.air_block(f.name)
+        os.remove(f.name)
+        self.assertEqual(float(airflow.foam_entry(block, "rho", "tp").split()[-1]), 1.2)
+        self.assertIn("nu              1.5e-05", block)
+        self.assertNotIn("2330", block)
+
     def test_parameters_refused_with_range(self):
         with self.assertRaises(airflow.ParamError) as cm:
             airflow.parse_params(["rpm=-5"])
