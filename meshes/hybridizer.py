@@ -227,6 +227,78 @@ def pipe_length_outside(s):
     return L
 
 
+def _rotate_to(a, b, v):
+    """v turned by the smallest rotation taking unit vector a to unit vector b (Rodrigues)."""
+    k = [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+    sn, c = math.sqrt(sum(x * x for x in k)), sum(x * y for x, y in zip(a, b))
+    if sn < 1e-15:
+        return list(v)
+    k = [x / sn for x in k]
+    kv = [k[1] * v[2] - k[2] * v[1], k[2] * v[0] - k[0] * v[2], k[0] * v[1] - k[1] * v[0]]
+    kd = sum(x * y for x, y in zip(k, v))
+    return [v[i] * c + kv[i] * sn + k[i] * kd * (1 - c) for i in range(3)]
+
+
+def pipe_path(p):
+    """The recirculation pipe as the particles see it (dem/pipe.py, openfoam-cases/straight_pipe.py):
+    its centreline from the inlet disc to the exit disc, in straight segments, each with a
+    cross-section frame (t along the flow, e1, e2 = t x e1) carried along the centreline by
+    parallel transport (turned at each elbow by the smallest rotation taking one segment's
+    direction to the next's), so that a point of the pipe is C(s) + a e1(s) + b e2(s).
+
+      inlet   the first whole cross-section of the outlet leg (where the pipe's wall, cut by
+              the casing, is a full tube: x = -sqrt(R_c^2 - (y_c - r_p)^2)) plus a tenth of
+              the pipe radius downstream; t = -x, e1 = +y (up), e2 = -z
+      exit    where the centreline meets the front cover (z = chamber_depth); t = -z
+      length  centreline length from inlet to exit (the straight pipe's equivalent length)
+      rotation  Q = F_in F_out^T (F: columns t, e1, e2): takes the exit cross-section to the
+              inlet's (fix pipe/loop), Q t_out = t_in
+    Returns {segments: [{a, b, t, e1, e2, s0, length}], inlet, exit, length, radius, rotation}."""
+    s = scaled(p)
+    Rc, D = s["casing_radius"], s["chamber_depth"]
+    rp = s["pipe_diameter"] / 2
+    pts = pipe_centreline(s)
+    yc = pts[0][1]
+    x_in = -math.sqrt(Rc * Rc - (yc - rp) ** 2) - 0.1 * rp
+    if x_in <= pts[1][0]:
+        raise GeometryError(f"outlet_length={p['outlet_length']}: the outlet leg ends before the pipe is a full tube "
+                            f"(x = {x_in:.4g} m)")
+    path = [[x_in, yc, pts[0][2]], list(pts[1]), list(pts[2]), list(pts[3]), [0.0, 0.0, D]]
+    segs, s0 = [], 0.0
+    e1 = [0.0, 1.0, 0.0]
+    prev_t = None
+    for a, b in zip(path[:-1], path[1:]):
+        d = [y - x for x, y in zip(a, b)]
+        n = math.sqrt(sum(x * x for x in d))
+        t = [x / n for x in d]
+        if prev_t is not None:
+            e1 = _rotate_to(prev_t, t, e1)
+        e2 = [t[1] * e1[2] - t[2] * e1[1], t[2] * e1[0] - t[0] * e1[2], t[0] * e1[1] - t[1] * e1[0]]
+        segs.append({"a": a, "b": b, "t": t, "e1": e1, "e2": e2, "s0": s0, "length": n})
+        s0 += n
+        prev_t = t
+    fin, fout = segs[0], segs[-1]
+    # Q = F_in F_out^T, F = [t e1 e2] as columns
+    rot = [[sum(fin[k][i] * fout[k][j] for k in ("t", "e1", "e2")) for j in range(3)] for i in range(3)]
+    return {"segments": segs, "inlet": {"point": segs[0]["a"], "direction": segs[0]["t"]},
+            "exit": {"point": segs[-1]["b"], "direction": segs[-1]["t"]}, "length": s0, "radius": rp,
+            "rotation": rot}
+
+
+def pipe_point(path, s, a, b):
+    """The point C(s) + a e1(s) + b e2(s) of the pipe (s in [0, length]; the segment's frame)."""
+    seg = segment_at(path, s)
+    u = s - seg["s0"]
+    return [seg["a"][i] + u * seg["t"][i] + a * seg["e1"][i] + b * seg["e2"][i] for i in range(3)]
+
+
+def segment_at(path, s):
+    for seg in path["segments"]:
+        if s < seg["s0"] + seg["length"]:
+            return seg
+    return path["segments"][-1]
+
+
 # ----------------------------------------------------------------------------------
 # Named places: everything later stages need, from the parameters, scaled. Written to
 # geometry.json["regions"]; nothing downstream hard-codes a coordinate.
@@ -539,16 +611,9 @@ def write_stl(path, group_names):
     return len(tri)
 
 
-def write_dem_walls(p, out, size=0.5, segments=36, with_pipe=True):
-    """The DEM's walls: the same OCC model, only its surfaces meshed, instead of the CFD's
-    surface mesh (thousands of triangles on the rotor: most of a DEM step goes to the mesh
-    neighbour lists). Sizes: every model point at min(size x R_c, 2 pi R_c / segments), so
-    the casing's circles get `segments` segments (sagitta R_c (1 - cos(pi / n)): 0.38 mm for
-    0.1 m and 36), the flat blade faces a few triangles, and curved surfaces at least
-    segments / 3 per full circle (the pipe: 12, sagitta 0.5 mm), triangles at most
-    size x R_c. Needs an initialised gmsh session. At the defaults: rotor 634,
-    chamber 1045, pipe 1841 triangles (CFD surface mesh, coarse: 3904 / 10406).
-    Returns (rotor, chamber + pipe) triangle counts."""
+def mesh_dem_surfaces(p, size=0.5, segments=36, with_pipe=True):
+    """Mesh only the surfaces of the OCC model for the DEM (write_dem_walls). Needs an
+    initialised gmsh session."""
     import gmsh
     gmsh.clear()
     build(p, with_pipe=with_pipe, mesh=False)
@@ -560,8 +625,29 @@ def write_dem_walls(p, out, size=0.5, segments=36, with_pipe=True):
     gmsh.option.setNumber("Mesh.MeshSizeExtendFromBoundary", 1)
     gmsh.model.mesh.setSize(gmsh.model.getEntities(0), min(h, 2 * math.pi * Rc / segments))
     gmsh.model.mesh.generate(2)
+
+
+def write_dem_walls(p, out, size=0.5, segments=36, with_pipe=True):
+    """The DEM's walls: the same OCC model, only its surfaces meshed, instead of the CFD's
+    surface mesh (thousands of triangles on the rotor: most of a DEM step goes to the mesh
+    neighbour lists). Sizes: every model point at min(size x R_c, 2 pi R_c / segments), so
+    the casing's circles get `segments` segments (sagitta R_c (1 - cos(pi / n)): 0.38 mm for
+    0.1 m and 36), the flat blade faces a few triangles, and curved surfaces at least
+    segments / 3 per full circle (the pipe: 12, sagitta 0.5 mm), triangles at most
+    size x R_c. Needs an initialised gmsh session. At the defaults: rotor 634,
+    chamber 1045, pipe 1841 triangles (CFD surface mesh, coarse: 3904 / 10406).
+    Returns (rotor, chamber + pipe) triangle counts."""
+    mesh_dem_surfaces(p, size, segments, with_pipe)
     return (write_stl(os.path.join(out, "rotor_dem.stl"), ["rotor_walls"]),
             write_stl(os.path.join(out, "chamber_dem.stl"), ["chamber_walls", "pipe_walls"]))
+
+
+def write_dem_pipe_walls(p, path, pipe_segments=24, size=0.5):
+    """The recirculation pipe's wall alone for the DEM (dem/pipe.py), `pipe_segments` per
+    circle of the pipe (write_dem_walls' curvature rule with 3 x pipe_segments). Needs an
+    initialised gmsh session. Returns the triangle count."""
+    mesh_dem_surfaces(p, size, 3 * pipe_segments, True)
+    return write_stl(path, ["pipe_walls"])
 
 
 def main(argv=None):

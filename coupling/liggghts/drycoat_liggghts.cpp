@@ -2,7 +2,7 @@
 //
 //   mpirun -np N drycoat-liggghts -in in.script [-var name value] [-log file] ...
 //
-// It is LIGGGHTS' own main() plus one step: adding "air/drag", "frame/rotating", "exit/zone" and
+// It is LIGGGHTS' own main() plus one step: adding "air/drag", "frame/rotating", "exit/zone", "pipe/loop" and
 // "contact/events" to the fix registry
 // (Modify::fix_map). That registry is private; a pointer to it is obtained through an
 // explicit template instantiation, where C++ ([temp.explicit]/12) allows naming
@@ -19,6 +19,7 @@
 #include "fix_contact_events.h"
 #include "fix_exit_zone.h"
 #include "fix_frame_rotating.h"
+#include "fix_pipe_loop.h"
 
 namespace {
 using FixFactory = LAMMPS_NS::Fix *(*)(LAMMPS_NS::LAMMPS *, int, char **);
@@ -46,6 +47,7 @@ int main(int argc, char **argv) {
   fix_map["air/drag"] = &make_fix<LAMMPS_NS::FixAirDrag>;
   fix_map["frame/rotating"] = &make_fix<LAMMPS_NS::FixFrameRotating>;
   fix_map["exit/zone"] = &make_fix<LAMMPS_NS::FixExitZone>;
+  fix_map["pipe/loop"] = &make_fix<LAMMPS_NS::FixPipeLoop>;
   fix_map["contact/events"] = &make_fix<LAMMPS_NS::FixContactEvents>;
   lmp->input->file();
   delete lmp;

@@ -1,0 +1,345 @@
+#include "fix_pipe_loop.h"
+
+#include <liggghts/atom.h>
+#include <liggghts/comm.h>
+#include <liggghts/domain.h>
+#include <liggghts/error.h>
+#include <liggghts/memory.h>
+#include <liggghts/neighbor.h>
+#include <liggghts/update.h>
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "restart_blob.h"
+#include "restart_sync.h"
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+namespace {
+const char *kUsage =
+    "fix ID group pipe/loop exit PX PY PZ NX NY NZ inlet QX QY QZ MX MY MZ radius R rotation R11 R12 R13 R21 R22 R23 "
+    "R31 R32 R33 [gap G] [attempts N]";
+
+double number(Error *error, const std::string &key, const char *text) {
+  char *end = nullptr;
+  const double v = std::strtod(text, &end);
+  if (end == text || *end != '\0' || !std::isfinite(v))
+    error->all(FLERR, ("fix pipe/loop: " + key + " expects a number, got '" + text + "'").c_str());
+  return v;
+}
+
+std::string fmt(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
+}
+
+double dot(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+
+constexpr std::uint32_t kRestartMagic = drycoat_restart::magic("dcPL");
+constexpr std::uint32_t kRestartVersion = 1;
+// passes this step and cumulative, transits, their sum, min, max, shifted places, step, time
+constexpr int kRestartValues = 9;
+}  // namespace
+
+FixPipeLoop::FixPipeLoop(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) {
+  auto fail = [&](const std::string &m) { error->all(FLERR, ("fix pipe/loop: " + m).c_str()); };
+  if (comm->nprocs > 1)
+    fail("runs on one MPI rank only (this run has " + std::to_string(comm->nprocs) +
+         "): a particle is moved from the exit to the inlet, checked against the particles of one rank");
+  if (!atom->radius_flag || !atom->omega_flag) fail("needs per-particle radius and spin (atom_style granular/sphere)");
+  if (domain->dimension != 3) fail("is for 3D scenes");
+  bool have_exit = false, have_inlet = false, have_radius = false, have_rot = false;
+  int iarg = 3;
+  while (iarg < narg) {
+    const std::string k = arg[iarg];
+    auto need = [&](int n, const char *what) {
+      if (iarg + n >= narg) fail("keyword " + k + " needs " + what + ". Usage: " + kUsage);
+    };
+    auto vec = [&](std::array<double, 3> &v, int at, const std::string &what) {
+      for (int c = 0; c < 3; ++c) v[c] = number(error, k + " " + what, arg[at + c]);
+    };
+    if (k == "exit" || k == "inlet") {
+      need(6, "a point and a normal (6 numbers)");
+      vec(k == "exit" ? p_out_ : p_in_, iarg + 1, "point");
+      vec(k == "exit" ? n_out_ : n_in_, iarg + 4, "normal");
+      (k == "exit" ? have_exit : have_inlet) = true;
+      iarg += 7;
+    } else if (k == "radius") {
+      need(1, "R (the exit disc's radius)");
+      radius_ = number(error, "radius", arg[iarg + 1]);
+      have_radius = true;
+      iarg += 2;
+    } else if (k == "rotation") {
+      need(9, "9 numbers (row by row)");
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) rot_[r][c] = number(error, "rotation", arg[iarg + 1 + 3 * r + c]);
+      have_rot = true;
+      iarg += 10;
+    } else if (k == "gap") {
+      need(1, "G (distance, >= 0)");
+      gap_ = number(error, "gap", arg[iarg + 1]);
+      if (gap_ < 0) fail("gap must be >= 0, got " + std::string(arg[iarg + 1]));
+      iarg += 2;
+    } else if (k == "attempts") {
+      need(1, "a positive integer");
+      const double a = number(error, "attempts", arg[iarg + 1]);
+      if (a < 1 || a > 1e6 || a != std::floor(a)) fail("attempts must be an integer in [1, 1e6], got " + std::string(arg[iarg + 1]));
+      attempts_ = static_cast<int>(a);
+      iarg += 2;
+    } else {
+      fail("unknown keyword '" + k + "'. Usage: " + kUsage);
+    }
+  }
+  if (!have_exit) fail(std::string("missing 'exit PX PY PZ NX NY NZ'. Usage: ") + kUsage);
+  if (!have_inlet) fail(std::string("missing 'inlet QX QY QZ MX MY MZ'. Usage: ") + kUsage);
+  if (!have_radius) fail(std::string("missing 'radius R'. Usage: ") + kUsage);
+  if (!have_rot) fail(std::string("missing 'rotation R11 .. R33'. Usage: ") + kUsage);
+  if (!(radius_ > 0)) fail("radius must be > 0, got " + fmt(radius_));
+  for (auto *n : {&n_out_, &n_in_}) {
+    const double l = std::sqrt(dot(n->data(), n->data()));
+    if (!(l > 0)) fail("a normal of zero length");
+    for (double &c : *n) c /= l;
+  }
+  // a proper rotation (orthonormal rows, determinant +1, to 1e-9) taking the exit normal to the inlet's
+  double worst = 0;
+  for (int a = 0; a < 3; ++a)
+    for (int b = 0; b < 3; ++b) worst = std::max(worst, std::fabs(dot(rot_[a].data(), rot_[b].data()) - (a == b)));
+  const auto &R = rot_;
+  const double det = R[0][0] * (R[1][1] * R[2][2] - R[1][2] * R[2][1]) - R[0][1] * (R[1][0] * R[2][2] - R[1][2] * R[2][0]) +
+                     R[0][2] * (R[1][0] * R[2][1] - R[1][1] * R[2][0]);
+  if (worst > 1e-9 || std::fabs(det - 1) > 1e-9)
+    fail("rotation is not a proper rotation (rows orthonormal to " + fmt(worst) + ", determinant " + fmt(det) + ")");
+  double rn = 0;
+  for (int a = 0; a < 3; ++a) rn = std::max(rn, std::fabs(dot(rot_[a].data(), n_out_.data()) - n_in_[a]));
+  if (rn > 1e-9) fail("rotation does not take the exit normal to the inlet normal (off by " + fmt(rn) + ")");
+
+  vector_flag = 1;
+  size_vector = 5;
+  global_freq = 1;
+  extvector = 0;
+  peratom_flag = 1;
+  size_peratom_cols = 2;
+  peratom_freq = 1;
+  force_reneighbor = 1;
+  next_reneighbor = -1;
+  time_depend = 1;   // entry times are on the simulation clock: reset_timestep would break transits
+  create_attribute = 1;
+  restart_global = 1;
+  restart_peratom = 1;
+  atom->add_callback(0);
+  atom->add_callback(1);
+  grow_arrays(atom->nmax);
+  for (int i = 0; i < atom->nlocal; ++i) set_arrays(i);
+}
+
+FixPipeLoop::~FixPipeLoop() {
+  atom->delete_callback(id, 0);
+  atom->delete_callback(id, 1);
+  memory->destroy(peratom_);
+}
+
+int FixPipeLoop::setmask() { return POST_INTEGRATE; }
+
+void FixPipeLoop::init() {
+  if (neighbor->neigh_once())
+    error->all(FLERR, "fix pipe/loop: moves particles and needs neighbour lists rebuilt (not neigh_modify once)");
+}
+
+void FixPipeLoop::setup(int) {
+  run_n0_ = n_cum_;
+  run_first_step_ = update->ntimestep;
+  fix_time_ = 0;
+  run_start_ = MPI_Wtime();
+  n_step_ = 0;
+  if (comm->me != 0) return;
+  char buf[768];
+  std::snprintf(buf, sizeof buf,
+                "fix pipe/loop: exit past (%g %g %g) along (%g %g %g) within %g of its axis, to (%g %g %g) along "
+                "(%g %g %g); %.0f passes so far\n",
+                p_out_[0], p_out_[1], p_out_[2], n_out_[0], n_out_[1], n_out_[2], radius_, p_in_[0], p_in_[1], p_in_[2],
+                n_in_[0], n_in_[1], n_in_[2], n_cum_);
+  if (screen) fputs(buf, screen);
+  if (logfile) fputs(buf, logfile);
+}
+
+// Before the forces of the step (positions x(n), half-step velocities), as fix exit/zone: a
+// moved particle gets its forces at the new place this step, with lists rebuilt for it.
+void FixPipeLoop::post_integrate() {
+  const double t0 = MPI_Wtime();
+  n_step_ = 0;
+  double **x = atom->x;
+  const int *mask = atom->mask, *tag = atom->tag;
+  const int nlocal = atom->nlocal;
+  std::vector<std::pair<int, int>> movers;   // (tag, local index): moved in tag order
+  for (int i = 0; i < nlocal; ++i) {
+    if (!(mask[i] & groupbit)) continue;
+    const double d[3] = {x[i][0] - p_out_[0], x[i][1] - p_out_[1], x[i][2] - p_out_[2]};
+    const double along = dot(d, n_out_.data());
+    if (along <= 0) continue;
+    const double off2 = dot(d, d) - along * along;
+    if (off2 < radius_ * radius_) movers.emplace_back(tag[i], i);
+  }
+  if (!movers.empty()) {
+    std::sort(movers.begin(), movers.end());
+    const double t = update->get_cur_time();
+    for (const auto &m : movers) move(m.second, t);
+    n_step_ = static_cast<double>(movers.size());
+    n_cum_ += n_step_;
+    next_reneighbor = update->ntimestep;
+  }
+  fix_time_ += MPI_Wtime() - t0;
+}
+
+void FixPipeLoop::move(int i, double t) {
+  double **x = atom->x, **v = atom->v, **omega = atom->omega;
+  const double *radius = atom->radius;
+  const int nlocal = atom->nlocal;
+  auto turn = [&](const double *a, double *out) {
+    for (int r = 0; r < 3; ++r) out[r] = dot(rot_[r].data(), a);
+  };
+  const double d[3] = {x[i][0] - p_out_[0], x[i][1] - p_out_[1], x[i][2] - p_out_[2]};
+  double p[3], w[3];
+  turn(d, p);
+  for (int c = 0; c < 3; ++c) p[c] += p_in_[c];
+  const double r = radius[i], g = gap_ < 0 ? 0.01 * r : gap_;
+  bool moved_back = false;
+  for (int a = 0; a <= attempts_; ++a) {
+    double back = 0;   // how far upstream the place must go to clear the particle it overlaps most
+    for (int j = 0; j < nlocal; ++j) {
+      if (j == i) continue;
+      const double e[3] = {p[0] - x[j][0], p[1] - x[j][1], p[2] - x[j][2]};
+      const double s = r + radius[j] + g, e2 = dot(e, e);
+      if (e2 >= s * s) continue;
+      // smallest b >= 0 with |e - b M| >= s: b = e.M + sqrt((e.M)^2 - e^2 + s^2)
+      const double em = dot(e, n_in_.data());
+      back = std::max(back, em + std::sqrt(std::max(0.0, em * em - e2 + s * s)) + 1e-12);
+    }
+    if (back == 0) break;
+    if (a == attempts_)
+      error->one(FLERR, ("fix pipe/loop: cannot place particle " + std::to_string(atom->tag[i]) +
+                         " at the inlet without overlap after " + std::to_string(attempts_) +
+                         " moves upstream (step " + std::to_string(update->ntimestep) + "); lower the load")
+                            .c_str());
+    for (int c = 0; c < 3; ++c) p[c] -= back * n_in_[c];
+    moved_back = true;
+  }
+  for (int c = 0; c < 3; ++c) x[i][c] = p[c];
+  turn(v[i], w);
+  for (int c = 0; c < 3; ++c) v[i][c] = w[c];
+  turn(omega[i], w);
+  for (int c = 0; c < 3; ++c) omega[i][c] = w[c];
+  if (moved_back) shifted_ += 1;
+  double *pa = peratom_[i];
+  pa[0] += 1;
+  if (pa[1] >= 0) {   // a whole transit: from the inlet to the exit
+    const double tr = t - pa[1];
+    transit_min_ = transits_ == 0 ? tr : std::min(transit_min_, tr);
+    transit_max_ = transits_ == 0 ? tr : std::max(transit_max_, tr);
+    transits_ += 1;
+    transit_sum_ += tr;
+  }
+  pa[1] = t;
+}
+
+double FixPipeLoop::compute_vector(int n) {
+  switch (n) {
+    case 0: return n_step_;
+    case 1: return n_cum_;
+    case 2: return transits_;
+    case 3: return transits_ > 0 ? transit_sum_ / transits_ : 0.0;
+    case 4: return shifted_;
+    default: return 0.0;
+  }
+}
+
+void FixPipeLoop::post_run() {
+  if (comm->me != 0) return;
+  const double elapsed = MPI_Wtime() - run_start_;
+  char buf[768];
+  std::snprintf(buf, sizeof buf,
+                "fix pipe/loop summary: %.0f passes in %.0f steps (%.0f since the fix was defined); %.0f whole "
+                "transits, mean %.6g s, min %.6g s, max %.6g s; %.0f places moved upstream off a particle; time in "
+                "the fix %.4g s of %.4g s\n",
+                n_cum_ - run_n0_, static_cast<double>(update->ntimestep - run_first_step_), n_cum_, transits_,
+                transits_ > 0 ? transit_sum_ / transits_ : 0.0, transit_min_, transit_max_, shifted_, fix_time_,
+                elapsed);
+  if (screen) fputs(buf, screen);
+  if (logfile) fputs(buf, logfile);
+}
+
+void FixPipeLoop::grow_arrays(int nmax) {
+  if (nmax <= nmax_) return;
+  memory->grow(peratom_, nmax, 2, "pipe/loop:peratom");
+  for (int i = nmax_; i < nmax; ++i) peratom_[i][0] = 0, peratom_[i][1] = -1;
+  array_atom = peratom_;
+  nmax_ = nmax;
+}
+
+void FixPipeLoop::copy_arrays(int i, int j, int) { peratom_[j][0] = peratom_[i][0], peratom_[j][1] = peratom_[i][1]; }
+
+void FixPipeLoop::set_arrays(int i) { peratom_[i][0] = 0, peratom_[i][1] = -1; }
+
+int FixPipeLoop::pack_exchange(int i, double *buf) {
+  buf[0] = peratom_[i][0];
+  buf[1] = peratom_[i][1];
+  return 2;
+}
+
+int FixPipeLoop::unpack_exchange(int nlocal, double *buf) {
+  peratom_[nlocal][0] = buf[0];
+  peratom_[nlocal][1] = buf[1];
+  return 2;
+}
+
+// Restart files: the counts and transit sums (global, with the clock: restart_sync.h), each
+// particle's passes and entry time.
+void FixPipeLoop::write_restart(FILE *fp) {
+  drycoat_restart::Writer w(kRestartMagic, kRestartVersion);
+  for (double v : {n_step_, n_cum_, transits_, transit_sum_, transit_min_, transit_max_, shifted_}) w.add(v);
+  w.add(static_cast<double>(update->ntimestep));
+  w.add(update->get_cur_time());
+  w.write(fp, comm->me == 0);
+}
+
+void FixPipeLoop::restart(char *buf) {
+  const drycoat_restart::Reader r(buf, kRestartMagic, kRestartVersion);
+  if (!r.ok() || r.values().size() != static_cast<size_t>(kRestartValues))
+    error->all(FLERR, ("fix pipe/loop: cannot continue fix " + std::string(id) + " from the restart file: " +
+                       (r.ok() ? std::string("unexpected size") : r.error()))
+                          .c_str());
+  const std::vector<double> &v = r.values();
+  n_step_ = v[0], n_cum_ = v[1], transits_ = v[2], transit_sum_ = v[3], transit_min_ = v[4], transit_max_ = v[5];
+  shifted_ = v[6];
+  drycoat_restart::restore_clock(lmp, v[7], v[8], id, style);   // entry times are on that clock
+}
+
+int FixPipeLoop::pack_restart(int i, double *buf) {
+  buf[0] = 3;
+  buf[1] = peratom_[i][0];
+  buf[2] = peratom_[i][1];
+  return 3;
+}
+
+void FixPipeLoop::unpack_restart(int nlocal, int nth) {
+  double **extra = atom->extra;
+  int m = 0;
+  for (int k = 0; k < nth; ++k) m += static_cast<int>(extra[nlocal][m]);
+  peratom_[nlocal][0] = extra[nlocal][m + 1];
+  peratom_[nlocal][1] = extra[nlocal][m + 2];
+}
+
+int FixPipeLoop::size_restart(int) { return 3; }
+
+int FixPipeLoop::maxsize_restart() { return 3; }
+
+double FixPipeLoop::memory_usage() { return 2.0 * nmax_ * sizeof(double); }

@@ -1,0 +1,59 @@
+// drycoat: LIGGGHTS fix pipe/loop -- closes a pipe into a loop (the recirculation pipe's
+// particles, thesis ch. 5): a particle whose centre passes the exit disc is put at the same
+// place of the inlet disc, its velocity and spin turned with it; passes and transit times are
+// counted. Documentation: coupling/liggghts/fix_pipe_loop.md
+//
+//   fix ID group pipe/loop exit PX PY PZ NX NY NZ inlet QX QY QZ MX MY MZ radius R
+//       rotation R11 R12 R13 R21 R22 R23 R31 R32 R33 [gap G] [attempts N]
+//
+// Exit: (x - P) . N > 0 and the distance of x from the exit axis below R. The particle goes to
+// x' = Q + Rot (x - P), v' = Rot v, w' = Rot w, with Rot a proper rotation taking N to M
+// (the pipe's cross-section frame at the exit to the one at the inlet). A place overlapping
+// another particle is moved back along -M (upstream) until it is free. Post_integrate, with a
+// forced reneighbouring the same step.
+#pragma once
+#include <liggghts/fix.h>
+
+#include <array>
+
+namespace LAMMPS_NS {
+
+class FixPipeLoop : public Fix {
+ public:
+  FixPipeLoop(class LAMMPS *, int, char **);
+  ~FixPipeLoop() override;
+  int setmask() override;
+  void init() override;
+  void setup(int) override;
+  void post_integrate() override;
+  void post_run() override;
+  double compute_vector(int) override;
+  void grow_arrays(int) override;
+  void copy_arrays(int, int, int) override;
+  void set_arrays(int) override;
+  int pack_exchange(int, double *) override;
+  int unpack_exchange(int, double *) override;
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+  int pack_restart(int, double *) override;
+  void unpack_restart(int, int) override;
+  int size_restart(int) override;
+  int maxsize_restart() override;
+  double memory_usage() override;
+
+ private:
+  std::array<double, 3> p_out_{}, n_out_{}, p_in_{}, n_in_{};
+  std::array<std::array<double, 3>, 3> rot_{};
+  double radius_ = 0, gap_ = -1;   // gap < 0: 1 % of each particle's radius
+  int attempts_ = 100;
+  double **peratom_ = nullptr;     // per atom: passes, time of the last entry at the inlet (-1: none)
+  int nmax_ = 0;
+  double n_step_ = 0, n_cum_ = 0, run_n0_ = 0, transits_ = 0, transit_sum_ = 0, transit_min_ = 0,
+         transit_max_ = 0, shifted_ = 0;
+  bigint run_first_step_ = 0;
+  double fix_time_ = 0, run_start_ = 0;
+
+  void move(int i, double t);
+};
+
+}  // namespace LAMMPS_NS
