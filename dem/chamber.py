@@ -73,6 +73,17 @@ def contact_params(p):
     return contacts.PARAMS.defaults() | {k: p[k] for k in contacts.PARAMS.names() if k in p}
 
 
+def radial_zones(case, reg):
+    """Inner / Middle / Blade from the air field's speed profile at mid-depth over the blade span
+    (postprocess/air_regions.py), as {inner, middle, blade: [r_lo, r_hi], rule, edges}; the
+    geometry's thirds of the span are kept beside them in the record."""
+    import air_regions
+    got = air_regions.radial_regions(case, 0.5 * reg["chamber_depth"], reg["hub_radius"], reg["tip_radius"])
+    e1, e2 = got["edges"]
+    return {"inner": [0.0, e1], "middle": [e1, e2], "blade": [e2, reg["casing_radius"]], "rule": got["rule"],
+            "u_min": got["u_min"], "u_max": got["u_max"]}
+
+
 def caserunner_error():
     import caserunner
     return caserunner.FoamError
@@ -363,7 +374,8 @@ def main(argv=None):
     rec = {"params": p, "rpm": air["rpm"], "steps_in_last_run": nsteps - (restarted or 0), "omega_rad_per_s": air["omega"], "rho_g": air["rho"], "mu_g": air["mu"],
            "tip_speed_m_per_s": tip, "dt": dt, "tip_overlap_d": tip_overlap,
            "rebound_speed_m_per_s": v_reb, "rebound_overlap_d": ov_reb, "nsteps": nsteps, "wall_s": wall, "loop_s": loops, "exit_code": r_code,
-           "geometry_id": geo["geometry_id"], "radial_zones": reg["radial_zones"], "restarted_from_step": restarted}
+           "geometry_id": geo["geometry_id"], "radial_zones": radial_zones(a.case, reg),
+           "radial_zones_thirds": reg["radial_zones"], "restarted_from_step": restarted}
     json.dump(rec, open(os.path.join(a.out, "chamber.json"), "w"), indent=1)
     if r_code != 0:
         err = [l for l in out.splitlines() if "ERROR" in l][:3]

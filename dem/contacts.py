@@ -230,6 +230,25 @@ def unloading_stiffness(pair):
     return pair.kn / pair.e ** 2
 
 
+def stored_contact_energy(c, fn, delta):
+    """F (delta - delta_0) of each contact, the term of the thesis' stored contact energy
+    density E_p = (1/V) sum_ij F_ij (delta_ij - delta_ij0) (ch. 3.4; PHYSICS.md section 4),
+    from a sample's normal force magnitude fn and overlap delta (arrays).
+      walton-braun: delta_0 is where the unloading line F = k2 (delta - delta_0) meets zero;
+        on it delta - delta_0 = F / k2, and on the loading line F = k1 delta the unloading
+        from here would start at delta_0 = delta (1 - k1/k2): again delta - delta_0 = F / k2.
+        So the term is F^2 / k2 on both branches, k2 = k1 / e^2;
+      spring-dashpot: delta_0 = 0 and F the spring's k delta (the dashpot stores nothing):
+        k delta^2.
+    For a linear spring the elastic energy stored is half of this term (1/2 F^2 / k2,
+    1/2 k delta^2): E_p as the thesis writes it is twice the recoverable elastic energy."""
+    import numpy as np
+    fn, delta = np.asarray(fn, dtype=float), np.asarray(delta, dtype=float)
+    if c["contact_model"] == "walton-braun":
+        return fn ** 2 / (c["kn"] / c["restitution"] ** 2)
+    return c["kn"] * delta ** 2
+
+
 def resolution_time(pair):
     """The time the step must resolve: half a period of the pair's stiffest spring,
     walton-braun pi sqrt(m*/k2) = 2e/(1+e) t_c (the unloading; 0.92 t_c at e = 0.85),

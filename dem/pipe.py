@@ -53,12 +53,15 @@ PARAMS = ParamSet("pipe-dem", [
     Param("particles", "light", "-", "particle set: light (75 um, 2500 kg/m3) or heavy (400 um, 5000 kg/m3)",
           choices=tuple(PARTICLE_SETS)),
     Param("n", 200, "-", "particles in the pipe (thesis 100-400)", (1, 20000)),
-    Param("t_end", 0.05, "s", "simulated time", (1e-6, 100.0)),
+    Param("t_end", 0.1, "s", "simulated time (a light particle crosses the bent pipe in ~0.04 s at 5000 rpm)",
+          (1e-6, 100.0)),
     Param("start", "air", "-", "start velocity: the air's at each particle (air) or rest", choices=("air", "rest")),
     Param("wall_segments", 24, "-", "facets of the pipe's circle (both pipes)", (8, 360)),
     Param("seed", 1, "-", "random seed of the start", (1, 2 ** 31 - 1)),
     Param("dumps", 50, "-", "particle dumps over the run", (1, 100000)),
-    Param("contact_samples", 100, "-", "samples of every contact over the run (0: none)", (0, 100000)),
+    Param("contact_samples", 5000, "-", "samples of every contact over the run (0: none); a wall contact lasts ~60 "
+          "steps and a particle meets the wall every ~1e5-1e6 steps, so few samples catch few contacts",
+          (0, 10 ** 6)),
     Param("restart_every", 100000, "-", "steps between LIGGGHTS restart files", (100, 10 ** 9)),
 ])
 DEFAULTS = PARAMS.defaults()
@@ -227,18 +230,19 @@ def input_script(p, c, dt, nsteps, every, drag_case, field, resume=None):
 
 
 def parse_summaries(log):
-    """{passes, transits, transit_mean_s, transit_min_s, transit_max_s, shifted} from fix
+    """{passes, transits, transit_mean_s, transit_min_s, transit_max_s, shifted, backward} from fix
     pipe/loop's summary line, and the drag fix's line."""
     import re
     out = {}
     for line in log.splitlines():
         if line.startswith("fix pipe/loop summary:"):
             m = re.search(r"\(([\d.]+) since the fix was defined\); ([\d.]+) whole transits, mean ([\d.eE+-]+) s, min "
-                          r"([\d.eE+-]+) s, max ([\d.eE+-]+) s; ([\d.]+) places", line)
+                          r"([\d.eE+-]+) s, max ([\d.eE+-]+) s; ([\d.]+) places moved on off a particle; ([\d.]+) back", line)
             if m:
                 out.update(passes=int(float(m.group(1))), transits=int(float(m.group(2))),
                            transit_mean_s=float(m.group(3)), transit_min_s=float(m.group(4)),
-                           transit_max_s=float(m.group(5)), shifted=int(float(m.group(6))))
+                           transit_max_s=float(m.group(5)), shifted=int(float(m.group(6))),
+                           backward=int(float(m.group(7))))
         if line.startswith("fix air/drag summary:"):
             out["drag_summary"] = line
     return out

@@ -450,6 +450,9 @@ def main(argv=None):
            "rebound_speed_m_per_s": v_reb, "rebound_overlap_over_d": ov_reb}
     src = air_source(p)
     if src:
+        import air_regions     # Inner / Middle / Blade from the field's speed profile (air_regions.py)
+        rec["radial_regions"] = air_regions.radial_regions(src["case"], src["z"], p["inner_radius"],
+                                                           p["outer_radius"] - p["blade_tip_gap"])
         rec["air"] = {"case": src["case"], "z_plane": src["z"], "rpm": src["air"]["rpm"],
                       "geometry_id": src["geo"]["geometry_id"], "field_stamp": field_stamp(src)}
         m = [l for l in log.splitlines() if l.startswith("fix air/drag summary:")]

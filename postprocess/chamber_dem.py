@@ -3,10 +3,10 @@
 regions over time, mean swirl (tangential) and axial velocity, and the particles as a
 ParaView time series (particles.pvd: one .vtu of points per dump, positions as geometry).
 
-Radial regions (thesis ch. 5, PHYSICS.md section 4): Inner, Middle and Blade, the radial
-zones of the geometry record (meshes/hybridizer.py regions.radial_zones, copied into
-chamber.json by the DEM stage): thirds of the blade span from the hub. The thesis
-separated them by the air-velocity profile.
+Radial regions (thesis ch. 5, PHYSICS.md section 4): Inner, Middle and Blade, separated by
+the air field's speed profile at mid-depth (the slow, middle and fast thirds of the range of
+its azimuthal-mean speed over the blade span: postprocess/air_regions.py, written into
+chamber.json by the DEM stage; a record from before has the geometry's thirds of the span).
 
 Usage: chamber_dem.py RUN_DIR MESH_DIR --out DIR
 """

@@ -16,8 +16,9 @@ PHYSICS.md section 4):
                zone's mean radial and axial velocity and its azimuthal velocity fitted
                linearly in the radius (so the rotor frame's -W x r drops out: the same in
                both frames; the contact virial needs the pair forces, not in the dumps)
-  regions      number density in Inner / Middle / Blade: thirds of the blade span (the
-               thesis separates them by the air-velocity profile; there is no air here)
+  regions      number density in Inner / Middle / Blade: with an air field, separated by its
+               speed profile (air_regions.py: the slow, middle and fast thirds of the range of
+               the azimuthal-mean speed over the blade span); without air, thirds of the span
   collisions   contact events (a contact that begins: fix contact/events) particle-particle
                and particle-wall, cumulative over time, per particle and per second; and
                contact-steps (a contact lasting n steps counts n) separately -- "collisions
@@ -39,7 +40,10 @@ PHYSICS.md section 4):
                contact part of the granular pressure, P_c = (1/3V_k) <sum_(i>j) F_ij . R_ij>
                over the samples, F_ij the force on i, R_ij = x_i - x_j (only the normal
                force contributes; positive for repulsion), a contact in the zone of its
-               midpoint
+               midpoint; and the stored contact energy density E_p = (1/V_k) <sum F_ij (delta_ij -
+               delta_ij0)> of the particle-particle contacts (contacts.stored_contact_energy: F^2/k2
+               for the Walton-Braun spring, k delta^2 for the spring-dashpot; twice the recoverable
+               elastic energy, as the thesis writes it)
 
 Writes zones.csv, regions.csv, collisions.csv, summary.json and zones.png, collisions.png.
 Usage: chamber_zones.py RUN_DIR --out DIR [--zones 7]
@@ -54,6 +58,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(1, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "dem"))
 from liggghts_dump import DumpError, read_dump  # noqa: E402
 from particle_series import ParticleSeries  # noqa: E402
 
@@ -126,7 +131,10 @@ def analyse(run, out, n_zones=7):
                          f"({d:.3g} m); use fewer zones")
     vol = [np.pi * (b * b - a * a) * D for a, b in zip(radii, radii[1:])]
     span = r_out - p["blade_tip_gap"] - r_in
-    region_edges = [r_in + span / 3, r_in + 2 * span / 3]
+    if rec.get("radial_regions"):          # from the air field's speed profile (air_regions.py)
+        region_edges, region_rule = rec["radial_regions"]["edges"], rec["radial_regions"]["rule"]
+    else:
+        region_edges, region_rule = [r_in + span / 3, r_in + 2 * span / 3], "thirds of the blade span (no air)"
     dt = rec["dt"]
     zrows, rrows, crows = [], [], []
     lab_spin = 0.0 if p["frame"] == "rotor" else W      # the rotor's spin, subtracted from w_z
@@ -165,7 +173,8 @@ def analyse(run, out, n_zones=7):
                # the run's end (the events are counted over the whole run; the last dump
                # may come a few steps before it)
                "t_end": rec.get("nsteps", frames[-1][0]) * dt, "t_last_dump": frames[-1][0] * dt, "zones": n_zones, "zone_radii_m": radii, "dt": dt,
-               "particle_steps_per_s": rec.get("particle_steps_per_s")}
+               "particle_steps_per_s": rec.get("particle_steps_per_s"),
+               "region_edges_m": list(region_edges), "region_rule": region_rule}
     # the totals since the fixes were defined: a run resumed from a restart file has in its
     # log only the part after the restart (the counts of that part are the first numbers)
     for line in log.splitlines():
@@ -187,13 +196,15 @@ def analyse(run, out, n_zones=7):
     if "pp_events" in summary and T > 0:
         summary["pp_events_per_particle_per_s"] = summary["pp_events"] * 2 / p["n"] / T
         summary["pw_events_per_particle_per_s"] = summary["pw_events"] / p["n"] / T
-    cstats, czones = contact_statistics(run, d, radii, vol, D)
+    cstats, czones = contact_statistics(run, d, radii, vol, D, rec.get("contacts"))
     summary.update(cstats)
     if czones:
         for row in czones:        # beside it the kinetic part, averaged over the dumps
             kin = [r["kinetic_pressure"] for r in zrows if r["zone"] == row["zone"]]
             row["kinetic_pressure"] = float(np.mean(kin)) if kin else None
         summary["contact_pressure_zones"] = [r["contact_pressure"] for r in czones]
+        if "stored_energy_density" in czones[0]:
+            summary["stored_energy_density_zones"] = [r["stored_energy_density"] for r in czones]
         with open(os.path.join(out, "contact_pressure.csv"), "w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=list(czones[0]))
             w.writeheader()
@@ -238,9 +249,12 @@ def coating_time(crows, n, r, t_end):
     return out
 
 
-def contact_statistics(run, d, radii, vol, depth=None):
+def contact_statistics(run, d, radii, vol, depth=None, contact_law=None):
     """From the contact samples (reduced_chamber.CONTACT_COLUMNS): {key: value} for the
-    summary and the per-zone contact pressure rows; {} and [] without samples."""
+    summary and the per-zone contact pressure rows (with contact_law, the run's contacts
+    parameters: also the stored contact energy density of the particle-particle contacts,
+    E_p = (1/V_k) <sum F (delta - delta_0)> over the samples, contacts.stored_contact_energy,
+    a contact in the zone of its midpoint); {} and [] without samples."""
     res, zone_rows = {}, []
     all_fn, all_ft = [], []
     for kind, name in (("pp", "dump.contacts_pp"), ("pw", "dump.contacts_pw")):
@@ -273,9 +287,17 @@ def contact_statistics(run, d, radii, vol, depth=None):
                 R[:, 2] -= depth * np.round(R[:, 2] / depth)
             virial = np.bincount(k, weights=np.einsum("ij,ij->i", data[:, 9:12], R), minlength=len(vol))
             n_samp = max(len(frames), 1)
+            stored = None
+            if contact_law is not None:
+                import contacts
+                stored = np.bincount(k, weights=contacts.stored_contact_energy(contact_law, fn, delta),
+                                     minlength=len(vol))
             for z in range(len(vol)):
-                zone_rows.append({"zone": z + 1, "r_lo": radii[z], "r_hi": radii[z + 1],
-                                  "contact_pressure": virial[z] / (3 * vol[z] * n_samp)})
+                row = {"zone": z + 1, "r_lo": radii[z], "r_hi": radii[z + 1],
+                       "contact_pressure": virial[z] / (3 * vol[z] * n_samp)}
+                if stored is not None:
+                    row["stored_energy_density"] = stored[z] / (vol[z] * n_samp)
+                zone_rows.append(row)
     if all_fn:
         fn, ft = np.concatenate(all_fn), np.concatenate(all_ft)
         res["mean_normal_force_N"] = float(fn.mean()) if len(fn) else None

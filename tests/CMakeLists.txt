@@ -52,7 +52,7 @@ foreach(c ${_cases})
                        ENVIRONMENT "DRYCOAT_BUILD=${CMAKE_BINARY_DIR}")
 endforeach()
 set_tests_properties(regression_air-coarse PROPERTIES FIXTURES_SETUP air_coarse_field RUN_SERIAL TRUE)
-set_tests_properties(regression_chamber-air-coarse PROPERTIES FIXTURES_REQUIRED air_coarse_field)
+set_tests_properties(regression_chamber-air-coarse regression_pipe-dem-short PROPERTIES FIXTURES_REQUIRED air_coarse_field)
 
 # benchmarks: built, not run by ctest (see tests/bench/README.md)
 add_executable(bench_coupling bench/bench_coupling.cpp)

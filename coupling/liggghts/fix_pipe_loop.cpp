@@ -47,8 +47,8 @@ double dot(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] 
 
 constexpr std::uint32_t kRestartMagic = drycoat_restart::magic("dcPL");
 constexpr std::uint32_t kRestartVersion = 1;
-// passes this step and cumulative, transits, their sum, min, max, shifted places, step, time
-constexpr int kRestartValues = 9;
+// passes this step and cumulative, transits, their sum, min, max, shifted places, backward passes, step, time
+constexpr int kRestartValues = 10;
 }  // namespace
 
 FixPipeLoop::FixPipeLoop(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) {
@@ -124,7 +124,7 @@ FixPipeLoop::FixPipeLoop(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg
   if (rn > 1e-9) fail("rotation does not take the exit normal to the inlet normal (off by " + fmt(rn) + ")");
 
   vector_flag = 1;
-  size_vector = 5;
+  size_vector = 6;
   global_freq = 1;
   extvector = 0;
   peratom_flag = 1;
@@ -180,67 +180,87 @@ void FixPipeLoop::post_integrate() {
   double **x = atom->x;
   const int *mask = atom->mask, *tag = atom->tag;
   const int nlocal = atom->nlocal;
-  std::vector<std::pair<int, int>> movers;   // (tag, local index): moved in tag order
+  // (tag, local index, forward): moved in tag order. Forward: past the exit disc, within a
+  // radius beyond it; backward: back past the inlet disc, within a radius before it.
+  std::vector<std::array<int, 3>> movers;
+  auto past = [&](const double *xi, const std::array<double, 3> &p, const std::array<double, 3> &n, double sign) {
+    const double d[3] = {xi[0] - p[0], xi[1] - p[1], xi[2] - p[2]};
+    const double along = sign * dot(d, n.data());
+    if (along <= 0 || along > radius_) return false;
+    return dot(d, d) - along * along < radius_ * radius_;
+  };
   for (int i = 0; i < nlocal; ++i) {
     if (!(mask[i] & groupbit)) continue;
-    const double d[3] = {x[i][0] - p_out_[0], x[i][1] - p_out_[1], x[i][2] - p_out_[2]};
-    const double along = dot(d, n_out_.data());
-    if (along <= 0) continue;
-    const double off2 = dot(d, d) - along * along;
-    if (off2 < radius_ * radius_) movers.emplace_back(tag[i], i);
+    if (past(x[i], p_out_, n_out_, 1.0))
+      movers.push_back({tag[i], i, 1});
+    else if (past(x[i], p_in_, n_in_, -1.0))
+      movers.push_back({tag[i], i, 0});
   }
   if (!movers.empty()) {
     std::sort(movers.begin(), movers.end());
     const double t = update->get_cur_time();
-    for (const auto &m : movers) move(m.second, t);
+    for (const auto &m : movers) move(m[1], t, m[2] == 1);
     n_step_ = static_cast<double>(movers.size());
-    n_cum_ += n_step_;
     next_reneighbor = update->ntimestep;
   }
   fix_time_ += MPI_Wtime() - t0;
 }
 
-void FixPipeLoop::move(int i, double t) {
+// forward: x' = Q + Rot (x - P), v' = Rot v, w' = Rot w, a place overlapping a particle moved on
+// along +M (into the pipe); backward: the inverse, x' = P + Rot^T (x - Q), moved on along -N.
+void FixPipeLoop::move(int i, double t, bool forward) {
   double **x = atom->x, **v = atom->v, **omega = atom->omega;
   const double *radius = atom->radius;
   const int nlocal = atom->nlocal;
   auto turn = [&](const double *a, double *out) {
-    for (int r = 0; r < 3; ++r) out[r] = dot(rot_[r].data(), a);
+    for (int r = 0; r < 3; ++r)
+      out[r] = forward ? dot(rot_[r].data(), a) : rot_[0][r] * a[0] + rot_[1][r] * a[1] + rot_[2][r] * a[2];
   };
-  const double d[3] = {x[i][0] - p_out_[0], x[i][1] - p_out_[1], x[i][2] - p_out_[2]};
+  const std::array<double, 3> &from = forward ? p_out_ : p_in_, &to = forward ? p_in_ : p_out_;
+  double into[3];   // into the pipe at the new place
+  for (int c = 0; c < 3; ++c) into[c] = forward ? n_in_[c] : -n_out_[c];
+  const double d[3] = {x[i][0] - from[0], x[i][1] - from[1], x[i][2] - from[2]};
   double p[3], w[3];
   turn(d, p);
-  for (int c = 0; c < 3; ++c) p[c] += p_in_[c];
+  for (int c = 0; c < 3; ++c) p[c] += to[c];
   const double r = radius[i], g = gap_ < 0 ? 0.01 * r : gap_;
-  bool moved_back = false;
+  bool moved_on = false;
   for (int a = 0; a <= attempts_; ++a) {
-    double back = 0;   // how far upstream the place must go to clear the particle it overlaps most
+    double on = 0;   // how far into the pipe the place must go to clear the particle it overlaps most
     for (int j = 0; j < nlocal; ++j) {
       if (j == i) continue;
       const double e[3] = {p[0] - x[j][0], p[1] - x[j][1], p[2] - x[j][2]};
       const double s = r + radius[j] + g, e2 = dot(e, e);
       if (e2 >= s * s) continue;
-      // smallest b >= 0 with |e - b M| >= s: b = e.M + sqrt((e.M)^2 - e^2 + s^2)
-      const double em = dot(e, n_in_.data());
-      back = std::max(back, em + std::sqrt(std::max(0.0, em * em - e2 + s * s)) + 1e-12);
+      // smallest b >= 0 with |e + b u| >= s: b = -e.u + sqrt((e.u)^2 - e^2 + s^2)
+      const double eu = dot(e, into);
+      on = std::max(on, -eu + std::sqrt(std::max(0.0, eu * eu - e2 + s * s)) + 1e-12);
     }
-    if (back == 0) break;
+    if (on == 0) break;
     if (a == attempts_)
-      error->one(FLERR, ("fix pipe/loop: cannot place particle " + std::to_string(atom->tag[i]) +
-                         " at the inlet without overlap after " + std::to_string(attempts_) +
-                         " moves upstream (step " + std::to_string(update->ntimestep) + "); lower the load")
+      error->one(FLERR, ("fix pipe/loop: cannot place particle " + std::to_string(atom->tag[i]) + " at the " +
+                         (forward ? "inlet" : "exit") + " without overlap after " + std::to_string(attempts_) +
+                         " moves into the pipe (step " + std::to_string(update->ntimestep) + "); lower the load")
                             .c_str());
-    for (int c = 0; c < 3; ++c) p[c] -= back * n_in_[c];
-    moved_back = true;
+    for (int c = 0; c < 3; ++c) p[c] += on * into[c];
+    moved_on = true;
   }
   for (int c = 0; c < 3; ++c) x[i][c] = p[c];
   turn(v[i], w);
   for (int c = 0; c < 3; ++c) v[i][c] = w[c];
   turn(omega[i], w);
   for (int c = 0; c < 3; ++c) omega[i][c] = w[c];
-  if (moved_back) shifted_ += 1;
+  if (moved_on) shifted_ += 1;
   double *pa = peratom_[i];
+  if (!forward) {   // back into the exit: a pass undone, no transit running
+    pa[0] -= 1;
+    n_cum_ -= 1;
+    backward_ += 1;
+    pa[1] = -1;
+    return;
+  }
   pa[0] += 1;
+  n_cum_ += 1;
   if (pa[1] >= 0) {   // a whole transit: from the inlet to the exit
     const double tr = t - pa[1];
     transit_min_ = transits_ == 0 ? tr : std::min(transit_min_, tr);
@@ -258,6 +278,7 @@ double FixPipeLoop::compute_vector(int n) {
     case 2: return transits_;
     case 3: return transits_ > 0 ? transit_sum_ / transits_ : 0.0;
     case 4: return shifted_;
+    case 5: return backward_;
     default: return 0.0;
   }
 }
@@ -268,11 +289,11 @@ void FixPipeLoop::post_run() {
   char buf[768];
   std::snprintf(buf, sizeof buf,
                 "fix pipe/loop summary: %.0f passes in %.0f steps (%.0f since the fix was defined); %.0f whole "
-                "transits, mean %.6g s, min %.6g s, max %.6g s; %.0f places moved upstream off a particle; time in "
-                "the fix %.4g s of %.4g s\n",
+                "transits, mean %.6g s, min %.6g s, max %.6g s; %.0f places moved on off a particle; %.0f back "
+                "through the inlet; time in the fix %.4g s of %.4g s\n",
                 n_cum_ - run_n0_, static_cast<double>(update->ntimestep - run_first_step_), n_cum_, transits_,
-                transits_ > 0 ? transit_sum_ / transits_ : 0.0, transit_min_, transit_max_, shifted_, fix_time_,
-                elapsed);
+                transits_ > 0 ? transit_sum_ / transits_ : 0.0, transit_min_, transit_max_, shifted_, backward_,
+                fix_time_, elapsed);
   if (screen) fputs(buf, screen);
   if (logfile) fputs(buf, logfile);
 }
@@ -305,7 +326,8 @@ int FixPipeLoop::unpack_exchange(int nlocal, double *buf) {
 // particle's passes and entry time.
 void FixPipeLoop::write_restart(FILE *fp) {
   drycoat_restart::Writer w(kRestartMagic, kRestartVersion);
-  for (double v : {n_step_, n_cum_, transits_, transit_sum_, transit_min_, transit_max_, shifted_}) w.add(v);
+  for (double v : {n_step_, n_cum_, transits_, transit_sum_, transit_min_, transit_max_, shifted_, backward_})
+    w.add(v);
   w.add(static_cast<double>(update->ntimestep));
   w.add(update->get_cur_time());
   w.write(fp, comm->me == 0);
@@ -319,8 +341,8 @@ void FixPipeLoop::restart(char *buf) {
                           .c_str());
   const std::vector<double> &v = r.values();
   n_step_ = v[0], n_cum_ = v[1], transits_ = v[2], transit_sum_ = v[3], transit_min_ = v[4], transit_max_ = v[5];
-  shifted_ = v[6];
-  drycoat_restart::restore_clock(lmp, v[7], v[8], id, style);   // entry times are on that clock
+  shifted_ = v[6], backward_ = v[7];
+  drycoat_restart::restore_clock(lmp, v[8], v[9], id, style);   // entry times are on that clock
 }
 
 int FixPipeLoop::pack_restart(int i, double *buf) {

@@ -6,11 +6,12 @@
 //   fix ID group pipe/loop exit PX PY PZ NX NY NZ inlet QX QY QZ MX MY MZ radius R
 //       rotation R11 R12 R13 R21 R22 R23 R31 R32 R33 [gap G] [attempts N]
 //
-// Exit: (x - P) . N > 0 and the distance of x from the exit axis below R. The particle goes to
-// x' = Q + Rot (x - P), v' = Rot v, w' = Rot w, with Rot a proper rotation taking N to M
-// (the pipe's cross-section frame at the exit to the one at the inlet). A place overlapping
-// another particle is moved back along -M (upstream) until it is free. Post_integrate, with a
-// forced reneighbouring the same step.
+// Exit: 0 < (x - P) . N < R and the distance of x from the exit axis below R. The particle goes
+// to x' = Q + Rot (x - P), v' = Rot v, w' = Rot w, with Rot a proper rotation taking N to M
+// (the pipe's cross-section frame at the exit to the one at the inlet); one back past the inlet
+// disc the inverse way (the loop is periodic both ways). A place overlapping another particle is
+// moved on into the pipe until it is free. Post_integrate, with a forced reneighbouring the same
+// step.
 #pragma once
 #include <liggghts/fix.h>
 
@@ -49,11 +50,11 @@ class FixPipeLoop : public Fix {
   double **peratom_ = nullptr;     // per atom: passes, time of the last entry at the inlet (-1: none)
   int nmax_ = 0;
   double n_step_ = 0, n_cum_ = 0, run_n0_ = 0, transits_ = 0, transit_sum_ = 0, transit_min_ = 0,
-         transit_max_ = 0, shifted_ = 0;
+         transit_max_ = 0, shifted_ = 0, backward_ = 0;
   bigint run_first_step_ = 0;
   double fix_time_ = 0, run_start_ = 0;
 
-  void move(int i, double t);
+  void move(int i, double t, bool forward);
 };
 
 }  // namespace LAMMPS_NS

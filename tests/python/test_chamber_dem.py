@@ -160,7 +160,8 @@ class ContactSampling(unittest.TestCase):
     """The chamber's contact sampling (reduced_chamber.contact_sampling, the same compute and
     dump lines) and its statistics (chamber_zones.contact_statistics) on a static answer:
     two 1 mm spheres stacked on a mesh floor under gravity, damped to rest. The pair
-    carries m g, the floor 2 m g, no tangential force; the pair's virial is m g (d - delta)."""
+    carries m g, the floor 2 m g, no tangential force; the pair's virial is m g (d - delta), its
+    stored-energy term kn delta^2 = (m g)^2 / kn."""
 
     def test_stacked_spheres_on_a_floor(self):
         d, rho, kn = 1e-3, 2500.0, 2000.0
@@ -200,7 +201,8 @@ class ContactSampling(unittest.TestCase):
                 f.write(script)
             liggghts(os.path.join(tmp, "in.stack"), {}, cwd=tmp)
             radii = cz.zone_radii(0.0, 0.01, 1)
-            stats, zones = cz.contact_statistics(tmp, d, radii, [1.0])
+            stats, zones = cz.contact_statistics(tmp, d, radii, [1.0],
+                                                 contact_law={"contact_model": "spring-dashpot", "kn": kn})
             # the last samples only: the stack has come to rest by then
             last = {}
             for kind in ("pp", "pw"):
@@ -223,6 +225,10 @@ class ContactSampling(unittest.TestCase):
         # contact pressure of the one zone (volume 1 m^3): <F_n (d - delta)> / 3 over the samples
         self.assertAlmostEqual(zones[0]["contact_pressure"] * 3 * stats["pp_sampling_steps"] / stats["pp_contact_samples"],
                                stats["mean_normal_force_pp_N"] * d, delta=1e-3 * m * g * d)
+        # stored contact energy density of the zone: the pair's F (delta - delta_0) = kn delta^2 at
+        # rest is (m g)^2 / kn per sample with the contact (the settling samples within 5 %)
+        per_contact = zones[0]["stored_energy_density"] * stats["pp_sampling_steps"] / stats["pp_contact_samples"]
+        self.assertAlmostEqual(per_contact, (m * g) ** 2 / kn, delta=0.05 * (m * g) ** 2 / kn)
 
 
 class CoatingTime(unittest.TestCase):

@@ -1,0 +1,272 @@
+#!/usr/bin/python3
+"""The recirculation pipe's particles, straight against bent (dem/pipe.py runs; thesis ch. 5;
+PHYSICS.md section 4, "Recirculation pipe"), beside the thesis' statements:
+
+  P1  particle-wall collisions dominate particle-particle ones by >= 3 orders of magnitude
+  P2  mean normal contact force ~0.9 N and tangential ~0.45 N per particle, hardly depending on
+      the loading (judged only where runs of two loadings are given)
+
+Per run:
+  transit      fix pipe/loop: passes, whole transits (inlet to exit) and their mean, min and
+               max; the air's bulk transit L / U_bulk beside it; passes back through the inlet
+  events       fix contact/events: particle-particle and particle-wall contact events (a contact
+               that begins) per particle and second, and their ratio; contact-steps
+  forces       the contact samples (compute pair/gran/local, wall/gran/local): mean normal and
+               tangential force, particle-wall and particle-particle, mean and largest overlap
+  along s      where along the centreline the wall contacts are (samples per metre of pipe,
+               the particle's position projected onto the nearest centreline segment; the
+               straight pipe: its z), and the particles' mean speed along the pipe, v . t(s),
+               beside the air's cross-section mean from the mapped field (straight_pipe.py
+               sections); the elbows are marked
+  The statistics use the whole run; `skip` (default: the air's transit time, at most half the
+  run) leaves the start out of the along-s profiles.
+
+Usage: pipe_report.py --out DIR RUN [RUN ...]   (RUN: an output folder of dem/pipe.py)
+Writes pipes.md, pipes.csv, summary.json, pipe_along.png, and particles_<pipe>.pvd per run (the
+particle series for ParaView, with the run's pipe_walls.stl).
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import re
+import sys
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path[:0] = [HERE, os.path.join(os.path.dirname(HERE), "meshes")]
+from liggghts_dump import DumpError, read_dump  # noqa: E402
+from particle_series import ParticleSeries  # noqa: E402
+
+NBINS = 40
+
+
+def path_s(path, pts, straight):
+    """Arc length s of each point: straight pipe z; bent: the nearest centreline segment's."""
+    pts = np.asarray(pts, dtype=float)
+    if straight:
+        return pts[:, 2].copy(), np.tile([0.0, 0.0, 1.0], (len(pts), 1))
+    best = np.full(len(pts), np.inf)
+    s = np.zeros(len(pts))
+    t = np.zeros((len(pts), 3))
+    for seg in path["segments"]:
+        a, tt, L = np.array(seg["a"]), np.array(seg["t"]), seg["length"]
+        u = np.clip((pts - a) @ tt, 0.0, L)
+        dist = np.linalg.norm(pts - (a + u[:, None] * tt), axis=1)
+        take = dist < best
+        best[take], s[take], t[take] = dist[take], seg["s0"] + u[take], tt
+    return s, t
+
+
+def events(log):
+    m = None
+    for line in log.splitlines():
+        if line.startswith("fix contact/events summary:"):
+            m = re.search(r"particle-particle: \d+ events \((\d+) since the fix was defined\), \d+ contact-steps "
+                          r"\((\d+)\).*particle-wall: \d+ events \((\d+)\), \d+ contact-steps \((\d+)\)", line)
+    if not m:
+        return {}
+    return {"pp_events": int(m.group(1)), "pp_contact_steps": int(m.group(2)), "pw_events": int(m.group(3)),
+            "pw_contact_steps": int(m.group(4))}
+
+
+def contact_forces(run):
+    out, walls = {}, None
+    for kind, name in (("pp", "dump.contacts_pp"), ("pw", "dump.contacts_pw")):
+        path = os.path.join(run, name)
+        if not os.path.exists(path):
+            continue
+        frames = read_dump(path)
+        cols = [f"c_c{kind}[{k}]" for k in range(1, 17)]
+        rows = [np.column_stack([fr[c] for c in cols]) for _, fr in frames if len(fr.get(cols[0], []))]
+        data = np.vstack(rows) if rows else np.zeros((0, 16))
+        fn = np.linalg.norm(data[:, 9:12], axis=1)
+        ft = np.linalg.norm(data[:, 12:15], axis=1)
+        out[f"{kind}_contact_samples"] = int(len(data))
+        out[f"mean_normal_force_{kind}_N"] = float(fn.mean()) if len(fn) else None
+        out[f"mean_tangential_force_{kind}_N"] = float(ft.mean()) if len(ft) else None
+        out[f"mean_overlap_{kind}_m"] = float(data[:, 15].mean()) if len(data) else None
+        out[f"max_overlap_{kind}_m"] = float(data[:, 15].max()) if len(data) else None
+        if kind == "pw":
+            walls = (data[:, 3:6], len(frames))    # the particle's position of each wall contact
+    return out, walls
+
+
+def analyse(run, skip=None, series=None):
+    rec = json.load(open(os.path.join(run, "pipe_dem.json")))
+    field = json.load(open(os.path.join(rec["field"], "pipe.json")))
+    p = rec["params"]
+    straight = p["pipe"] == "straight"
+    path, L = field["path"], rec["length_m"]
+    T = rec["nsteps"] * rec["dt"]
+    log = open(os.path.join(run, "log.liggghts.run"), errors="replace").read()
+    res = {"pipe": p["pipe"], "particles": p["particles"], "n": p["n"], "t_end_s": T, "length_m": L,
+           "bulk_air_speed_m_per_s": rec["bulk_air_speed_m_per_s"],
+           "air_transit_s": L / rec["bulk_air_speed_m_per_s"], "particle_steps_per_s": rec["particle_steps_per_s"]}
+    for k in ("passes", "transits", "transit_mean_s", "transit_min_s", "transit_max_s", "shifted", "backward"):
+        res[k] = rec.get(k)
+    ev = events(log)
+    res.update(ev)
+    if ev and T > 0:
+        res["pp_events_per_particle_per_s"] = 2 * ev["pp_events"] / p["n"] / T
+        res["pw_events_per_particle_per_s"] = ev["pw_events"] / p["n"] / T
+        res["pw_over_pp_events"] = ev["pw_events"] / ev["pp_events"] if ev["pp_events"] else None
+    forces, walls = contact_forces(run)
+    res.update(forces)
+    edges = np.linspace(0, L, NBINS + 1)
+    mids = 0.5 * (edges[1:] + edges[:-1])
+    along = {"s_m": mids.tolist()}
+    if walls is not None and len(walls[0]):
+        s, _ = path_s(path, walls[0], straight)
+        h, _ = np.histogram(np.clip(s, 0, L), edges)
+        along["wall_contacts_per_m"] = (h / (edges[1] - edges[0]) / max(walls[1], 1)).tolist()
+    skip = min(res["air_transit_s"], 0.5 * T) if skip is None else skip
+    frames = read_dump(os.path.join(run, "dump.pipe"))
+    ss, vs = [], []
+    ps = ParticleSeries(series) if series else None
+    for step, fr in frames:
+        X = np.column_stack([fr["x"], fr["y"], fr["z"]])
+        V = np.column_stack([fr["vx"], fr["vy"], fr["vz"]])
+        if ps:
+            ps.add(step * rec["dt"], X, {"velocity": V, "speed": np.linalg.norm(V, axis=1), "id": fr["id"].astype(float),
+                                         "radius": fr["radius"]})
+        if step * rec["dt"] < skip:
+            continue
+        s, t = path_s(path, X, straight)
+        ss.append(s)
+        vs.append(np.einsum("ij,ij->i", V, t))
+    if ss:
+        s, v = np.concatenate(ss), np.concatenate(vs)
+        k = np.clip(np.digitize(s, edges) - 1, 0, NBINS - 1)
+        cnt = np.bincount(k, minlength=NBINS)
+        along["particle_axial_speed_m_per_s"] = [float(x) if c else None
+                                                 for x, c in zip(np.bincount(k, v, NBINS) / np.maximum(cnt, 1), cnt)]
+        res["mean_particle_axial_speed_m_per_s"] = float(v.mean())
+        res["particle_dumps_used"] = sum(1 for st, _ in frames if st * rec["dt"] >= skip)
+    if ps:
+        ps.close()
+    along["air_sections"] = field["sections"]
+    res["elbows_s_m"] = [seg["s0"] for seg in path["segments"][1:]]
+    res["lost"] = len(frames[0][1]["x"]) - len(frames[-1][1]["x"])
+    return res, along
+
+
+def judge(results):
+    out = []
+    ratios = [r.get("pw_over_pp_events") for r in results]
+    if all(x is not None for x in ratios):
+        ok = all(x >= 1000 for x in ratios)
+        out.append(("P1", "particle-wall events / particle-particle events >= 1e3",
+                    ", ".join(f"{r['pipe']} {x:.3g}" for r, x in zip(results, ratios)), "yes" if ok else "no"))
+    else:
+        none = [r["pipe"] for r, x in zip(results, ratios) if x is None]
+        out.append(("P1", "particle-wall events / particle-particle events >= 1e3",
+                    f"no particle-particle event in {', '.join(none)} (the ratio is unbounded)", "yes"))
+    fn = [r.get("mean_normal_force_N") for r in results]
+    ft = [r.get("mean_tangential_force_N") for r in results]
+    out.append(("P2", "mean normal ~0.9 N, tangential ~0.45 N",
+                ", ".join(f"{r['pipe']} {a:.3g} / {b:.3g} N" for r, a, b in zip(results, fn, ft)
+                          if a is not None and b is not None),
+                "no" if all(a is not None and a < 0.09 for a in fn) else "see values"))
+    return out
+
+
+def overall_forces(res):
+    """Mean normal and tangential force over all contact samples (particle-wall and -particle)."""
+    n_pw, n_pp = res.get("pw_contact_samples", 0), res.get("pp_contact_samples", 0)
+    for key in ("normal", "tangential"):
+        tot = sum((res.get(f"mean_{key}_force_{k}_N") or 0.0) * n for k, n in (("pw", n_pw), ("pp", n_pp)))
+        res[f"mean_{key}_force_N"] = tot / (n_pw + n_pp) if n_pw + n_pp else None
+
+
+def write(results, alongs, out):
+    os.makedirs(out, exist_ok=True)
+    keys = ["pipe", "particles", "n", "t_end_s", "length_m", "bulk_air_speed_m_per_s", "air_transit_s", "passes",
+            "transits", "transit_mean_s", "transit_min_s", "transit_max_s", "backward", "shifted",
+            "pw_events_per_particle_per_s", "pp_events_per_particle_per_s", "pw_over_pp_events",
+            "mean_normal_force_pw_N", "mean_tangential_force_pw_N", "mean_normal_force_pp_N",
+            "mean_tangential_force_pp_N", "mean_normal_force_N", "mean_tangential_force_N", "max_overlap_pw_m",
+            "mean_particle_axial_speed_m_per_s", "particle_steps_per_s", "lost"]
+    with open(os.path.join(out, "pipes.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys, extrasaction="ignore")
+        w.writeheader()
+        w.writerows(results)
+
+    def fmt(v):
+        return "–" if v is None else (f"{v:.4g}" if isinstance(v, float) else str(v))
+    lines = ["# Recirculation pipe: particles, straight against bent", "",
+             "| quantity | " + " | ".join(f"{r['pipe']} ({r['n']} {r['particles']})" for r in results) + " |",
+             "|---|" + "---|" * len(results)]
+    for k in keys[3:]:
+        lines.append(f"| {k} | " + " | ".join(fmt(r.get(k)) for r in results) + " |")
+    lines += ["", "## Against the thesis", "", "| | statement | drycoat | holds |", "|---|---|---|---|"]
+    lines += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in judge(results)]
+    open(os.path.join(out, "pipes.md"), "w").write("\n".join(lines) + "\n")
+    json.dump({"runs": results, "along": alongs, "thesis": judge(results)}, open(os.path.join(out, "summary.json"), "w"),
+              indent=1)
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(2, 1, figsize=(8, 7), sharex=True)
+    for r, a in zip(results, alongs):
+        s = np.array(a["s_m"])
+        if "wall_contacts_per_m" in a:
+            ax[0].plot(s, a["wall_contacts_per_m"], "o-", ms=3, label=f"{r['pipe']} pipe")
+        if "particle_axial_speed_m_per_s" in a:
+            v = [np.nan if x is None else x for x in a["particle_axial_speed_m_per_s"]]
+            ax[1].plot(s, v, "o-", ms=3, label=f"particles, {r['pipe']} pipe")
+    sec = alongs[0]["air_sections"]
+    ax[1].plot([q["s_mid"] for q in sec], [q["axial"] for q in sec], "k--", label="air, cross-section mean")
+    for a_ in ax:
+        for e in results[0]["elbows_s_m"]:
+            a_.axvline(e, color="0.7", lw=0.8)
+    ax[0].set_ylabel("wall contacts per sample and metre")
+    ax[1].set_ylabel("speed along the pipe (m/s)")
+    ax[1].set_xlabel("s along the centreline (m); grey: elbows of the bent pipe")
+    ax[0].legend(fontsize=8)
+    ax[1].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "pipe_along.png"), dpi=100)
+    plt.close(fig)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("runs", nargs="+")
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--skip", type=float, default=None, help="s left out of the along-s profiles (default: the "
+                    "air's transit time, at most half the run)")
+    a = ap.parse_args(argv)
+    results, alongs = [], []
+    try:
+        for run in a.runs:
+            rec = json.load(open(os.path.join(run, "pipe_dem.json")))
+            os.makedirs(a.out, exist_ok=True)
+            r, al = analyse(run, a.skip, os.path.join(a.out, f"particles_{rec['params']['pipe']}"))
+            overall_forces(r)
+            results.append(r)
+            alongs.append(al)
+    except (OSError, KeyError, DumpError) as e:
+        print(f"pipe_report: FAILED: {e}", file=sys.stderr)
+        return 3
+    write(results, alongs, a.out)
+    lost = [r["pipe"] for r in results if r["lost"]]
+    if lost:
+        print(f"pipe_report: FAILED: particles lost in {', '.join(lost)}", file=sys.stderr)
+        return 3
+    for r in results:
+        print(f"pipe_report: {r['pipe']}: transit {fmt_num(r.get('transit_mean_s'))} s (air {r['air_transit_s']:.4g} s), "
+              f"pw {fmt_num(r.get('pw_events_per_particle_per_s'))} /particle/s, pp "
+              f"{fmt_num(r.get('pp_events_per_particle_per_s'))}, forces {fmt_num(r.get('mean_normal_force_N'))} / "
+              f"{fmt_num(r.get('mean_tangential_force_N'))} N")
+    return 0
+
+
+def fmt_num(v):
+    return "–" if v is None else f"{v:.4g}"
+
+
+if __name__ == "__main__":
+    sys.exit(main())
