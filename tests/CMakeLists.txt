@@ -14,7 +14,7 @@ gtest_discover_tests(coupling_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS 
 set(DRYCOAT_PY /usr/bin/python3)
 set(DRYCOAT_PY_UNIT geometry postprocess allrun regression_runner orphans)
 set(DRYCOAT_PY_INTEGRATION liggghts_drag sector air_smoke paraview frame_fix contacts events_fixes chamber_dem
-    fix_restart drift_probe mixture)
+    fix_restart drift_probe mixture pipe)
 foreach(t ${DRYCOAT_PY_UNIT} ${DRYCOAT_PY_INTEGRATION})
   add_test(NAME python_${t}
            COMMAND ${DRYCOAT_PY} -m unittest -v test_${t}

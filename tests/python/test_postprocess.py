@@ -261,3 +261,34 @@ class ScaleStudy(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class AirRegions(unittest.TestCase):
+    """air_regions.edges_from_profile against profiles whose crossings are known in closed form."""
+
+    def test_linear_profile_gives_thirds_of_the_span(self):
+        import numpy as np
+        import air_regions
+        r = np.linspace(0.015, 0.072, 58)
+        edges, lo, hi = air_regions.edges_from_profile(r, 5 + 400 * r)
+        span = 0.072 - 0.015
+        self.assertAlmostEqual(edges[0], 0.015 + span / 3, delta=1e-12)
+        self.assertAlmostEqual(edges[1], 0.015 + 2 * span / 3, delta=1e-12)
+        self.assertAlmostEqual(lo, 5 + 400 * 0.015, delta=1e-12)
+
+    def test_quadratic_profile_and_gaps(self):
+        # u = r^2: f = (r^2 - r0^2) / (r1^2 - r0^2) reaches q at sqrt(r0^2 + q (r1^2 - r0^2));
+        # NaN radii (inside the rotor) are skipped; linear interpolation between 400 samples
+        import numpy as np
+        import air_regions
+        r0, r1 = 0.02, 0.07
+        r = np.linspace(r0, r1, 400)
+        u = r ** 2
+        u[5:9] = np.nan
+        edges, _, _ = air_regions.edges_from_profile(r, u)
+        for e, q in zip(edges, (1 / 3, 2 / 3)):
+            self.assertAlmostEqual(e, math.sqrt(r0 ** 2 + q * (r1 ** 2 - r0 ** 2)), delta=2e-6)
+        with self.assertRaises(ValueError):
+            air_regions.edges_from_profile(r, np.full_like(r, 3.0))
+        with self.assertRaises(ValueError):
+            air_regions.edges_from_profile(r, np.full_like(r, np.nan))
