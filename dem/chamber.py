@@ -348,6 +348,10 @@ def main(argv=None):
         tip = abs(air["omega"]) * geo["scaled"]["blade_tip_radius"]
         dt, tip_overlap = check_time_step(p, tip)
         check_start_zone(p, reg)
+        try:
+            zones = radial_zones(a.case, reg)       # before the run: a field that cannot give them is refused
+        except ValueError as e:
+            raise ParamError(f"--case {a.case}: Inner / Middle / Blade from its speed profile: {e}")
     except (ParamError, caserunner_error()) as e:    # FoamError: the case's MRF/transport files
         print(f"chamber: {e}", file=sys.stderr)
         return 2
@@ -374,7 +378,7 @@ def main(argv=None):
     rec = {"params": p, "rpm": air["rpm"], "steps_in_last_run": nsteps - (restarted or 0), "omega_rad_per_s": air["omega"], "rho_g": air["rho"], "mu_g": air["mu"],
            "tip_speed_m_per_s": tip, "dt": dt, "tip_overlap_d": tip_overlap,
            "rebound_speed_m_per_s": v_reb, "rebound_overlap_d": ov_reb, "nsteps": nsteps, "wall_s": wall, "loop_s": loops, "exit_code": r_code,
-           "geometry_id": geo["geometry_id"], "radial_zones": radial_zones(a.case, reg),
+           "geometry_id": geo["geometry_id"], "radial_zones": zones,
            "radial_zones_thirds": reg["radial_zones"], "restarted_from_step": restarted}
     json.dump(rec, open(os.path.join(a.out, "chamber.json"), "w"), indent=1)
     if r_code != 0:

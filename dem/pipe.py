@@ -236,7 +236,7 @@ def parse_summaries(log):
     out = {}
     for line in log.splitlines():
         if line.startswith("fix pipe/loop summary:"):
-            m = re.search(r"\(([\d.]+) since the fix was defined\); ([\d.]+) whole transits, mean ([\d.eE+-]+) s, min "
+            m = re.search(r"\((-?[\d.]+) since the fix was defined\); ([\d.]+) whole transits, mean ([\d.eE+-]+) s, min "
                           r"([\d.eE+-]+) s, max ([\d.eE+-]+) s; ([\d.]+) places moved on off a particle; ([\d.]+) back", line)
             if m:
                 out.update(passes=int(float(m.group(1))), transits=int(float(m.group(2))),

@@ -414,6 +414,16 @@ def main(argv=None):
     except ParamError as e:
         print(f"reduced_chamber: {e}", file=sys.stderr)
         return 2
+    regions = None
+    if p["air_field"] != "none":       # Inner / Middle / Blade from the field's speed profile, before the run
+        import air_regions
+        src = air_source(p)
+        try:
+            regions = air_regions.radial_regions(src["case"], src["z"], p["inner_radius"],
+                                                 p["outer_radius"] - p["blade_tip_gap"])
+        except ValueError as e:
+            print(f"reduced_chamber: air_field={p['air_field']}: {e}", file=sys.stderr)
+            return 2
     os.makedirs(a.out, exist_ok=True)
     dt = time_step(p, c)
     nsteps = max(1, int(round(p["t_end"] / dt)))
@@ -450,9 +460,7 @@ def main(argv=None):
            "rebound_speed_m_per_s": v_reb, "rebound_overlap_over_d": ov_reb}
     src = air_source(p)
     if src:
-        import air_regions     # Inner / Middle / Blade from the field's speed profile (air_regions.py)
-        rec["radial_regions"] = air_regions.radial_regions(src["case"], src["z"], p["inner_radius"],
-                                                           p["outer_radius"] - p["blade_tip_gap"])
+        rec["radial_regions"] = regions
         rec["air"] = {"case": src["case"], "z_plane": src["z"], "rpm": src["air"]["rpm"],
                       "geometry_id": src["geo"]["geometry_id"], "field_stamp": field_stamp(src)}
         m = [l for l in log.splitlines() if l.startswith("fix air/drag summary:")]

@@ -251,8 +251,8 @@ def pipe_path(p):
               the pipe radius downstream; t = -x, e1 = +y (up), e2 = -z
       exit    where the centreline meets the front cover (z = chamber_depth); t = -z
       length  centreline length from inlet to exit (the straight pipe's equivalent length)
-      rotation  Q = F_in F_out^T (F: columns t, e1, e2): takes the exit cross-section to the
-              inlet's (fix pipe/loop), Q t_out = t_in
+      rotation  Rot = F_in F_out^T (F: columns t, e1, e2): takes the exit cross-section to the
+              inlet's (fix pipe/loop), Rot t_out = t_in
     Returns {segments: [{a, b, t, e1, e2, s0, length}], inlet, exit, length, radius, rotation}."""
     s = scaled(p)
     Rc, D = s["casing_radius"], s["chamber_depth"]
@@ -278,7 +278,7 @@ def pipe_path(p):
         s0 += n
         prev_t = t
     fin, fout = segs[0], segs[-1]
-    # Q = F_in F_out^T, F = [t e1 e2] as columns
+    # Rot = F_in F_out^T, F = [t e1 e2] as columns
     rot = [[sum(fin[k][i] * fout[k][j] for k in ("t", "e1", "e2")) for j in range(3)] for i in range(3)]
     return {"segments": segs, "inlet": {"point": segs[0]["a"], "direction": segs[0]["t"]},
             "exit": {"point": segs[-1]["b"], "direction": segs[-1]["t"]}, "length": s0, "radius": rp,

@@ -232,6 +232,7 @@ def make(mesh_dir, bent_case, out, p):
            "largest_speed_m_per_s": float(np.linalg.norm(U[inside], axis=1).max()),
            "sections": sections(C, U, L),
            "bent_case": os.path.abspath(bent_case), "geometry_id": geo["geometry_id"], "params": p,
+           "geometry_params": geo["params"],
            "path": path}
     json.dump(rec, open(os.path.join(out, "pipe.json"), "w"), indent=1)
     return rec

@@ -11,8 +11,11 @@ The thesis separates the regions by the air's speed but states no rule. drycoat'
   edges  the inner/middle edge where f first reaches 1/3 going outward from r_in, the
          middle/blade edge where it first reaches 2/3 (linear between the sampled radii).
 So Inner is the slow third of the speed range, Blade its fast third. For a speed rising
-linearly with r the edges are the thirds of the span; the measured profiles rise faster near
-the tips, which moves the edges outward (PHYSICS.md).
+linearly with r the edges are the thirds of the span; the measured profiles are not linear
+and move them (PHYSICS.md: the full chamber's Blade region starts 8.6 mm further in).
+A profile that is not rising throughout the span is taken as it is and flagged
+(`rising: false`); one whose first sample is already past a third of the range leaves the
+Inner region none of the span, and is refused.
 
 Without an air field the scenes keep the thirds of the blade span.
 """
@@ -56,9 +59,10 @@ def edges_from_profile(r, u, fractions=(1 / 3, 2 / 3)):
     for q in fractions:
         k = int(np.argmax(f >= q))                 # first sample at or above q (exists: max f = 1)
         if k == 0:
-            out.append(float(r[0]))
-        else:
-            out.append(float(r[k - 1] + (q - f[k - 1]) / (f[k] - f[k - 1]) * (r[k] - r[k - 1])))
+            raise ValueError(f"the air speed at the inner end of the blade span ({u[0]:.3g} m/s) is already "
+                             f"{f[0]:.2f} of the way from its slowest ({lo:.3g}) to its fastest ({hi:.3g} m/s): "
+                             "the slow third (Inner) would hold none of the span")
+        out.append(float(r[k - 1] + (q - f[k - 1]) / (f[k] - f[k - 1]) * (r[k] - r[k - 1])))
     return out, lo, hi
 
 
@@ -66,5 +70,7 @@ def radial_regions(case, z, r_in, r_tip, n_r=60, n_theta=180):
     """{rule, edges [inner/middle, middle/blade], u_min, u_max, profile_r, profile_u, plane_z}."""
     r, u = speed_profile(case, z, r_in, r_tip, n_r, n_theta)
     edges, lo, hi = edges_from_profile(r, u)
-    return {"rule": RULE, "edges": edges, "u_min": lo, "u_max": hi, "plane_z": z,
+    ok = ~np.isnan(u)
+    rising = bool(np.all(np.diff(u[ok]) >= 0))
+    return {"rule": RULE, "edges": edges, "u_min": lo, "u_max": hi, "plane_z": z, "rising": rising,
             "profile_r": r.tolist(), "profile_u": [None if np.isnan(x) else float(x) for x in u]}

@@ -3,8 +3,10 @@
 PHYSICS.md section 4, "Recirculation pipe"), beside the thesis' statements:
 
   P1  particle-wall collisions dominate particle-particle ones by >= 3 orders of magnitude
-  P2  mean normal contact force ~0.9 N and tangential ~0.45 N per particle, hardly depending on
-      the loading (judged only where runs of two loadings are given)
+  P2  mean normal contact force ~0.9 N and tangential ~0.45 N per particle (the mean over all
+      contact samples; "holds" within a factor 3)
+  P3  the forces hardly depend on the loading (judged where one pipe has runs of two loadings:
+      within 25 %)
 
 Per run:
   transit      fix pipe/loop: passes, whole transits (inlet to exit) and their mean, min and
@@ -126,12 +128,19 @@ def analyse(run, skip=None, series=None):
     frames = read_dump(os.path.join(run, "dump.pipe"))
     ss, vs = [], []
     ps = ParticleSeries(series) if series else None
+    import hybridizer
+    geo_params = field.get("geometry_params")      # the bent pipe's inside test (hybridizer.in_pipe)
+    outside = 0
     for step, fr in frames:
         X = np.column_stack([fr["x"], fr["y"], fr["z"]])
         V = np.column_stack([fr["vx"], fr["vy"], fr["vz"]])
         if ps:
             ps.add(step * rec["dt"], X, {"velocity": V, "speed": np.linalg.norm(V, axis=1), "id": fr["id"].astype(float),
                                          "radius": fr["radius"]})
+        if straight:
+            outside += int((np.hypot(X[:, 0], X[:, 1]) > field["radius_m"]).sum())
+        elif geo_params:
+            outside += sum(1 for x in X if not hybridizer.in_pipe(geo_params, x))
         if step * rec["dt"] < skip:
             continue
         s, t = path_s(path, X, straight)
@@ -150,26 +159,47 @@ def analyse(run, skip=None, series=None):
     along["air_sections"] = field["sections"]
     res["elbows_s_m"] = [seg["s0"] for seg in path["segments"][1:]]
     res["lost"] = len(frames[0][1]["x"]) - len(frames[-1][1]["x"])
+    res["outside_pipe_in_dumps"] = outside        # particle-dumps with a centre outside the pipe
     return res, along
 
 
+PP_FLOOR = 3.0     # with no particle-particle event seen: the 95 % Poisson upper bound of the count
+
+
 def judge(results):
+    """The thesis' statements per run: P1 (pw / pp events >= 1e3, a pp event counted once, with
+    the count's 95 % Poisson bound 3 when none was seen: then the ratio is a lower bound), P2
+    (mean contact force over all samples against 0.9 N normal and 0.45 N tangential: within a
+    factor 3 holds), P3 (with runs of two loadings in one pipe: the forces' change)."""
     out = []
-    ratios = [r.get("pw_over_pp_events") for r in results]
-    if all(x is not None for x in ratios):
-        ok = all(x >= 1000 for x in ratios)
-        out.append(("P1", "particle-wall events / particle-particle events >= 1e3",
-                    ", ".join(f"{r['pipe']} {x:.3g}" for r, x in zip(results, ratios)), "yes" if ok else "no"))
-    else:
-        none = [r["pipe"] for r, x in zip(results, ratios) if x is None]
-        out.append(("P1", "particle-wall events / particle-particle events >= 1e3",
-                    f"no particle-particle event in {', '.join(none)} (the ratio is unbounded)", "yes"))
-    fn = [r.get("mean_normal_force_N") for r in results]
-    ft = [r.get("mean_tangential_force_N") for r in results]
-    out.append(("P2", "mean normal ~0.9 N, tangential ~0.45 N",
-                ", ".join(f"{r['pipe']} {a:.3g} / {b:.3g} N" for r, a, b in zip(results, fn, ft)
-                          if a is not None and b is not None),
-                "no" if all(a is not None and a < 0.09 for a in fn) else "see values"))
+    for r in results:
+        pw, pp = r.get("pw_events"), r.get("pp_events")
+        if pw is None or pp is None:
+            out.append(("P1", f"{r['pipe']}, n = {r['n']}: pw / pp events >= 1e3", "no event counts", "undetermined"))
+            continue
+        ratio = pw / max(pp, PP_FLOOR)
+        txt = (f"{pw} / {pp} = {pw / pp:.3g}" if pp else f"{pw} / 0 (>= {ratio:.3g} with the bound of 3)")
+        verdict = "yes" if ratio >= 1e3 else ("no" if pp else "undetermined (too few events)")
+        out.append(("P1", f"{r['pipe']}, n = {r['n']}: pw / pp events >= 1e3", txt, verdict))
+    for r in results:
+        fn, ft = r.get("mean_normal_force_N"), r.get("mean_tangential_force_N")
+        if fn is None or ft is None:
+            out.append(("P2", f"{r['pipe']}, n = {r['n']}: mean force ~0.9 N normal, ~0.45 N tangential",
+                        "no contact samples", "undetermined"))
+            continue
+        ok = 0.3 < fn / 0.9 < 3 and 0.3 < ft / 0.45 < 3
+        out.append(("P2", f"{r['pipe']}, n = {r['n']}: mean force ~0.9 N normal, ~0.45 N tangential",
+                    f"{fn:.3g} / {ft:.3g} N ({fn / 0.9:.2g} / {ft / 0.45:.2g} of the thesis'; "
+                    f"{r.get('pw_contact_samples', 0) + r.get('pp_contact_samples', 0)} samples)",
+                    "yes" if ok else "no"))
+    for pipe in sorted({r["pipe"] for r in results}):
+        runs = sorted((r for r in results if r["pipe"] == pipe and r.get("mean_normal_force_N")), key=lambda r: r["n"])
+        if len(runs) >= 2 and runs[0]["n"] != runs[-1]["n"]:
+            a, b = runs[0], runs[-1]
+            out.append(("P3", f"{pipe}: forces hardly depend on the loading",
+                        f"n {a['n']} -> {b['n']}: normal x{b['mean_normal_force_N'] / a['mean_normal_force_N']:.3g}, "
+                        f"tangential x{b['mean_tangential_force_N'] / a['mean_tangential_force_N']:.3g}",
+                        "yes" if 0.8 < b["mean_normal_force_N"] / a["mean_normal_force_N"] < 1.25 else "no"))
     return out
 
 
@@ -188,7 +218,7 @@ def write(results, alongs, out):
             "pw_events_per_particle_per_s", "pp_events_per_particle_per_s", "pw_over_pp_events",
             "mean_normal_force_pw_N", "mean_tangential_force_pw_N", "mean_normal_force_pp_N",
             "mean_tangential_force_pp_N", "mean_normal_force_N", "mean_tangential_force_N", "max_overlap_pw_m",
-            "mean_particle_axial_speed_m_per_s", "particle_steps_per_s", "lost"]
+            "mean_particle_axial_speed_m_per_s", "particle_steps_per_s", "lost", "outside_pipe_in_dumps"]
     with open(os.path.join(out, "pipes.csv"), "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys, extrasaction="ignore")
         w.writeheader()

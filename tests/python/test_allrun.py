@@ -57,12 +57,17 @@ class Declarations(unittest.TestCase):
         with tempfile.TemporaryDirectory() as d:
             r = allrun("--list", runs=d)
         self.assertEqual(r.returncode, 0)
-        for s in ("air", "air-sweep", "air-gci", "air-scale", "air-mixture", "chamber-air", "sector", "sector-fcrit", "sector-dt"):
+        for s in ("air", "air-sweep", "air-gci", "air-scale", "air-mixture", "chamber-air", "pipe-dem", "sector",
+                  "sector-fcrit", "sector-dt"):
             self.assertRegex(r.stdout, rf"(?m)^{s}\s+\S")
 
 
 class BadInput(unittest.TestCase):
     CASES = (
+        ("pipe-dem", "n=0", "n=0: accepted range is [1, 20000]"),
+        ("pipe-dem", "pipe=bent", "this scene has no parameter 'pipe'"),
+        ("pipe-dem", "wall_segments=4", "wall_segments=4: accepted range is [8, 360]"),
+        ("pipe-dem", "kn=20", "meeting the pipe wall head-on at the tip speed 49.7 m/s"),
         ("air", "rpm=-1", "rpm"), ("air", "blade_tip_radius=0.5", "blade_tip_radius"),
         ("air", "colour=red", "no parameter 'colour'"), ("air", "rpm=1", "[100, 30000]"),
         ("air", "nprocs=64", "nprocs=64"),

@@ -2,7 +2,8 @@
 (tests/liggghts/in.impact) of light (75 um, 2500 kg/m3) and heavy (400 um, 5000 kg/m3)
 particles, particle-particle and particle-wall, at 0.1, 1, 10 and 50 m/s, against the
 module's formulas: restitution (separation / approach speed), contact time, maximum
-overlap. Walton-Braun (edinburgh/stiffness) and the spring-dashpot alternative; the
+overlap, and (Walton-Braun) the stored-energy term F (delta - delta_0) = F^2/k2 on the
+measured unloading line. Walton-Braun (edinburgh/stiffness) and the spring-dashpot alternative; the
 thesis' eq. 3.1 step; hooke/hysteresis' speed-dependent restitution; the guard.
 
 Measurement, from a dump of every step (x, vx, fx): the overlap delta (d minus the centre
@@ -112,7 +113,7 @@ def impacts(p, particle, wall, dt, words_lines=None, speeds=SPEEDS, mesh=False):
         r = measure(delta, force, v_after, v, dt)
         if pair.model == "spring-dashpot":
             r["t_c"] = r["t_ov"]        # the dashpot pulls in the last part: the contact ends at delta = 0
-        res.append(dict(v=v, tunnelled=tunnelled, **r))
+        res.append(dict(v=v, tunnelled=tunnelled, delta=delta, force=force, **r))
     return pair, res
 
 
@@ -200,7 +201,24 @@ class WaltonBraun(unittest.TestCase):
             self.assertAlmostEqual(r["t_ov"] / contacts.overlap_time(pair), 1, delta=tol["t"], msg=msg)
             self.assertAlmostEqual(r["delta_max"] / contacts.max_overlap(pair, r["v"]), 1, delta=tol["delta"],
                                    msg=msg)
+            if label == "t_c/100":
+                self.check_stored_energy(r, msg)
         return res
+
+    def check_stored_energy(self, r, msg):
+        """The stored-energy term F (delta - delta_0) on the measured unloading line: delta_0 where
+        the force reaches zero (its last two positive samples extrapolated in delta), against
+        contacts.stored_contact_energy (F^2/k2, k2 = k1/e^2)."""
+        delta, force = r["delta"], r["force"]
+        kmax = max(range(len(delta)), key=lambda k: delta[k])
+        j = max(k for k, f in enumerate(force) if f > 0)
+        d0 = delta[j] - force[j] * (delta[j - 1] - delta[j]) / (force[j - 1] - force[j])
+        sel = range(kmax + 2, j - 1)
+        self.assertGreater(len(sel), 20, msg)
+        for k in sel:
+            term = force[k] * (delta[k] - d0)
+            want = float(contacts.stored_contact_energy(self.p, force[k], delta[k]))
+            self.assertAlmostEqual(term / want, 1, delta=0.01, msg=f"{msg}: step {k}")
 
     def test_light_pair(self):
         self.check("light", False, "t_c/100")

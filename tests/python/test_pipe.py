@@ -11,7 +11,8 @@ definitions of its docstring.
 (b) pipe_path: orthonormal frames, each elbow turning the frame by the smallest rotation (e1
     stays perpendicular to both legs' plane normal), lengths summing to the centreline's, and
     Rot t_out = t_in; points of the straight pipe map into the bent pipe (hybridizer.in_pipe).
-(c) straight_pipe: a velocity along the centreline maps to +z, one along e1 to +y, along e2 to -x."""
+(c) straight_pipe: the velocity map is the transpose of the position map's Jacobian (central
+    differences), an isometry."""
 import math
 import os
 import random
@@ -107,7 +108,7 @@ class PipeLoop(unittest.TestCase):
 
     def test_no_overlap_at_the_inlet(self):
         # two spheres crossing the exit z = L at the same step at the same (x, y): the second to
-        # be moved is pushed upstream off the first
+        # be moved is pushed on into the pipe (downstream of the inlet) off the first
         L, dt = 0.1, 1e-5
         pts = [(0.0, 0.0, L - 0.00005), (0.0, 0.0, L - 0.00005 - 0.0002)]
         vel = [(0.0, 0.0, 10.0, 0, 0, 0), (0.0, 0.0, 30.0, 0, 0, 0)]   # both pass within the first step
@@ -205,12 +206,21 @@ class PipePath(unittest.TestCase):
             np.testing.assert_allclose(b[0], hybridizer.pipe_point(self.path, s, 0.0, 0.0), atol=1e-12)
 
     def test_velocity_mapping(self):
-        seg = self.path["segments"][2]
-        frames = np.array([[seg["t"], seg["e1"], seg["e2"]]] * 3)
-        U = np.array([seg["t"], seg["e1"], seg["e2"]])
-        np.testing.assert_allclose(straight_pipe.bent_to_straight_velocity(U, frames),
-                                   [[0, 0, 1], [0, 1, 0], [-1, 0, 0]], atol=1e-12)
-
+        # the velocity map is the transpose of the position map's Jacobian: U_straight . dX_straight
+        # = U_bent . dx_bent for every small displacement (the derivative by central differences)
+        rng = random.Random(5)
+        h = 1e-7
+        for _ in range(20):
+            q = np.array([0.01 * (rng.random() - 0.5), 0.01 * (rng.random() - 0.5),
+                          self.path["length"] * (0.05 + 0.9 * rng.random())])
+            J = np.column_stack([(straight_pipe.straight_to_bent(self.path, [q + h * e])[0][0]
+                                  - straight_pipe.straight_to_bent(self.path, [q - h * e])[0][0]) / (2 * h)
+                                 for e in np.eye(3)])
+            U = np.array([rng.random() - 0.5 for _ in range(3)])
+            _, frames = straight_pipe.straight_to_bent(self.path, [q])
+            np.testing.assert_allclose(straight_pipe.bent_to_straight_velocity(U[None, :], frames)[0], J.T @ U,
+                                       atol=1e-7)
+            np.testing.assert_allclose(J.T @ J, np.eye(3), atol=1e-7)     # an isometry away from the elbows
 
 if __name__ == "__main__":
     unittest.main()

@@ -259,10 +259,6 @@ class ScaleStudy(unittest.TestCase):
                     self.assertAlmostEqual(x, v, places=12)
 
 
-if __name__ == "__main__":
-    unittest.main()
-
-
 class AirRegions(unittest.TestCase):
     """air_regions.edges_from_profile against profiles whose crossings are known in closed form."""
 
@@ -285,10 +281,18 @@ class AirRegions(unittest.TestCase):
         r = np.linspace(r0, r1, 400)
         u = r ** 2
         u[5:9] = np.nan
+        k13 = int(np.argmin(abs(r - math.sqrt(r0 ** 2 + (r1 ** 2 - r0 ** 2) / 3))))
+        u[k13 - 1:k13 + 2] = np.nan                  # a gap across the first crossing: bridged linearly
         edges, _, _ = air_regions.edges_from_profile(r, u)
         for e, q in zip(edges, (1 / 3, 2 / 3)):
-            self.assertAlmostEqual(e, math.sqrt(r0 ** 2 + q * (r1 ** 2 - r0 ** 2)), delta=2e-6)
+            self.assertAlmostEqual(e, math.sqrt(r0 ** 2 + q * (r1 ** 2 - r0 ** 2)), delta=5e-6)
         with self.assertRaises(ValueError):
             air_regions.edges_from_profile(r, np.full_like(r, 3.0))
         with self.assertRaises(ValueError):
             air_regions.edges_from_profile(r, np.full_like(r, np.nan))
+        with self.assertRaisesRegex(ValueError, "Inner"):        # fast at the inner end: no slow third
+            air_regions.edges_from_profile(r, np.where(r < 0.03, 10.0, 1.0) + r)
+
+
+if __name__ == "__main__":
+    unittest.main()
