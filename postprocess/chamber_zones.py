@@ -196,7 +196,13 @@ def analyse(run, out, n_zones=7):
     if "pp_events" in summary and T > 0:
         summary["pp_events_per_particle_per_s"] = summary["pp_events"] * 2 / p["n"] / T
         summary["pw_events_per_particle_per_s"] = summary["pw_events"] / p["n"] / T
-    cstats, czones = contact_statistics(run, d, radii, vol, D, rec.get("contacts"))
+    cstats, czones = contact_statistics(run, d, radii, vol, D, rec.get("contacts"), dt=dt)
+    cwin = cstats.pop("contact_windows", [])
+    if cwin:
+        with open(os.path.join(out, "contact_windows.csv"), "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=list(cwin[0]))
+            w.writeheader()
+            w.writerows(cwin)
     summary.update(cstats)
     if czones:
         for row in czones:        # beside it the kinetic part, averaged over the dumps
@@ -249,12 +255,15 @@ def coating_time(crows, n, r, t_end):
     return out
 
 
-def contact_statistics(run, d, radii, vol, depth=None, contact_law=None):
+def contact_statistics(run, d, radii, vol, depth=None, contact_law=None, windows=10, dt=None):
     """From the contact samples (reduced_chamber.CONTACT_COLUMNS): {key: value} for the
     summary and the per-zone contact pressure rows (with contact_law, the run's contacts
     parameters: also the stored contact energy density of the particle-particle contacts,
     E_p = (1/V_k) <sum F (delta - delta_0)> over the samples, contacts.stored_contact_energy,
-    a contact in the zone of its midpoint); {} and [] without samples."""
+    a contact in the zone of its midpoint); {} and [] without samples. res["contact_windows"]:
+    the same per zone and per time window (`windows` equal spans of the sampled steps; t in s
+    with dt): rows {window, step_lo, step_hi, t_lo, t_hi, samples, zone, contact_pressure,
+    stored_energy_density}."""
     res, zone_rows = {}, []
     all_fn, all_ft = [], []
     for kind, name in (("pp", "dump.contacts_pp"), ("pw", "dump.contacts_pw")):
@@ -298,11 +307,45 @@ def contact_statistics(run, d, radii, vol, depth=None, contact_law=None):
                 if stored is not None:
                     row["stored_energy_density"] = stored[z] / (vol[z] * n_samp)
                 zone_rows.append(row)
+            res["contact_windows"] = window_rows(frames, cols, k, np.einsum("ij,ij->i", data[:, 9:12], R),
+                                                 None if contact_law is None else
+                                                 contacts.stored_contact_energy(contact_law, fn, delta),
+                                                 vol, windows, dt)
     if all_fn:
         fn, ft = np.concatenate(all_fn), np.concatenate(all_ft)
         res["mean_normal_force_N"] = float(fn.mean()) if len(fn) else None
         res["mean_tangential_force_N"] = float(ft.mean()) if len(ft) else None
     return res, zone_rows
+
+
+def window_rows(frames, cols, zone, virial, stored, vol, windows, dt):
+    """Per time window and zone: the contact pressure and stored energy density of the samples
+    in it (contact_statistics)."""
+    steps = np.array([st for st, _ in frames])
+    if len(steps) == 0:
+        return []
+    row_step = np.concatenate([np.full(len(fr[cols[0]]), st) for st, fr in frames]) if len(zone) else np.zeros(0)
+    s0, s1 = steps.min(), steps.max()
+    span = max(s1 - s0 + 1, 1)
+    w_frame = np.minimum(((steps - s0) * windows) // span, windows - 1)
+    w_row = np.minimum(((row_step - s0) * windows) // span, windows - 1).astype(int)
+    out = []
+    for w in range(windows):
+        n_fr = int((w_frame == w).sum())
+        if n_fr == 0:
+            continue
+        sel = w_row == w
+        vir = np.bincount(zone[sel], weights=virial[sel], minlength=len(vol))
+        sto = np.bincount(zone[sel], weights=stored[sel], minlength=len(vol)) if stored is not None else None
+        lo, hi = int(steps[w_frame == w].min()), int(steps[w_frame == w].max())
+        for z in range(len(vol)):
+            row = {"window": w + 1, "step_lo": lo, "step_hi": hi, "t_lo": lo * dt if dt else None,
+                   "t_hi": hi * dt if dt else None, "samples": n_fr, "zone": z + 1,
+                   "contact_pressure": vir[z] / (3 * vol[z] * n_fr)}
+            if sto is not None:
+                row["stored_energy_density"] = sto[z] / (vol[z] * n_fr)
+            out.append(row)
+    return out
 
 
 def plots(zrows, rrows, crows, out, n_zones, p):

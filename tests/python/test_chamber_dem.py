@@ -229,6 +229,13 @@ class ContactSampling(unittest.TestCase):
         # rest is (m g)^2 / kn per sample with the contact (the settling samples within 5 %)
         per_contact = zones[0]["stored_energy_density"] * stats["pp_sampling_steps"] / stats["pp_contact_samples"]
         self.assertAlmostEqual(per_contact, (m * g) ** 2 / kn, delta=0.05 * (m * g) ** 2 / kn)
+        # per time window (10 over the 21 samples): the stack at rest in the last ones, exactly
+        # (m g)^2 / kn and the virial m g (d - delta) per sample (volume 1 m^3, one contact)
+        last = [w for w in stats["contact_windows"] if w["window"] == 10]
+        self.assertEqual(len(last), 1)
+        self.assertAlmostEqual(last[0]["stored_energy_density"], (m * g) ** 2 / kn, delta=1e-3 * (m * g) ** 2 / kn)
+        self.assertAlmostEqual(last[0]["contact_pressure"] * 3, m * g * (d - m * g / kn), delta=1e-3 * m * g * d)
+        self.assertEqual(sum(w["samples"] for w in stats["contact_windows"]), stats["pp_sampling_steps"])
 
 
 class CoatingTime(unittest.TestCase):
