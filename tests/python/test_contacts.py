@@ -201,8 +201,8 @@ class WaltonBraun(unittest.TestCase):
             self.assertAlmostEqual(r["t_ov"] / contacts.overlap_time(pair), 1, delta=tol["t"], msg=msg)
             self.assertAlmostEqual(r["delta_max"] / contacts.max_overlap(pair, r["v"]), 1, delta=tol["delta"],
                                    msg=msg)
-            if label == "t_c/100":
-                self.check_stored_energy(r, msg)
+            if label == "t_c/100" and self.p["contact_model"] == "walton-braun":
+                self.check_stored_energy(r, msg)     # the spring-dashpot's force holds its dashpot
         return res
 
     def check_stored_energy(self, r, msg):
