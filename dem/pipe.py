@@ -44,7 +44,7 @@ sys.path[:0] = [HERE, os.path.join(ROOT, "postprocess"), os.path.join(ROOT, "mes
 from params import Param, ParamError, ParamSet  # noqa: E402
 import contacts  # noqa: E402
 import liggghts_run  # noqa: E402
-from reduced_chamber import PARTICLE_SETS, cylinder_strip  # noqa: E402
+from reduced_chamber import CONTACT_COLUMNS, CONTACT_DUMPS, PARTICLE_SETS, cylinder_strip  # noqa: E402
 
 DRIVER = liggghts_run.driver_path()
 PARAMS = ParamSet("pipe-dem", [
@@ -65,8 +65,6 @@ PARAMS = ParamSet("pipe-dem", [
     Param("restart_every", 100000, "-", "steps between LIGGGHTS restart files", (100, 10 ** 9)),
 ])
 DEFAULTS = PARAMS.defaults()
-CONTACT_DUMPS = ("dump.contacts_pp", "dump.contacts_pw")
-CONTACT_COLUMNS = ("x1 y1 z1 x2 y2 z2 id1 id2 id3 fnx fny fnz ftx fty ftz delta").split()
 
 
 def load_field(field_dir, mesh_dir):
@@ -266,7 +264,6 @@ def main(argv=None):
     except ParamError as e:
         print(f"pipe: {e}", file=sys.stderr)
         return 2
-    import numpy as np
     import hybridizer
     os.makedirs(a.out, exist_ok=True)
     rp, L = field["radius_m"], field["length_m"]

@@ -415,9 +415,9 @@ def main(argv=None):
         print(f"reduced_chamber: {e}", file=sys.stderr)
         return 2
     regions = None
-    if p["air_field"] != "none":       # Inner / Middle / Blade from the field's speed profile, before the run
+    src = air_source(p) if p["air_field"] != "none" else None
+    if src:                            # Inner / Middle / Blade from the field's speed profile, before the run
         import air_regions
-        src = air_source(p)
         try:
             regions = air_regions.radial_regions(src["case"], src["z"], p["inner_radius"],
                                                  p["outer_radius"] - p["blade_tip_gap"])
@@ -458,7 +458,6 @@ def main(argv=None):
            "blade_cylinders": blade_cylinders(p), "blade_cylinder_radius": cylinder_radius(p),
            "tip_speed_overlap_over_d": ov, "casing_speed_m_per_s": vc,
            "rebound_speed_m_per_s": v_reb, "rebound_overlap_over_d": ov_reb}
-    src = air_source(p)
     if src:
         rec["radial_regions"] = regions
         rec["air"] = {"case": src["case"], "z_plane": src["z"], "rpm": src["air"]["rpm"],

@@ -177,17 +177,8 @@ def analyse(run, out, n_zones=7):
                "region_edges_m": list(region_edges), "region_rule": region_rule}
     # the totals since the fixes were defined: a run resumed from a restart file has in its
     # log only the part after the restart (the counts of that part are the first numbers)
+    summary.update(contact_event_totals(log))
     for line in log.splitlines():
-        if line.startswith("fix contact/events summary:"):
-            import re
-            m = re.search(r"particle-particle: \d+ events \((\d+) since the fix was defined\), \d+ contact-steps "
-                          r"\((\d+)\).*particle-wall: \d+ events \((\d+)\), \d+ contact-steps \((\d+)\)", line)
-            if not m:    # written before the cumulative contact-steps were printed: this run's
-                m = re.search(r"particle-particle: \d+ events \((\d+) since the fix was defined\), (\d+) "
-                              r"contact-steps.*particle-wall: \d+ events \((\d+)\), (\d+) contact-steps", line)
-            if m:
-                summary.update(pp_events=int(m.group(1)), pp_contact_steps=int(m.group(2)),
-                               pw_events=int(m.group(3)), pw_contact_steps=int(m.group(4)))
         if line.startswith("fix exit/zone summary:"):
             import re
             m = re.search(r"re-entries in \d+ steps \((\d+) since the fix was defined\)", line)
@@ -231,6 +222,24 @@ def analyse(run, out, n_zones=7):
     json.dump(summary, open(os.path.join(out, "summary.json"), "w"), indent=1)
     plots(zrows, rrows, crows, out, n_zones, p)
     return summary
+
+
+def contact_event_totals(log):
+    """{pp_events, pp_contact_steps, pw_events, pw_contact_steps} since fix contact/events was
+    defined, from its last summary line in a LIGGGHTS log; {} without one."""
+    import re
+    out = {}
+    for line in log.splitlines():
+        if line.startswith("fix contact/events summary:"):
+            m = re.search(r"particle-particle: \d+ events \((\d+) since the fix was defined\), \d+ contact-steps "
+                          r"\((\d+)\).*particle-wall: \d+ events \((\d+)\), \d+ contact-steps \((\d+)\)", line)
+            if not m:    # written before the cumulative contact-steps were printed: this run's
+                m = re.search(r"particle-particle: \d+ events \((\d+) since the fix was defined\), (\d+) "
+                              r"contact-steps.*particle-wall: \d+ events \((\d+)\), (\d+) contact-steps", line)
+            if m:
+                out = {"pp_events": int(m.group(1)), "pp_contact_steps": int(m.group(2)),
+                       "pw_events": int(m.group(3)), "pw_contact_steps": int(m.group(4))}
+    return out
 
 
 def coating_time(crows, n, r, t_end):
@@ -296,20 +305,18 @@ def contact_statistics(run, d, radii, vol, depth=None, contact_law=None, windows
                 R[:, 2] -= depth * np.round(R[:, 2] / depth)
             virial = np.bincount(k, weights=np.einsum("ij,ij->i", data[:, 9:12], R), minlength=len(vol))
             n_samp = max(len(frames), 1)
-            stored = None
+            stored = terms = None
             if contact_law is not None:
                 import contacts
-                stored = np.bincount(k, weights=contacts.stored_contact_energy(contact_law, fn, delta),
-                                     minlength=len(vol))
+                terms = contacts.stored_contact_energy(contact_law, fn, delta)
+                stored = np.bincount(k, weights=terms, minlength=len(vol))
             for z in range(len(vol)):
                 row = {"zone": z + 1, "r_lo": radii[z], "r_hi": radii[z + 1],
                        "contact_pressure": virial[z] / (3 * vol[z] * n_samp)}
                 if stored is not None:
                     row["stored_energy_density"] = stored[z] / (vol[z] * n_samp)
                 zone_rows.append(row)
-            res["contact_windows"] = window_rows(frames, cols, k, np.einsum("ij,ij->i", data[:, 9:12], R),
-                                                 None if contact_law is None else
-                                                 contacts.stored_contact_energy(contact_law, fn, delta),
+            res["contact_windows"] = window_rows(frames, cols, k, np.einsum("ij,ij->i", data[:, 9:12], R), terms,
                                                  vol, windows, dt)
     if all_fn:
         fn, ft = np.concatenate(all_fn), np.concatenate(all_ft)

@@ -30,9 +30,7 @@ particle series for ParaView, with the run's pipe_walls.stl).
 import argparse
 import csv
 import json
-import math
 import os
-import re
 import sys
 
 import numpy as np
@@ -41,6 +39,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path[:0] = [HERE, os.path.join(os.path.dirname(HERE), "meshes")]
 from liggghts_dump import DumpError, read_dump  # noqa: E402
 from particle_series import ParticleSeries  # noqa: E402
+from chamber_zones import contact_event_totals  # noqa: E402
 
 NBINS = 40
 
@@ -60,18 +59,6 @@ def path_s(path, pts, straight):
         take = dist < best
         best[take], s[take], t[take] = dist[take], seg["s0"] + u[take], tt
     return s, t
-
-
-def events(log):
-    m = None
-    for line in log.splitlines():
-        if line.startswith("fix contact/events summary:"):
-            m = re.search(r"particle-particle: \d+ events \((\d+) since the fix was defined\), \d+ contact-steps "
-                          r"\((\d+)\).*particle-wall: \d+ events \((\d+)\), \d+ contact-steps \((\d+)\)", line)
-    if not m:
-        return {}
-    return {"pp_events": int(m.group(1)), "pp_contact_steps": int(m.group(2)), "pw_events": int(m.group(3)),
-            "pw_contact_steps": int(m.group(4))}
 
 
 def contact_forces(run):
@@ -109,7 +96,7 @@ def analyse(run, skip=None, series=None):
            "air_transit_s": L / rec["bulk_air_speed_m_per_s"], "particle_steps_per_s": rec["particle_steps_per_s"]}
     for k in ("passes", "transits", "transit_mean_s", "transit_min_s", "transit_max_s", "shifted", "backward"):
         res[k] = rec.get(k)
-    ev = events(log)
+    ev = contact_event_totals(log)
     res.update(ev)
     if ev and T > 0:
         res["pp_events_per_particle_per_s"] = 2 * ev["pp_events"] / p["n"] / T
