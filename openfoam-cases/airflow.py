@@ -9,7 +9,8 @@ reached with the probe speeds steady (largest change of a probe speed over the l
 20 % of the iterations, relative to the fastest probe, below `probe_tol`), or the probes
 must have settled (the probe-stop rule, `probe_stop`: their range over the last max(150,
 30 %) iterations below probe_stop x the fastest, every initial residual 2.5 decades down;
-the runner stops the solver when it holds: stopAt writeNow), or, failing both, every
+the runner stops the solver when it holds: stopAt writeNow; the verdict judges the rule at
+the last iteration it held and the few iterations after it by their drift), or, failing both, every
 initial residual must have fallen by 2.5 decades with the probes steady to a fifth of
 `probe_tol`. A NaN, a floating-point exception or a residual blow-up is
 reported as divergence. The verdict goes to convergence.json; a run that diverged or
@@ -247,6 +248,27 @@ def probes_settled(speeds, res, tol):
     return spread < tol and all(v[-1] < 10 ** -STOP_DECADES * max(v[:5]) for v in res.values() if v)
 
 
+def settled_at(speeds, res, tol):
+    """The iteration m (1-based count) at which the probe-stop rule last held, looking back
+    over the last window, if every probe speed after it stayed within tol x the fastest of
+    its value at m; else None. The rule's window slides, so a spread that sits at the
+    threshold can pass at the iteration the runner asks the solver to stop and fail a few
+    iterations later, when the solver has written and stopped (seen 2026-12-17: 0.0049 at
+    iteration 600, 0.0052 at 624, on the chamber-centre probe). The verdict therefore judges
+    the rule where it held, and the iterations after it by their own drift."""
+    n = len(speeds)
+    if tol <= 0 or n == 0 or not res:
+        return None
+    w = max(STOP_WINDOW_MIN, int(STOP_WINDOW_FRACTION * n))
+    for m in range(n, max(n - w, 0), -1):
+        if probes_settled(speeds[:m], {f: v[:m] for f, v in res.items()}, tol):
+            ref = speeds[m - 1]
+            fast = max(max(ref), 1e-12)
+            tail = max((abs(x[k] - ref[k]) for x in speeds[m:] for k in range(len(ref))), default=0.0) / fast
+            return m if tail < tol else None
+    return None
+
+
 def stop_monitor(case, p, progress_monitor):
     """The progress monitor, and request_stop once the probe-stop rule holds."""
     state = {"asked": False}
@@ -304,10 +326,12 @@ def analyse(case, p, names, tip_speed):
         verdict.update(status="diverged", reason="residuals or probe speeds grew without bound")
     elif reached and drift < p["probe_tol"]:
         verdict.update(status="converged", reason="residual targets reached and probes steady")
-    elif probes_settled(speeds, res, p["probe_stop"]):
-        verdict.update(status="converged", reason=f"probes settled (range < {p['probe_stop']:g} of the fastest over the "
-                       f"last max({STOP_WINDOW_MIN}, {STOP_WINDOW_FRACTION:.0%}) iterations) and residuals "
-                       f">= {STOP_DECADES:g} decades down")
+    elif settled_at(speeds, res, p["probe_stop"]) is not None:
+        m = settled_at(speeds, res, p["probe_stop"])
+        verdict["probes_settled_at"] = m
+        verdict.update(status="converged", reason=f"probes settled at iteration {m} (range < {p['probe_stop']:g} of the "
+                       f"fastest over the last max({STOP_WINDOW_MIN}, {STOP_WINDOW_FRACTION:.0%}) iterations, "
+                       f"residuals >= {STOP_DECADES:g} decades down) and moved < {p['probe_stop']:g} after it")
     elif drift < 0.2 * p["probe_tol"] and all(final[f] < 10 ** -2.5 * first[f] for f in final):
         # steady RANS on tets often ends on a residual plateau (small unsteadiness near
         # the blade edges) just above the targets: accepted only if every residual fell

@@ -149,6 +149,26 @@ ExecutionTime = 0.9 s  ClockTime = 1 s
         drift = [[10 * (1 + 1e-4 * i)] for i in range(2000)]
         self.assertFalse(airflow.probes_settled(drift, res, 0.005))
 
+    def test_probe_stop_verdict_where_the_rule_held(self):
+        # The window slides: a spread just under the threshold when the runner asks the solver
+        # to stop can be just over it when the solver has stopped (CI, 2026-12-17). History:
+        # 12 m/s (out of the window), then 10.049 / 10.000 alternating to iteration 400
+        # (range 0.049 of 10.0: 0.0049 < 0.005), then three iterations at 9.995 (range 0.054 of
+        # 9.995: 0.0054). The rule fails at 403 but held at 400, and the last three moved by
+        # 0.005 / 10 = 5e-4 < 0.005: the verdict's iteration is 400.
+        res = {"Ux": [1.0] * 5 + [1e-3] * 995}
+        hist = [[12.0] if i < 200 else [10.049 if i % 2 == 0 else 10.0] for i in range(400)]
+        stopped = hist + [[9.995]] * 3
+        self.assertTrue(airflow.probes_settled(hist, res, 0.005))
+        self.assertFalse(airflow.probes_settled(stopped, res, 0.005))
+        self.assertEqual(airflow.settled_at(stopped, res, 0.005), 400)
+        # the same, but the solver went on and the probes fell to 9.9 (1 % > 0.005): refused
+        drifted = hist + [[10.0 - 0.1 * (j + 1) / 20] for j in range(20)]
+        self.assertIsNone(airflow.settled_at(drifted, res, 0.005))
+        # the rule never held in the last window (a steady drift): refused; probe_stop 0: never
+        self.assertIsNone(airflow.settled_at([[10 * (1 + 1e-4 * i)] for i in range(2000)], res, 0.005))
+        self.assertIsNone(airflow.settled_at(stopped, res, 0.0))
+
     def test_the_air_of_a_two_phase_transport_dictionary(self):
         # drift-flux layout: the continuous phase's (second) sub-dictionary, nested ones inside it
         # skipped, the particles' rho (first in the file) not taken
