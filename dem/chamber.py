@@ -17,7 +17,6 @@ import argparse
 import json
 import math
 import os
-import re
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -55,6 +54,11 @@ PARAMS = ParamSet("dem", [
           "third of it per full circle)", (8, 720)),
     Param("restart_every", 100000, "-", "steps between LIGGGHTS restart files (a rerun after a kill continues "
           "from the latest)", (100, 10 ** 9)),
+    Param("speed_bound", 2.5, "-", "the fastest particle expected, in tip speeds: the worst head-on wall impact "
+          "warned about before the run (measured on original-size, fix speed/max: PHYSICS.md section 4)", (1.0, 20.0)),
+    Param("kn_rule", "given", "-", "given: kn as given; tunnel: kn raised (if needed) to the smallest value, rounded "
+          "up to 2 digits, at which a head-on wall impact at speed_bound x tip speed overlaps d/2",
+          choices=("given", "tunnel")),
 ])
 DEFAULTS = PARAMS.defaults()
 
@@ -96,6 +100,25 @@ def time_step(p):
     c = contact_params(p)
     return contacts.thesis_time_step(contacts.sphere_mass(p["d_p"], p["rho_p"]), c["kn"], c["restitution"],
                                      c["steps_per_collision"])
+
+
+def round_up(x, digits=2):
+    f = 10 ** (math.floor(math.log10(x)) - digits + 1)
+    return math.ceil(x / f - 1e-9) * f
+
+
+def apply_kn_rule(p, tip_speed):
+    """kn_rule=tunnel: p with kn raised to the smallest 2-digit value keeping a head-on wall
+    impact at speed_bound x tip speed at d/2 (contacts.kn_for_speed); None if kn stays."""
+    if p["kn_rule"] != "tunnel":
+        return None
+    c = contact_params(p)
+    wall = [q for q in contacts.contact_pairs(c, [(p["d_p"], p["rho_p"])]) if q.wall][0]
+    need = round_up(contacts.kn_for_speed(c, wall, p["speed_bound"] * tip_speed, p["d_p"]))
+    if need <= p["kn"]:
+        return None
+    was, p["kn"] = p["kn"], need
+    return was
 
 
 def check_time_step(p, tip_speed):
@@ -198,14 +221,17 @@ def input_script(p, box, skin, rotor_period, case, rotor_stl, chamber_stl, nstep
     c = contact_params(p)
     contact_lines = "\n".join(contacts.input_lines(c, [(p["d_p"], p["rho_p"])]))
     wall_line = contacts.wall_fix(c, "walls", "mesh n_meshes 2 meshes rotor chamber")
+    wall_pair = [q for q in contacts.contact_pairs(c, [(p["d_p"], p["rho_p"])]) if q.wall][0]
+    watch = ("# the fastest particle, and the particle-steps faster than the speed whose head-on wall\n"
+             "# impact overlaps d/2 (coupling/liggghts/fix_speed_max.md)\n" + contacts.speed_watch_line(wall_pair, p["d_p"]))
     drag = ""
-    thermo = "thermo_style    custom step time atoms cpu"
+    thermo = "thermo_style    custom step time atoms f_fast[1] f_fast[5] cpu"
     if p["drag"]:
         extra = f" rho_g {rho_g:.9g}" if rho_g is not None else ""
         drag = (f"# one-way air drag from the field (rho, mu and omega read from the case)\n"
                 f"fix             drag all air/drag field {case} interpolation {p['interpolation']} "
                 f"frame {p['frame']}{extra}\n")
-        thermo = "thermo_style    custom step time atoms f_drag[1] f_drag[2] f_drag[3] f_drag[4] cpu"
+        thermo = "thermo_style    custom step time atoms f_drag[1] f_drag[2] f_drag[3] f_drag[4] f_fast[1] f_fast[5] cpu"
     return f"""# drycoat: particles in the hybridizer chamber (written by dem/chamber.py)
 atom_style      granular
 atom_modify     map array sort 0 0
@@ -225,6 +251,7 @@ fix             chamber all mesh/surface file {chamber_stl} type 2 curvature 1e-
 {wall_line}
 fix             spin all move/mesh mesh rotor rotate origin 0 0 0 axis 0 0 1 period {rotor_period:.12g}
 {atoms}fix             integr all nve/sphere
+{watch}
 {drag}{thermo}
 thermo          {every}
 thermo_modify   lost error flush yes
@@ -346,6 +373,10 @@ def main(argv=None):
         geo, air = field_of(a.case, a.mesh)
         reg = geo["regions"]
         tip = abs(air["omega"]) * geo["scaled"]["blade_tip_radius"]
+        kn_given = apply_kn_rule(p, tip)
+        if kn_given is not None:
+            print(f"chamber: kn = {p['kn']:.3g} N/m (kn_rule=tunnel: a head-on wall impact at speed_bound x tip speed "
+                  f"= {p['speed_bound'] * tip:.1f} m/s overlaps d/2 at it; kn={kn_given:g} was given)", flush=True)
         dt, tip_overlap = check_time_step(p, tip)
         check_start_zone(p, reg)
         try:
@@ -363,9 +394,10 @@ def main(argv=None):
     every = max(1, nsteps // p["dumps"])
     c = contact_params(p)
     wall_pair = [q for q in contacts.contact_pairs(c, [(p["d_p"], p["rho_p"])]) if q.wall][0]
-    v_reb, ov_reb, kn_reb = contacts.rebound_impact(c, wall_pair, tip, p["d_p"])
-    if contacts.rebound_warning(c, v_reb, ov_reb, kn_reb):
-        print("chamber: " + contacts.rebound_warning(c, v_reb, ov_reb, kn_reb), flush=True)
+    v_reb, ov_reb, kn_reb = contacts.rebound_impact(c, wall_pair, tip, p["d_p"], p["speed_bound"])
+    warn = contacts.rebound_warning(c, v_reb, ov_reb, kn_reb, f"speed_bound x tip speed ({p['speed_bound']:g} x)")
+    if warn:
+        print("chamber: " + warn, flush=True)
     prepare(a.out, p, geo, air, a.mesh, a.case, nsteps, every, a.rho_g)       # atoms.in, in.chamber (fresh)
 
     def make_input(resume):
@@ -374,19 +406,20 @@ def main(argv=None):
     r_code, wall, restarted = liggghts_run.run_phase(a.out, "run", make_input, ["dump.chamber"], nsteps, p["n"], dt,
                                                      p["dem_nprocs"], DRIVER)
     out = open(os.path.join(a.out, "log.liggghts.run"), errors="replace").read()
-    loops = [float(x) for x in re.findall(r"Loop time of ([0-9.eE+-]+)", out)]
-    rec = {"params": p, "rpm": air["rpm"], "steps_in_last_run": nsteps - (restarted or 0), "omega_rad_per_s": air["omega"], "rho_g": air["rho"], "mu_g": air["mu"],
+    loops = liggghts_run.loop_times(out)
+    fast = contacts.fastest_particle(out, c, wall_pair, p["d_p"], tip)
+    rec = {"params": p, "kn_given": kn_given, "fastest": fast, "rpm": air["rpm"], "steps_in_last_run": nsteps - (restarted or 0), "omega_rad_per_s": air["omega"], "rho_g": air["rho"], "mu_g": air["mu"],
            "tip_speed_m_per_s": tip, "dt": dt, "tip_overlap_d": tip_overlap,
            "rebound_speed_m_per_s": v_reb, "rebound_overlap_d": ov_reb, "nsteps": nsteps, "wall_s": wall, "loop_s": loops, "exit_code": r_code,
            "geometry_id": geo["geometry_id"], "radial_zones": zones,
            "radial_zones_thirds": reg["radial_zones"], "restarted_from_step": restarted}
     json.dump(rec, open(os.path.join(a.out, "chamber.json"), "w"), indent=1)
     if r_code != 0:
-        err = [l for l in out.splitlines() if "ERROR" in l][:3]
-        why = contacts.lost_particle_message(out, kn_reb, c["kn"])
-        print(f"chamber: LIGGGHTS failed (exit {r_code}): {' '.join(err)}" + (f": {why}" if why else "")
-              + f"; see {a.out}/log.liggghts.run", file=sys.stderr)
+        print("chamber: " + liggghts_run.failure_message(r_code, out, contacts.lost_particle_message(out, kn_reb, c["kn"]),
+                                                         os.path.join(a.out, "log.liggghts.run")), file=sys.stderr)
         return 3
+    if contacts.fastest_warning(fast):
+        print("chamber: " + contacts.fastest_warning(fast), flush=True)
     print(f"chamber: {p['n']} particles, {nsteps} steps in {wall:.0f} s ({'with' if p['drag'] else 'without'} air "
           f"drag), rotor {air['rpm']:.0f} rpm from the field")
     return 0

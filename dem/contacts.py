@@ -61,6 +61,7 @@ kn = 2000 N/m is soft for the tip speed: delta_max = v sqrt(m*/k1) at 50 m/s is 
 and mesh walls alike, tests/python/test_contacts.py).
 """
 import math
+import re
 import os
 import sys
 from collections import namedtuple
@@ -175,28 +176,84 @@ def check_wall_impact(c, wall, v, d, impact, wall_name, note=""):
     return ratio
 
 
-def rebound_impact(c, wall, v_tip, d):
+def tunnelling_speed(wall, d):
+    """The approach speed at which a head-on wall impact overlaps d/2 (m/s): beyond it the
+    centre passes the wall plane and the particle can go through. Both models' largest
+    overlap is proportional to v / sqrt(kn) at a given e (max_overlap)."""
+    return 0.5 * d / max_overlap(wall, 1.0)
+
+
+def kn_for_speed(c, wall, v, d):
+    """The kn (N/m) at which a head-on wall impact at v overlaps d/2 (the overlap goes as
+    v / sqrt(kn), the damping ratio depends on e only)."""
+    return c["kn"] * (v / tunnelling_speed(wall, d)) ** 2
+
+
+def rebound_impact(c, wall, v_tip, d, factor=None):
     """The hardest wall impact a blade can cause: a particle at rest in the lab struck
-    head-on by a blade tip at v_tip leaves it at up to (1 + e) v_tip and may meet the casing
-    at that speed, head-on. Measured (chamber-dem, light, 8000 rpm, kn 2000 N/m): a particle
-    shuttling between the tips and the casing reached 72 m/s radially, above the casing's
-    62.8 m/s, and left through the casing at 1.1 ms. Returns (speed, overlap / d, the kn
-    that keeps that overlap at d/2 or None) -- not a refusal: the check above refuses the
-    direct impacts; this worst case is warned about and recorded, and a particle that does
-    tunnel stops the run (LIGGGHTS' lost-atoms check, worded by lost_particle_message)."""
-    v = (1 + c["restitution"]) * v_tip
-    ratio = max_overlap(wall, v) / d
-    kn_min = wall.m_star * (v / (0.5 * d)) ** 2 if c["contact_model"] == "walton-braun" else None
-    return v, ratio, kn_min
+    head-on by a blade tip at v_tip leaves it at up to (1 + e) v_tip (factor None) and may
+    meet the casing at that speed, head-on. Measured (chamber-dem, light, 8000 rpm, kn 2000
+    N/m): a particle shuttling between the tips and the casing reached 72 m/s radially,
+    above the casing's 62.8 m/s, and left through the casing at 1.1 ms. One moving towards
+    the blade leaves faster, and particles struck again outrun any single strike: factor
+    gives the fastest speed as a measured multiple of v_tip instead (original-size:
+    `speed_bound`). Returns (speed, overlap / d, the kn that keeps that overlap at d/2) --
+    not a refusal: the check above refuses the direct impacts; this worst case is warned
+    about and recorded, the run watches the fastest particle (fix speed/max), and a
+    particle that does tunnel stops the run (LIGGGHTS' lost-atoms check, worded by
+    lost_particle_message)."""
+    v = (factor if factor else 1 + c["restitution"]) * v_tip
+    return v, max_overlap(wall, v) / d, kn_for_speed(c, wall, v, d)
 
 
-def rebound_warning(c, v, ratio, kn_min):
+def rebound_warning(c, v, ratio, kn_min, what="(1 + e) x tip speed"):
     """One line for a worst-case rebound impact beyond d/2, '' otherwise."""
     if ratio <= 0.5:
         return ""
-    return (f"warning: a particle thrown off a blade tip at (1 + e) x tip speed = {v:.1f} m/s would overlap the "
+    return (f"warning: a particle thrown off a blade tip at {what} = {v:.1f} m/s would overlap the "
             f"casing by {ratio:.2f} d at kn={c['kn']:g} and can pass through it (the run then stops, lost atoms)"
             + (f"; kn >= {kn_min:.0f} N/m keeps it below d/2" if kn_min else ""))
+
+
+def speed_watch_line(wall, d, fix_id="fast"):
+    """fix speed/max (coupling/liggghts/fix_speed_max.md) watching the fastest particle and
+    counting the particle-steps faster than the tunnelling speed."""
+    return f"fix             {fix_id} all speed/max limit {tunnelling_speed(wall, d):.9g}"
+
+
+def fastest_particle(log_text, c=None, wall=None, d=None, v_tip=None):
+    """fix speed/max's summary (the last in the log) as a dict: speed_m_per_s, id, step,
+    above_tunnelling (particle-steps faster than the tunnelling speed), first_above_step;
+    with the contact, wall pair and d: the tunnelling speed, the overlap a head-on wall
+    impact at the fastest speed reaches and the kn that keeps it at d/2; with v_tip: the
+    fastest speed over it. None without a summary (a run that stopped on an error)."""
+    num = r"(-?[0-9.]+(?:e[+-]?[0-9]+)?)"
+    m = re.findall(rf"fix speed/max \S+: fastest particle {num} at {num} m/s, step {num}"
+                   rf"(?:; {num} particle-steps faster than {num} m/s \(the first at step {num}\))?", log_text)
+    if not m:
+        return None
+    pid, v, step, above, limit, first = m[-1]
+    out = {"speed_m_per_s": float(v), "id": int(float(pid)), "step": int(float(step))}
+    if above:
+        out.update(above_tunnelling=int(float(above)), tunnelling_speed_m_per_s=float(limit),
+                   first_above_step=int(float(first)))
+    if wall is not None:
+        out.update(head_on_overlap_d=max_overlap(wall, float(v)) / d, kn_for_d_half=kn_for_speed(c, wall, float(v), d))
+    if v_tip:
+        out["over_tip_speed"] = float(v) / v_tip
+    return out
+
+
+def fastest_warning(fast):
+    """One line when particles moved faster than the tunnelling speed, '' otherwise."""
+    if not fast or not fast.get("above_tunnelling"):
+        return ""
+    return (f"warning: particles moved faster than {fast['tunnelling_speed_m_per_s']:.1f} m/s (a head-on wall impact "
+            f"there overlaps d/2) for {fast['above_tunnelling']} particle-steps, the first at step "
+            f"{fast['first_above_step']}; the fastest, particle {fast['id']}, at {fast['speed_m_per_s']:.1f} m/s"
+            + (f" ({fast['over_tip_speed']:.2f} x tip speed)" if "over_tip_speed" in fast else "")
+            + (f"; kn >= {fast['kn_for_d_half']:.3g} N/m keeps a head-on impact at that speed below d/2"
+               if "kn_for_d_half" in fast else ""))
 
 
 def lost_particle_message(log_text, kn_min=None, kn_now=None):

@@ -2,6 +2,7 @@
 error's message is otherwise lost), and a progress line about every 10 s read from its
 log: simulated time, particle-steps per second, time left."""
 import os
+import re
 import signal
 import subprocess
 import time
@@ -47,6 +48,18 @@ def last_step(log_path):
             except ValueError:
                 pass
     return runs, step
+
+
+def loop_times(log_text):
+    """The wall times of the log's runs (LIGGGHTS' 'Loop time of T on ...' lines), s."""
+    return [float(x) for x in re.findall(r"^Loop time of ([0-9.eE+-]+)", log_text, re.M)]
+
+
+def failure_message(rc, log_text, why, log_path):
+    """The line a DEM stage prints when LIGGGHTS failed: exit code, its first ERROR lines,
+    the stage's explanation (why, may be ''), where the log is."""
+    err = [line for line in log_text.splitlines() if "ERROR" in line][:3]
+    return (f"LIGGGHTS failed (exit {rc}): {' '.join(err)}" + (f": {why}" if why else "") + f"; see {log_path}")
 
 
 def run(cmd, cwd, segments, n_particles, dt, label="liggghts", log="log.liggghts", reset_each_run=False,

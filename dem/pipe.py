@@ -44,7 +44,8 @@ sys.path[:0] = [HERE, os.path.join(ROOT, "postprocess"), os.path.join(ROOT, "mes
 from params import Param, ParamError, ParamSet  # noqa: E402
 import contacts  # noqa: E402
 import liggghts_run  # noqa: E402
-from reduced_chamber import CONTACT_COLUMNS, CONTACT_DUMPS, PARTICLE_SETS, cylinder_strip  # noqa: E402
+import reduced_chamber  # noqa: E402
+from reduced_chamber import CONTACT_DUMPS, PARTICLE_SETS, cylinder_strip  # noqa: E402
 
 DRIVER = liggghts_run.driver_path()
 PARAMS = ParamSet("pipe-dem", [
@@ -201,6 +202,7 @@ def input_script(p, c, dt, nsteps, every, drag_case, field, resume=None):
              f"neighbor        {max(2 * d, 0.001):.6g} bin", "neigh_modify    delay 0"]
     lines += contacts.input_lines(c, [(d, rho)])
     every_c = max(1, nsteps // p["contact_samples"]) if p["contact_samples"] > 0 else 0
+    wall = [q for q in contacts.contact_pairs(c, [(d, rho)]) if q.wall][0]
     lines += [f"timestep        {dt:.9g}",
               "fix             grav all gravity 9.81 vector 0 -1 0",
               "fix             wall all mesh/surface file pipe_walls.stl type 2",
@@ -209,20 +211,14 @@ def input_script(p, c, dt, nsteps, every, drag_case, field, resume=None):
               "fix             integr all nve/sphere",
               f"fix             loop all pipe/loop {loop_words(p, field)}",
               "fix             events all contact/events walls w_pipe",
+              contacts.speed_watch_line(wall, d),
               "compute         ke all ke",
-              "thermo_style    custom step time atoms c_ke f_loop[2] f_loop[3] f_events[3] f_events[7] cpu",
+              "thermo_style    custom step time atoms c_ke f_loop[2] f_loop[3] f_events[3] f_events[7] f_fast[1] cpu",
               f"thermo          {max(100, min(10000, nsteps // 100))}", "thermo_modify   lost error norm no flush yes",
               f"dump            out all custom {every} dump.pipe id type radius mass x y z vx vy vz "
               "omegax omegay omegaz f_events[1] f_events[2] f_loop[1]",
               "dump_modify     out sort id" + (" append yes" if resume else "")]
-    if every_c:
-        for cid, style, path in (("cpp", "pair/gran/local", CONTACT_DUMPS[0]), ("cpw", "wall/gran/local",
-                                                                                CONTACT_DUMPS[1])):
-            lines += [f"compute         {cid} all {style} pos id force_normal force_tangential delta",
-                      f"dump            {cid} all local {every_c} {path} "
-                      + " ".join(f"c_{cid}[{k}]" for k in range(1, len(CONTACT_COLUMNS) + 1))]
-            if resume:
-                lines.append(f"dump_modify     {cid} append yes")
+    lines += reduced_chamber.contact_sampling_lines(every_c, True, resume)
     lines += [f"restart         {p['restart_every']} restart.run.*", f"run             {nsteps} upto"]
     return "\n".join(lines) + "\n"
 
@@ -300,7 +296,7 @@ def main(argv=None):
     dumps = ["dump.pipe"] + (list(CONTACT_DUMPS) if p["contact_samples"] > 0 else [])
     rc, wall, restarted = liggghts_run.run_phase(a.out, "run", make, dumps, nsteps, p["n"], dt, 1, DRIVER)
     log = open(os.path.join(a.out, "log.liggghts.run"), errors="replace").read()
-    loops = [float(x.split()[3]) for x in log.splitlines() if x.startswith("Loop time of")]
+    loops = liggghts_run.loop_times(log)
     rec = {"params": p, "contacts": c, "dt": dt, "nsteps": nsteps, "dump_every": every, "wall_s": wall,
            "exit_code": rc, "restarted_from_step": restarted, "length_m": L, "radius_m": rp,
            "wall_triangles": n_tri, "drag_case": drag_case, "bent_case": os.path.abspath(a.case),
@@ -310,12 +306,12 @@ def main(argv=None):
            "particle_steps_per_s": p["n"] * (nsteps - (restarted or 0)) / sum(loops) if loops and sum(loops) > 0
            else None}
     rec.update(parse_summaries(log))
+    d, rho = PARTICLE_SETS[p["particles"]]
+    rec["fastest"] = contacts.fastest_particle(log, c, [q for q in contacts.contact_pairs(c, [(d, rho)]) if q.wall][0], d)
     json.dump(rec, open(os.path.join(a.out, "pipe_dem.json"), "w"), indent=1)
     if rc != 0 or "ERROR" in log:
-        err = [x for x in log.splitlines() if "ERROR" in x][:3]
-        why = contacts.lost_particle_message(log)
-        print(f"pipe: LIGGGHTS failed (exit {rc}): {' '.join(err)}" + (f": {why}" if why else "")
-              + f"; see {a.out}/log.liggghts.run", file=sys.stderr)
+        print("pipe: " + liggghts_run.failure_message(rc, log, contacts.lost_particle_message(log),
+                                                      os.path.join(a.out, "log.liggghts.run")), file=sys.stderr)
         return 3
     print(f"pipe: done in {wall:.0f} s ({rec['particle_steps_per_s']:.3g} particle-steps/s); "
           f"{rec.get('passes')} passes, mean transit {rec.get('transit_mean_s')} s")

@@ -184,20 +184,22 @@ def check(p):
     return p
 
 
+def wall_pair(p, c):
+    """The particle-wall contact pair of the scene's particle set."""
+    return [q for q in contacts.contact_pairs(c, [PARTICLE_SETS[p["particles"]]]) if q.wall][0]
+
+
 def tip_overlap(p, c):
     """(largest overlap / d, speed): a head-on impact on a wall at the casing's speed in the
     rotor frame, W R_out, the fastest direct wall contact of the scene."""
-    d, rho = PARTICLE_SETS[p["particles"]]
-    wall = [q for q in contacts.contact_pairs(c, [(d, rho)]) if q.wall][0]
     v = omega(p) * p["outer_radius"]
-    return contacts.max_overlap(wall, v) / d, v
+    return contacts.max_overlap(wall_pair(p, c), v) / PARTICLE_SETS[p["particles"]][0], v
 
 
 def rebound_impact(p, c):
     """contacts.rebound_impact at the blade tip's speed W (R_out - tip gap)."""
-    d, rho = PARTICLE_SETS[p["particles"]]
-    wall = [q for q in contacts.contact_pairs(c, [(d, rho)]) if q.wall][0]
-    return contacts.rebound_impact(c, wall, omega(p) * (p["outer_radius"] - p["blade_tip_gap"]), d)
+    return contacts.rebound_impact(c, wall_pair(p, c), omega(p) * (p["outer_radius"] - p["blade_tip_gap"]),
+                                   PARTICLE_SETS[p["particles"]][0])
 
 
 def time_step(p, c):
@@ -358,8 +360,10 @@ def input_script(p, c, dt, nsteps, every, resume=None):
               f"{p['exit_to_deg']:.9g} inner {p['inner_radius']:.12g} zrange 0 {p['depth']:.12g} "
               f"frame_omega {W if rotor_frame else 0.0:.12g} seed {p['seed']}",
               f"fix             events all contact/events walls {' '.join(walls)}",
+              contacts.speed_watch_line(wall_pair(p, c), PARTICLE_SETS[p["particles"]][0]),
               "compute         ke all ke",
-              "thermo_style    custom step time atoms c_ke f_exit[2] f_events[3] f_events[4] f_events[7] f_events[8] cpu",
+              "thermo_style    custom step time atoms c_ke f_exit[2] f_events[3] f_events[4] f_events[7] f_events[8] "
+              "f_fast[1] f_fast[5] cpu",
               f"thermo          {max(100, min(10000, nsteps // 100))}", "thermo_modify   lost error norm no flush yes",
               f"dump            out all custom {every} dump.chamber id type radius mass x y z vx vy vz "
               "omegax omegay omegaz f_events[1] f_events[2] f_events[3] f_exit",
@@ -384,10 +388,14 @@ def contact_sampling(p, nsteps, resume=None):
     wall/gran/local (contact point and particle position, mesh/triangle/particle ids, the
     same forces), which reports mesh walls of one wall/gran fix only -- walls=mesh, whose
     casing and rotor are one fix; with primitive walls only the pairs are sampled."""
-    every = contact_every(p, nsteps)
+    return contact_sampling_lines(contact_every(p, nsteps), p["frame"] == "lab" or p["walls"] == "mesh", resume)
+
+
+def contact_sampling_lines(every, mesh_walls, resume=None):
+    """contact_sampling's lines for a sample every `every` steps (0: none); the wall
+    contacts only with mesh_walls (dem/pipe.py uses it too)."""
     if not every:
         return []
-    mesh_walls = p["frame"] == "lab" or p["walls"] == "mesh"
     out = []
     for cid, style, path in (("cpp", "pair/gran/local", CONTACT_DUMPS[0]), ("cpw", "wall/gran/local", CONTACT_DUMPS[1])):
         if style == "wall/gran/local" and not mesh_walls:
@@ -448,9 +456,9 @@ def main(argv=None):
                                                                      if contact_every(p, nsteps)],
                                                  nsteps, p["n"], dt, 1, DRIVER)
     log = open(os.path.join(a.out, "log.liggghts.run"), errors="replace").read()
-    out = ""
-    loops = [float(l.split()[3]) for l in log.splitlines() if l.startswith("Loop time of")]
-    rec = {"params": p, "contacts": c, "dt": dt, "nsteps": nsteps, "dump_every": every, "wall_s": wall,
+    loops = liggghts_run.loop_times(log)
+    fast = contacts.fastest_particle(log, c, wall_pair(p, c), d, omega(p) * (p["outer_radius"] - p["blade_tip_gap"]))
+    rec = {"params": p, "fastest": fast, "contacts": c, "dt": dt, "nsteps": nsteps, "dump_every": every, "wall_s": wall,
            "loop_s": loops, "omega_rad_per_s": omega(p), "exit_code": rc, "restarted_from_step": restarted,
            # the steps of the last LIGGGHTS run (from its restart step, if it continued one)
            "particle_steps_per_s": p["n"] * (nsteps - (restarted or 0)) / sum(loops) if loops and sum(loops) > 0
@@ -466,11 +474,11 @@ def main(argv=None):
         rec["air"]["summary"] = m[-1] if m else None
     json.dump(rec, open(os.path.join(a.out, "chamber.json"), "w"), indent=1)
     if rc != 0 or "ERROR" in log:
-        err = [l for l in (log + out).splitlines() if "ERROR" in l][:3]
-        why = contacts.lost_particle_message(log, kn_reb, c["kn"])
-        print(f"reduced_chamber: LIGGGHTS failed (exit {rc}): {' '.join(err)}" + (f": {why}" if why else "")
-              + f"; see {a.out}/log.liggghts.run", file=sys.stderr)
+        print("reduced_chamber: " + liggghts_run.failure_message(rc, log, contacts.lost_particle_message(log, kn_reb, c["kn"]),
+                                                                 os.path.join(a.out, "log.liggghts.run")), file=sys.stderr)
         return 3
+    if contacts.fastest_warning(fast):
+        print("reduced_chamber: " + contacts.fastest_warning(fast), flush=True)
     print(f"reduced_chamber: done in {wall:.0f} s ({rec['particle_steps_per_s']:.3g} particle-steps/s)")
     return 0
 

@@ -2,8 +2,8 @@
 //
 //   mpirun -np N drycoat-liggghts -in in.script [-var name value] [-log file] ...
 //
-// It is LIGGGHTS' own main() plus one step: adding "air/drag", "frame/rotating", "exit/zone", "pipe/loop" and
-// "contact/events" to the fix registry
+// It is LIGGGHTS' own main() plus one step: adding "air/drag", "frame/rotating", "exit/zone", "pipe/loop",
+// "contact/events" and "speed/max" to the fix registry
 // (Modify::fix_map). That registry is private; a pointer to it is obtained through an
 // explicit template instantiation, where C++ ([temp.explicit]/12) allows naming
 // private members. No LIGGGHTS source is changed or rebuilt.
@@ -20,6 +20,7 @@
 #include "fix_exit_zone.h"
 #include "fix_frame_rotating.h"
 #include "fix_pipe_loop.h"
+#include "fix_speed_max.h"
 
 namespace {
 using FixFactory = LAMMPS_NS::Fix *(*)(LAMMPS_NS::LAMMPS *, int, char **);
@@ -49,6 +50,7 @@ int main(int argc, char **argv) {
   fix_map["exit/zone"] = &make_fix<LAMMPS_NS::FixExitZone>;
   fix_map["pipe/loop"] = &make_fix<LAMMPS_NS::FixPipeLoop>;
   fix_map["contact/events"] = &make_fix<LAMMPS_NS::FixContactEvents>;
+  fix_map["speed/max"] = &make_fix<LAMMPS_NS::FixSpeedMax>;
   lmp->input->file();
   delete lmp;
   MPI_Finalize();

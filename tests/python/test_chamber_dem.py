@@ -123,6 +123,47 @@ class Checks(unittest.TestCase):
         self.assertNotIn("kn >= ", m)
         self.assertEqual(contacts.lost_particle_message("all fine", 1.0, 2.0), "")
 
+    def test_kn_rule_tunnel_against_the_formula(self):
+        # original-size: 1 mm, 2500 kg/m3 against a wall (m* = m); Walton-Braun loading spring:
+        # a head-on impact at v overlaps v sqrt(m / kn), d/2 at kn = m (v / (d/2))^2
+        import chamber
+        m = 2500 * math.pi / 6 * 1e-9
+        for tip, kn_given in ((99.48, 2e5), (49.74, 2e5), (99.48, 1e5), (49.74, 1e5)):
+            p = chamber.parse_params(["d_p=1e-3", f"kn={kn_given}", "kn_rule=tunnel"])
+            need = m * (2.5 * tip / 5e-4) ** 2          # 3.24e5 at 10000 rpm, 8.1e4 at 5000
+            was = chamber.apply_kn_rule(p, tip)
+            if need > kn_given:
+                self.assertEqual(was, kn_given)
+                self.assertGreaterEqual(p["kn"], need)
+                self.assertLess(p["kn"], need * 1.1)                     # rounded up to 2 digits
+                self.assertEqual(p["kn"], float(f"{p['kn']:.2g}"))
+            else:
+                self.assertIsNone(was)
+                self.assertEqual(p["kn"], kn_given)
+        p = chamber.parse_params(["d_p=1e-3", "kn=2e5"])                  # kn_rule=given: kept
+        self.assertIsNone(chamber.apply_kn_rule(p, 99.48))
+        p = chamber.parse_params(["d_p=1e-3", "kn=2e5", "kn_rule=tunnel"])
+        chamber.apply_kn_rule(p, 99.48)
+        self.assertEqual(p["kn"], 3.3e5)                                   # 3.24e5 rounded up
+
+    def test_fastest_particle_from_the_fix_summary(self):
+        # the line fix speed/max prints (tests/python/test_events_fixes.SpeedMax), read back with
+        # the head-on overlap at that speed: v sqrt(m / kn) for Walton-Braun
+        log = ("fix speed/max fast: fastest particle 794 at 198.2 m/s, step 143712; 37 particle-steps faster than "
+               "195.4 m/s (the first at step 143690)\n")
+        c = contacts.PARAMS.parse(["kn=2e5"])
+        d, rho = 1e-3, 2500.0
+        wall = contacts.contact_pairs(c, [(d, rho)])[1]
+        f = contacts.fastest_particle(log, c, wall, d, 99.48)
+        m = rho * math.pi / 6 * d ** 3
+        self.assertEqual((f["id"], f["step"], f["above_tunnelling"], f["first_above_step"]), (794, 143712, 37, 143690))
+        self.assertAlmostEqual(f["head_on_overlap_d"], 198.2 * math.sqrt(m / 2e5) / d, places=12)
+        self.assertAlmostEqual(f["kn_for_d_half"], m * (198.2 / 5e-4) ** 2, delta=1e-6 * f["kn_for_d_half"])
+        self.assertAlmostEqual(f["over_tip_speed"], 198.2 / 99.48, places=12)
+        self.assertIn("for 37 particle-steps", contacts.fastest_warning(f))
+        self.assertIsNone(contacts.fastest_particle("ERROR: Lost atoms"))
+        self.assertEqual(contacts.fastest_warning(dict(f, above_tunnelling=0)), "")
+
     def test_blade_cylinders_overlap_by_a_third(self):
         p = self.params()
         cyl = rc.blade_cylinders(p)

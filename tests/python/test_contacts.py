@@ -343,6 +343,38 @@ class Guard(unittest.TestCase):
         self.assertIn("stiffest contact, 2-2", str(cm.exception))
 
 
+class Tunnelling(unittest.TestCase):
+    """contacts.tunnelling_speed and kn_for_speed against LIGGGHTS head-on impacts on a mesh
+    wall (the chamber's walls are meshes), both models, heavy particles at kn = 2000 N/m:
+    3 % below the tunnelling speed the particle comes back, 3 % above it passes through;
+    at kn_for_speed(v) the impact at v overlaps d/2 (measured, 0.5 %)."""
+
+    def run_model(self, model):
+        p = {**contacts.DEFAULTS, "contact_model": model}
+        d, rho = PARTICLES["heavy"]
+        wall = contacts.contact_pairs(p, [(d, rho)])[1]
+        vt = contacts.tunnelling_speed(wall, d)
+        dt = contacts.contact_time(wall) / 100
+        _, res = impacts(p, (d, rho), True, dt, speeds=(0.97 * vt, 1.03 * vt), mesh=True)
+        self.assertEqual([r["tunnelled"] for r in res], [False, True], f"{model}: v_t = {vt:.4g} m/s")
+        self.assertAlmostEqual(res[0]["delta_max"] / d, 0.5 * 0.97, delta=0.005 * 0.5, msg=model)
+        kn = contacts.kn_for_speed(p, wall, 2 * vt, d)
+        q = dict(p, kn=kn)
+        wall_q = contacts.contact_pairs(q, [(d, rho)])[1]
+        _, res = impacts(q, (d, rho), True, contacts.contact_time(wall_q) / 100, speeds=(2 * vt,), mesh=True)
+        self.assertAlmostEqual(res[0]["delta_max"] / (d / 2), 1, delta=0.005, msg=f"{model} kn {kn:.4g}")
+        return vt
+
+    def test_walton_braun(self):
+        # loading spring k1: delta_max = v sqrt(m/k1), so v_t = (d/2) sqrt(k1/m)
+        d, rho = PARTICLES["heavy"]
+        vt = self.run_model("walton-braun")
+        self.assertAlmostEqual(vt, d / 2 * math.sqrt(2000 / contacts.sphere_mass(d, rho)), delta=1e-9 * vt)
+
+    def test_spring_dashpot(self):
+        self.run_model("spring-dashpot")
+
+
 class Mapping(unittest.TestCase):
     def test_params(self):
         p = contacts.parse_params(["contact_model=spring-dashpot", "mu_wall=0.5"])

@@ -10,9 +10,12 @@ frame angles from the geometry.
     ones that reach the arc re-enter, on the inner cylinder, without overlaps, at rest; the
     number of particles is conserved; a seed gives one result; with frame_omega the arc stays
     in the lab while the scene turns; a re-entry that cannot be placed stops the run;
-(c) bad arguments refused with a message naming the keyword and the accepted values."""
+(c) bad arguments refused with a message naming the keyword and the accepted values;
+(d) speed/max: the fastest of three freely falling spheres and the particle-steps above a
+    limit, against the free-fall speeds; continued from a restart file; on two ranks."""
 import math
 import os
+import re
 import sys
 import tempfile
 import unittest
@@ -431,6 +434,57 @@ class ExitZone(unittest.TestCase):
         self.assertNotEqual(r.returncode, 0)
         self.assertIn("fix exit/zone: cannot place particle 61 (radius 0.0005) on the inner cylinder at step", out)
         self.assertIn("after 1000 attempts: 60 particles lie within reach of r = 0.010505 (0 re-entries so far)", out)
+
+
+class SpeedMax(unittest.TestCase):
+    """fix speed/max on three spheres falling freely (tests/liggghts/in.speed_max): after step
+    k of 1 ms under g = 10 m/s2, |v1| = 3 + 0.01 k, |v2| = sqrt(2.5^2 + (0.01 k)^2),
+    |v3| = 0.01 k (velocity Verlet is exact under a constant force). The fastest is sphere 1
+    at the last step; the particle-steps above the limit are counted from those formulas."""
+    SCRIPT = os.path.join(LIG, "in.speed_max")
+
+    def expected(self, nsteps, limit):
+        speeds = lambda k: (3 + 0.01 * k, math.hypot(2.5, 0.01 * k), 0.01 * k)  # noqa: E731
+        above = [(k, s) for k in range(0, nsteps + 1) for s in speeds(k) if s > limit]
+        return 3 + 0.01 * nsteps, len(above), min((k for k, _ in above), default=-1)
+
+    def run_speed(self, tmp, nsteps, fresh, write, nprocs=1, limit=8.005):
+        r = liggghts(self.SCRIPT, {"nsteps": nsteps, "fresh": fresh, "write": write, "limit": limit}, nprocs=nprocs,
+                     cwd=tmp)
+        m = re.search(r"SPEED max (\S+) id (\S+) step (\S+) last (\S+) above (\S+) first (\S+)", r.stdout)
+        self.assertIsNotNone(m, r.stdout[-2000:])
+        return [float(x) for x in m.groups()], r.stdout
+
+    def check(self, got, nsteps, limit=8.005):
+        vmax, n_above, first = self.expected(nsteps, limit)
+        self.assertAlmostEqual(got[0], vmax, delta=1e-9)
+        self.assertEqual(got[1:3], [1, nsteps])
+        self.assertAlmostEqual(got[3], vmax, delta=1e-9)
+        self.assertEqual(got[4], n_above)
+        self.assertEqual(got[5], first)
+
+    def test_fastest_particle_and_steps_above_the_limit(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            got, out = self.run_speed(tmp, 1000, 1, 0)
+        self.assertEqual(self.expected(1000, 8.005)[1:], (940, 501))   # 500 + 240 + 200 particle-steps
+        self.check(got, 1000)
+        self.assertIn("fix speed/max fast: fastest particle 1 at 13 m/s, step 1000; 940 particle-steps faster", out)
+
+    def test_continued_from_a_restart_file_and_on_two_ranks(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            half, _ = self.run_speed(tmp, 500, 1, 1)
+            self.check(half, 500)                       # 8 m/s at step 500: none above 8.005 yet
+            whole, _ = self.run_speed(tmp, 500, 0, 0)
+            self.check(whole, 1000)
+        with tempfile.TemporaryDirectory() as tmp:
+            two, _ = self.run_speed(tmp, 1000, 1, 0, nprocs=2)
+            self.check(two, 1000)
+
+    def test_bad_limit_refused(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            r = liggghts(self.SCRIPT, {"nsteps": 1, "fresh": 1, "write": 0, "limit": -2}, cwd=tmp, check=False)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("fix speed/max: limit must be > 0, got -2", r.stdout + r.stderr)
 
 
 class BadArguments(unittest.TestCase):

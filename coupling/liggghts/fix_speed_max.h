@@ -1,0 +1,37 @@
+// drycoat: LIGGGHTS fix speed/max -- the fastest particle of the run, looked at every step,
+// and how many particle-steps went faster than a given speed (e.g. the speed at which a
+// head-on wall impact overlaps half a diameter: the particle can pass through the wall).
+// Documentation: coupling/liggghts/fix_speed_max.md
+//
+//   fix ID group speed/max [limit V]
+//
+// Global vector: 1 the largest |v| since the fix was defined (over restarts), 2 that
+// particle's id, 3 the step, 4 the largest |v| at the last step, 5 particle-steps with
+// |v| > V, 6 the first step with one (-1: none).
+#pragma once
+#include <liggghts/fix.h>
+
+namespace LAMMPS_NS {
+
+class FixSpeedMax : public Fix {
+ public:
+  FixSpeedMax(class LAMMPS *, int, char **);
+  int setmask() override;
+  void setup(int) override;
+  void end_of_step() override;
+  void post_run() override;
+  double compute_vector(int) override;
+  void write_restart(FILE *) override;
+  void restart(char *) override;
+
+ private:
+  double limit_ = -1;            // < 0: no limit
+  // this rank's: fastest since the start (its id and step), at the last step; counts above the limit
+  double vmax_ = -1, vmax_id_ = -1, vmax_step_ = -1, v_last_ = 0;
+  double above_ = 0, first_above_ = -1;
+  bigint looked_ = -1;           // the last step looked at (a run's setup repeats the step before it)
+  void look();
+  void reduce(double out[6]);
+};
+
+}  // namespace LAMMPS_NS
