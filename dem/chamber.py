@@ -54,8 +54,9 @@ PARAMS = ParamSet("dem", [
           "third of it per full circle)", (8, 720)),
     Param("restart_every", 100000, "-", "steps between LIGGGHTS restart files (a rerun after a kill continues "
           "from the latest)", (100, 10 ** 9)),
-    Param("speed_bound", 2.5, "-", "the fastest particle expected, in tip speeds: the worst head-on wall impact "
-          "warned about before the run (measured on original-size, fix speed/max: PHYSICS.md section 4)", (1.0, 20.0)),
+    Param("speed_bound", 3.0, "-", "the fastest particle expected, in tip speeds: the worst head-on wall impact "
+          "warned about before the run (measured on original-size, fix speed/max: 2.35 at 5000 rpm, 2.45-2.83 at "
+          "10000; PHYSICS.md section 4)", (1.0, 20.0)),
     Param("kn_rule", "given", "-", "given: kn as given; tunnel: kn raised (if needed) to the smallest value, rounded "
           "up to 2 digits, at which a head-on wall impact at speed_bound x tip speed overlaps d/2",
           choices=("given", "tunnel")),

@@ -124,13 +124,13 @@ class Checks(unittest.TestCase):
         self.assertEqual(contacts.lost_particle_message("all fine", 1.0, 2.0), "")
 
     def test_kn_rule_tunnel_against_the_formula(self):
-        # original-size: 1 mm, 2500 kg/m3 against a wall (m* = m); Walton-Braun loading spring:
+        # original-size: 1 mm, 2500 kg/m3 against a wall (m* = m), speed_bound 3; Walton-Braun loading spring:
         # a head-on impact at v overlaps v sqrt(m / kn), d/2 at kn = m (v / (d/2))^2
         import chamber
         m = 2500 * math.pi / 6 * 1e-9
         for tip, kn_given in ((99.48, 2e5), (49.74, 2e5), (99.48, 1e5), (49.74, 1e5)):
             p = chamber.parse_params(["d_p=1e-3", f"kn={kn_given}", "kn_rule=tunnel"])
-            need = m * (2.5 * tip / 5e-4) ** 2          # 3.24e5 at 10000 rpm, 8.1e4 at 5000
+            need = m * (3.0 * tip / 5e-4) ** 2          # 4.66e5 at 10000 rpm, 1.17e5 at 5000
             was = chamber.apply_kn_rule(p, tip)
             if need > kn_given:
                 self.assertEqual(was, kn_given)
@@ -144,7 +144,7 @@ class Checks(unittest.TestCase):
         self.assertIsNone(chamber.apply_kn_rule(p, 99.48))
         p = chamber.parse_params(["d_p=1e-3", "kn=2e5", "kn_rule=tunnel"])
         chamber.apply_kn_rule(p, 99.48)
-        self.assertEqual(p["kn"], 3.3e5)                                   # 3.24e5 rounded up
+        self.assertEqual(p["kn"], 4.7e5)                                   # 4.66e5 rounded up
 
     def test_fastest_particle_from_the_fix_summary(self):
         # the line fix speed/max prints (tests/python/test_events_fixes.SpeedMax), read back with
