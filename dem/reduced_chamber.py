@@ -66,6 +66,8 @@ PARAMS = ParamSet("dem", [
           "(compute pair/gran/local and, with walls=mesh, wall/gran/local; 0: none)", (0, 100000)),
     Param("restart_every", 100000, "-", "steps between LIGGGHTS restart files (a rerun after a kill continues "
           "from the latest)", (100, 10 ** 9)),
+    Param("skin", 0.001, "m", "neighbour-list skin (at least 2 d is used): the mesh walls' lists are rebuilt when "
+          "a particle has moved skin/2, and cost per step in proportion to it (tests/bench/history.md)", (1e-5, 0.01)),
 ])
 DEFAULTS = PARAMS.defaults()
 
@@ -207,14 +209,21 @@ def time_step(p, c):
     return contacts.thesis_time_step(contacts.sphere_mass(d, rho), c["kn"], c["restitution"], c["steps_per_collision"])
 
 
-def cylinder_strip(cx, cy, r, z0, z1, nseg, outward=True):
-    """Triangles of a cylinder's side (axis z) from z0 to z1: (points, triangles)."""
+def cylinder_strip(cx, cy, r, z0, z1, nseg, outward=True, hidden_by=()):
+    """Triangles of a cylinder's side (axis z) from z0 to z1: (points, triangles). A facet
+    whose chord lies inside one of the discs hidden_by [(x, y, radius)] (the rotor's other
+    cylinders) is left out: no particle can reach it, and near the crease of two
+    overlapping cylinders it would give contacts with a surface inside the rotor."""
+    def inside(x, y):
+        return any(math.hypot(x - hx, y - hy) < hr for hx, hy, hr in hidden_by)
     pts, tris = [], []
     for k in range(nseg):
         a0, a1 = 2 * math.pi * k / nseg, 2 * math.pi * (k + 1) / nseg
+        e0, e1 = (cx + r * math.cos(a0), cy + r * math.sin(a0)), (cx + r * math.cos(a1), cy + r * math.sin(a1))
+        if inside(*e0) and inside(*e1):     # a disc is convex: the whole chord is inside it
+            continue
         i = len(pts)
-        pts += [(cx + r * math.cos(a0), cy + r * math.sin(a0), z0), (cx + r * math.cos(a1), cy + r * math.sin(a1), z0),
-                (cx + r * math.cos(a1), cy + r * math.sin(a1), z1), (cx + r * math.cos(a0), cy + r * math.sin(a0), z1)]
+        pts += [(*e0, z0), (*e1, z0), (*e1, z1), (*e0, z1)]
         tris += [(i, i + 1, i + 2), (i, i + 2, i + 3)] if outward else [(i, i + 2, i + 1), (i, i + 3, i + 2)]
     return pts, tris
 
@@ -223,12 +232,15 @@ def write_walls(out, p):
     """rotor.stl (inner cylinder + blade cylinders) and casing.stl, spanning the slab's
     depth exactly (the periodic box's z range): LIGGGHTS keeps a mesh of the full
     periodic length. Chords short against the particles' paths: 64 segments on the inner
-    cylinder, 48 per blade cylinder (chords 26 um off the 12 mm cylinders), 180 on the casing."""
+    cylinder, 48 per blade cylinder (chords 26 um off the 12 mm cylinders), 180 on the casing;
+    the rotor's facets hidden inside its other cylinders left out (cylinder_strip)."""
     import meshio
     import numpy as np
     D = p["depth"]
-    parts = [cylinder_strip(0, 0, p["inner_radius"], 0, D, 64)]
-    parts += [cylinder_strip(x, y, cylinder_radius(p), 0, D, 48) for x, y in blade_cylinders(p)]
+    rb = cylinder_radius(p)
+    discs = [(0.0, 0.0, p["inner_radius"])] + [(x, y, rb) for x, y in blade_cylinders(p)]
+    parts = [cylinder_strip(x, y, r, 0, D, 64 if k == 0 else 48, hidden_by=discs[:k] + discs[k + 1:])
+             for k, (x, y, r) in enumerate(discs)]
     for name, pieces in (("rotor", parts), ("casing", [cylinder_strip(0, 0, p["outer_radius"], 0, D, 180, False)])):
         pts, tris = [], []
         for q, t in pieces:
@@ -315,10 +327,12 @@ def input_script(p, c, dt, nsteps, every, resume=None):
              "atom_style      granular", "atom_modify     map array sort 0 0", "boundary        f f p",
              "newton          off", "communicate     single vel yes", "units           si",
              # skin: at tens of m/s past the casing a particle crosses a small skin in ~10^2
-             # steps, and rebuilding the mesh neighbour lists dominates; 2 mm (measured:
-             # 159 builds and 59 % of the time at 0.15 mm, 23 builds and < 1 % at 1 mm)
+             # steps, and rebuilding the mesh neighbour lists dominates (159 builds and 59 % of
+             # the time at 0.15 mm); a large one makes every step's wall search longer. 1000
+             # light particles, 20150 steps, rotor frame: 4.15 s at 0.5 mm (80 builds), 2.86 s
+             # at 1 mm (40), 3.70 s at 2 mm (20)
              f"read_restart    {resume}" if resume else "read_data       initial.data",
-             f"neighbor        {max(2 * d, 0.002):.6g} bin",
+             f"neighbor        {max(2 * d, p['skin']):.6g} bin",
              "neigh_modify    delay 0"]
     lines += contacts.input_lines(c, [(d, rho)])
     lines.append(f"timestep        {dt:.9g}")
