@@ -18,6 +18,7 @@
 
 #include "drycoat/openfoam_case.hpp"
 #include "fix_frame_rotating.h"
+#include "fix_args.h"
 #include "restart_blob.h"
 #include "restart_sync.h"
 
@@ -30,14 +31,8 @@ constexpr std::uint32_t kRestartVersion = 1;
 // particle-steps sampled, outside, implicit; sum of Re; max Re; step and LIGGGHTS' time
 constexpr int kRestartValues = 7;
 
-double number(Error *error, const char *key, const char *text) {
-  char *end = nullptr;
-  const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !std::isfinite(v)) {
-    std::string m = std::string("fix air/drag: ") + key + " expects a number, got '" + text + "'";
-    error->all(FLERR, m.c_str());
-  }
-  return v;
+double number(Error *error, const std::string &key, const char *text) {
+  return drycoat_fix::number(error, "air/drag", key, text);
 }
 }  // namespace
 

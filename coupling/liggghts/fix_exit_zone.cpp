@@ -21,11 +21,13 @@
 #include <utility>
 #include <vector>
 
+#include "fix_args.h"
 #include "restart_blob.h"
 #include "restart_sync.h"
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
+using drycoat_fix::fmt;
 
 namespace {
 const char *kUsage =
@@ -33,19 +35,11 @@ const char *kUsage =
     "[skin S] [gap G] [attempts N]";
 
 double number(Error *error, const std::string &key, const char *text) {
-  char *end = nullptr;
-  const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !std::isfinite(v))
-    error->all(FLERR, ("fix exit/zone: " + key + " expects a number, got '" + text + "'").c_str());
-  return v;
+  return drycoat_fix::number(error, "exit/zone", key, text);
 }
 
 long long integer(Error *error, const std::string &key, const char *text) {
-  char *end = nullptr;
-  const long long v = std::strtoll(text, &end, 10);
-  if (end == text || *end != '\0')
-    error->all(FLERR, ("fix exit/zone: " + key + " expects an integer, got '" + text + "'").c_str());
-  return v;
+  return drycoat_fix::integer(error, "exit/zone", key, text);
 }
 
 constexpr std::uint32_t kRestartMagic = drycoat_restart::magic("dcEZ");
@@ -53,11 +47,6 @@ constexpr std::uint32_t kRestartVersion = 1;
 // re-entries this step and cumulative, most attempts, step and LIGGGHTS' time; text: seed, state
 constexpr int kRestartValues = 5;
 
-std::string fmt(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
-}
 }  // namespace
 
 FixExitZone::FixExitZone(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) {

@@ -16,6 +16,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "fix_args.h"
 #include "restart_blob.h"
 #include "restart_sync.h"
 
@@ -29,13 +30,7 @@ const char *kUsage =
     "[coriolis implicit|explicit]";
 
 double number(Error *error, const std::string &key, const char *text) {
-  char *end = nullptr;
-  const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !std::isfinite(v)) {
-    const std::string m = "fix frame/rotating: " + key + " expects a number, got '" + text + "'";
-    error->all(FLERR, m.c_str());
-  }
-  return v;
+  return drycoat_fix::number(error, "frame/rotating", key, text);
 }
 
 constexpr std::uint32_t kRestartMagic = drycoat_restart::magic("dcFR");

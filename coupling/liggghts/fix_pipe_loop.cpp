@@ -18,11 +18,13 @@
 #include <utility>
 #include <vector>
 
+#include "fix_args.h"
 #include "restart_blob.h"
 #include "restart_sync.h"
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
+using drycoat_fix::fmt;
 
 namespace {
 const char *kUsage =
@@ -30,17 +32,7 @@ const char *kUsage =
     "R31 R32 R33 [gap G] [attempts N]";
 
 double number(Error *error, const std::string &key, const char *text) {
-  char *end = nullptr;
-  const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !std::isfinite(v))
-    error->all(FLERR, ("fix pipe/loop: " + key + " expects a number, got '" + text + "'").c_str());
-  return v;
-}
-
-std::string fmt(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%g", v);
-  return b;
+  return drycoat_fix::number(error, "pipe/loop", key, text);
 }
 
 double dot(const double *a, const double *b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
