@@ -224,7 +224,8 @@ def input_script(p, box, skin, rotor_period, case, rotor_stl, chamber_stl, nstep
     wall_line = contacts.wall_fix(c, "walls", "mesh n_meshes 2 meshes rotor chamber")
     wall_pair = [q for q in contacts.contact_pairs(c, [(p["d_p"], p["rho_p"])]) if q.wall][0]
     watch = ("# the fastest particle, and the particle-steps faster than the speed whose head-on wall\n"
-             "# impact overlaps d/2 (coupling/liggghts/fix_speed_max.md)\n" + contacts.speed_watch_line(wall_pair, p["d_p"]))
+             "# impact overlaps d/2, relative to the still walls and to the rotor (coupling/liggghts/fix_speed_max.md)\n"
+             + contacts.speed_watch_line(wall_pair, p["d_p"], 2 * math.pi / rotor_period))
     drag = ""
     thermo = "thermo_style    custom step time atoms f_fast[1] f_fast[5] cpu"
     if p["drag"]:

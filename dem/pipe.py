@@ -313,6 +313,8 @@ def main(argv=None):
         print("pipe: " + liggghts_run.failure_message(rc, log, contacts.lost_particle_message(log),
                                                       os.path.join(a.out, "log.liggghts.run")), file=sys.stderr)
         return 3
+    if contacts.fastest_warning(rec["fastest"]):
+        print("pipe: " + contacts.fastest_warning(rec["fastest"]), flush=True)
     print(f"pipe: done in {wall:.0f} s ({rec['particle_steps_per_s']:.3g} particle-steps/s); "
           f"{rec.get('passes')} passes, mean transit {rec.get('transit_mean_s')} s")
     return 0

@@ -211,9 +211,11 @@ def time_step(p, c):
 
 def cylinder_strip(cx, cy, r, z0, z1, nseg, outward=True, hidden_by=()):
     """Triangles of a cylinder's side (axis z) from z0 to z1: (points, triangles). A facet
-    whose chord lies inside one of the discs hidden_by [(x, y, radius)] (the rotor's other
-    cylinders) is left out: no particle can reach it, and near the crease of two
-    overlapping cylinders it would give contacts with a surface inside the rotor."""
+    whose chord lies inside one of the discs hidden_by [(x, y, radius)] is left out: no
+    particle can reach it, and near the crease of two overlapping cylinders it would give
+    contacts with a surface inside the rotor. For the rotor's other (tessellated) cylinders
+    give the radius of their polygon's inscribed circle, r cos(pi / nseg): a chord inside
+    it is inside the polygon, so leaving it out opens no gap."""
     def inside(x, y):
         return any(math.hypot(x - hx, y - hy) < hr for hx, hy, hr in hidden_by)
     pts, tris = [], []
@@ -238,9 +240,10 @@ def write_walls(out, p):
     import numpy as np
     D = p["depth"]
     rb = cylinder_radius(p)
-    discs = [(0.0, 0.0, p["inner_radius"])] + [(x, y, rb) for x, y in blade_cylinders(p)]
-    parts = [cylinder_strip(x, y, r, 0, D, 64 if k == 0 else 48, hidden_by=discs[:k] + discs[k + 1:])
-             for k, (x, y, r) in enumerate(discs)]
+    discs = [(0.0, 0.0, p["inner_radius"], 64)] + [(x, y, rb, 48) for x, y in blade_cylinders(p)]
+    inscribed = [(x, y, r * math.cos(math.pi / n)) for x, y, r, n in discs]
+    parts = [cylinder_strip(x, y, r, 0, D, n, hidden_by=inscribed[:k] + inscribed[k + 1:])
+             for k, (x, y, r, n) in enumerate(discs)]
     for name, pieces in (("rotor", parts), ("casing", [cylinder_strip(0, 0, p["outer_radius"], 0, D, 180, False)])):
         pts, tris = [], []
         for q, t in pieces:
@@ -374,7 +377,8 @@ def input_script(p, c, dt, nsteps, every, resume=None):
               f"{p['exit_to_deg']:.9g} inner {p['inner_radius']:.12g} zrange 0 {p['depth']:.12g} "
               f"frame_omega {W if rotor_frame else 0.0:.12g} seed {p['seed']}",
               f"fix             events all contact/events walls {' '.join(walls)}",
-              contacts.speed_watch_line(wall_pair(p, c), PARTICLE_SETS[p["particles"]][0]),
+              # the turning walls: the rotor in the lab, the casing (at -W) in the rotor frame
+              contacts.speed_watch_line(wall_pair(p, c), PARTICLE_SETS[p["particles"]][0], -W if rotor_frame else W),
               "compute         ke all ke",
               "thermo_style    custom step time atoms c_ke f_exit[2] f_events[3] f_events[4] f_events[7] f_events[8] "
               "f_fast[1] f_fast[5] cpu",

@@ -9,8 +9,9 @@ reached with the probe speeds steady (largest change of a probe speed over the l
 20 % of the iterations, relative to the fastest probe, below `probe_tol`), or the probes
 must have settled (the probe-stop rule, `probe_stop`: their range over the last max(150,
 30 %) iterations below probe_stop x the fastest, every initial residual 2.5 decades down;
-the runner stops the solver when it holds: stopAt writeNow; the verdict judges the rule at
-the last iteration it held and the few iterations after it by their drift), or, failing both, every
+the runner stops the solver when it holds: stopAt writeNow, and records the iteration in
+probe_stop.json; the verdict judges the rule there and the few iterations after it by their
+drift), or, failing both, every
 initial residual must have fallen by 2.5 decades with the probes steady to a fifth of
 `probe_tol`. A NaN, a floating-point exception or a residual blow-up is
 reported as divergence. The verdict goes to convergence.json; a run that diverged or
@@ -248,25 +249,42 @@ def probes_settled(speeds, res, tol):
     return spread < tol and all(v[-1] < 10 ** -STOP_DECADES * max(v[:5]) for v in res.values() if v)
 
 
-def settled_at(speeds, res, tol):
-    """The iteration m (1-based count) at which the probe-stop rule last held, looking back
-    over the last window, if every probe speed after it stayed within tol x the fastest of
-    its value at m; else None. The rule's window slides, so a spread that sits at the
-    threshold can pass at the iteration the runner asks the solver to stop and fail a few
-    iterations later, when the solver has written and stopped (seen 2026-12-17: 0.0049 at
-    iteration 600, 0.0052 at 624, on the chamber-centre probe). The verdict therefore judges
-    the rule where it held, and the iterations after it by their own drift."""
+STOP_TAIL_MAX = 50      # iterations a stop request may take to reach the solver (~10 s polls, 2-3 it/s)
+STOP_RECORD = "probe_stop.json"
+
+
+def settled_at(speeds, res, tol, stopped_at=None):
+    """The iteration count at which the probe-stop rule is judged to hold, or None: at the
+    last iteration, or else at stopped_at, the iteration at which the runner asked the
+    solver to stop (stop_monitor records it), if the rule held there (on the data up to
+    it), the solver stopped within STOP_TAIL_MAX iterations of it, every probe after it
+    stayed within tol x the fastest of its value there, and every residual is still 2.5
+    decades down at the end. The rule's window slides, so a spread at the threshold can
+    pass when the stop is asked and fail when the solver has stopped (CI, 2026-12-17:
+    0.0049 at iteration 600, 0.0052 at 624, on the chamber-centre probe)."""
     n = len(speeds)
     if tol <= 0 or n == 0 or not res:
         return None
-    w = max(STOP_WINDOW_MIN, int(STOP_WINDOW_FRACTION * n))
-    for m in range(n, max(n - w, 0), -1):
-        if probes_settled(speeds[:m], {f: v[:m] for f, v in res.items()}, tol):
-            ref = speeds[m - 1]
-            fast = max(max(ref), 1e-12)
-            tail = max((abs(x[k] - ref[k]) for x in speeds[m:] for k in range(len(ref))), default=0.0) / fast
-            return m if tail < tol else None
-    return None
+    if probes_settled(speeds, res, tol):
+        return n
+    m = stopped_at
+    if not m or not 0 < m <= n or n - m > STOP_TAIL_MAX:
+        return None
+    if not probes_settled(speeds[:m], {f: v[:m] for f, v in res.items()}, tol):
+        return None
+    ref = speeds[m - 1]
+    fast = max(max(ref), 1e-12)
+    tail = max((abs(x[k] - ref[k]) for x in speeds[m:] for k in range(len(ref))), default=0.0) / fast
+    down = all(v[-1] < 10 ** -STOP_DECADES * max(v[:5]) for v in res.values() if v)
+    return m if tail < tol and down else None
+
+
+def stop_request(case):
+    """The iteration at which stop_monitor asked the solver to stop, or None."""
+    try:
+        return int(json.load(open(os.path.join(case, STOP_RECORD)))["iteration"])
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
 
 
 def stop_monitor(case, p, progress_monitor):
@@ -287,6 +305,8 @@ def stop_monitor(case, p, progress_monitor):
             caserunner.progress(f"simpleFoam: probes settled at iteration {len(speeds)} (range < {p['probe_stop']:g} "
                                 f"of the fastest over the last max({STOP_WINDOW_MIN}, "
                                 f"{STOP_WINDOW_FRACTION:.0%}) iterations): stopping")
+            with open(os.path.join(case, STOP_RECORD), "w") as f:
+                json.dump({"iteration": len(speeds), "rule": "probes_settled", "probe_stop": p["probe_stop"]}, f)
             caserunner.request_stop(case)
             state["asked"] = True
     return mon
@@ -326,8 +346,8 @@ def analyse(case, p, names, tip_speed):
         verdict.update(status="diverged", reason="residuals or probe speeds grew without bound")
     elif reached and drift < p["probe_tol"]:
         verdict.update(status="converged", reason="residual targets reached and probes steady")
-    elif settled_at(speeds, res, p["probe_stop"]) is not None:
-        m = settled_at(speeds, res, p["probe_stop"])
+    elif settled_at(speeds, res, p["probe_stop"], stop_request(case)) is not None:
+        m = settled_at(speeds, res, p["probe_stop"], stop_request(case))
         verdict["probes_settled_at"] = m
         verdict.update(status="converged", reason=f"probes settled at iteration {m} (range < {p['probe_stop']:g} of the "
                        f"fastest over the last max({STOP_WINDOW_MIN}, {STOP_WINDOW_FRACTION:.0%}) iterations, "

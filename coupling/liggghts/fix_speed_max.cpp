@@ -20,10 +20,10 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 namespace {
-const char *kUsage = "fix ID group speed/max [limit V]";
+const char *kUsage = "fix ID group speed/max [limit V] [omega W]";
 constexpr std::uint32_t kRestartMagic = drycoat_restart::magic("dcSM");
 constexpr std::uint32_t kRestartVersion = 1;
-constexpr int kRestartValues = 5;   // vmax, its id, its step, particle-steps above, the first step above
+constexpr int kRestartValues = 7;   // vmax, its id, its step, particle-steps above, the first step above, limit, omega
 }  // namespace
 
 FixSpeedMax::FixSpeedMax(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) {
@@ -35,6 +35,10 @@ FixSpeedMax::FixSpeedMax(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg
       if (iarg + 1 >= narg) fail("keyword limit needs V (a speed, m/s, > 0)");
       limit_ = drycoat_fix::number(error, "speed/max", "limit", arg[iarg + 1]);
       if (!(limit_ > 0)) fail("limit must be > 0, got " + std::string(arg[iarg + 1]));
+      iarg += 2;
+    } else if (k == "omega") {
+      if (iarg + 1 >= narg) fail("keyword omega needs W (rad/s about +z)");
+      omega_ = drycoat_fix::number(error, "speed/max", "omega", arg[iarg + 1]);
       iarg += 2;
     } else {
       fail("unknown keyword '" + k + "'");
@@ -57,7 +61,7 @@ void FixSpeedMax::end_of_step() { look(); }
 void FixSpeedMax::look() {
   if (update->ntimestep == looked_) return;
   looked_ = update->ntimestep;
-  double **v = atom->v;
+  double **v = atom->v, **x = atom->x;
   const int *mask = atom->mask;
   const int nlocal = atom->nlocal;
   double worst2 = 0;
@@ -65,7 +69,12 @@ void FixSpeedMax::look() {
   const double lim2 = limit_ > 0 ? limit_ * limit_ : -1;
   for (int i = 0; i < nlocal; ++i) {
     if (!(mask[i] & groupbit)) continue;
-    const double s2 = v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2];
+    double s2 = v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2];
+    if (omega_ != 0) {   // relative to a wall turning at omega about z: v - omega z x r
+      const double ux = v[i][0] + omega_ * x[i][1], uy = v[i][1] - omega_ * x[i][0];
+      s2 = std::max(s2, ux * ux + uy * uy + v[i][2] * v[i][2]);
+    }
+    if (!(s2 <= HUGE_VAL)) s2 = HUGE_VAL;   // a NaN velocity: reported as infinitely fast, not skipped
     if (s2 > worst2 || worst < 0) worst2 = s2, worst = i;
     if (lim2 > 0 && s2 > lim2) ++n_above;
   }
@@ -106,6 +115,8 @@ void FixSpeedMax::post_run() {
   char buf[512];
   int k = std::snprintf(buf, sizeof buf, "fix speed/max %s: fastest particle %.0f at %.6g m/s, step %.0f", id, out[1],
                         out[0], out[2]);
+  if (omega_ != 0 && k < static_cast<int>(sizeof buf))
+    k += std::snprintf(buf + k, sizeof buf - k, " (relative to walls at rest or turning at %g rad/s)", omega_);
   if (limit_ > 0)
     std::snprintf(buf + k, sizeof buf - k, "; %.0f particle-steps faster than %g m/s (the first at step %.0f)", out[4],
                   limit_, out[5]);
@@ -119,7 +130,7 @@ void FixSpeedMax::write_restart(FILE *fp) {
   double out[6];
   reduce(out);
   drycoat_restart::Writer w(kRestartMagic, kRestartVersion);
-  for (double x : {out[0], out[1], out[2], out[4], out[5]}) w.add(x);
+  for (double x : {out[0], out[1], out[2], out[4], out[5], limit_, omega_}) w.add(x);
   w.write(fp, comm->me == 0);
 }
 
@@ -129,8 +140,14 @@ void FixSpeedMax::restart(char *buf) {
     error->all(FLERR, ("fix speed/max: cannot continue fix " + std::string(id) + " from the restart file: " +
                        (r.ok() ? std::string("unexpected size") : r.error()))
                           .c_str());
+  const std::vector<double> &v = r.values();
+  if (v[5] != limit_ || v[6] != omega_)
+    error->all(FLERR, ("fix speed/max: fix " + std::string(id) + " was defined with limit " + drycoat_fix::fmt(v[5]) +
+                       " and omega " + drycoat_fix::fmt(v[6]) + " when the restart file was written, now with " +
+                       drycoat_fix::fmt(limit_) + " and " + drycoat_fix::fmt(omega_) +
+                       ": its counts would mix two limits; define it as before, or with another ID")
+                          .c_str());
   looked_ = update->ntimestep;   // the restart step was counted before the file was written
   if (comm->me != 0) return;
-  const std::vector<double> &v = r.values();
   vmax_ = v[0], vmax_id_ = v[1], vmax_step_ = v[2], above_ = v[3], first_above_ = v[4];
 }

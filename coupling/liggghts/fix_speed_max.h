@@ -1,13 +1,15 @@
 // drycoat: LIGGGHTS fix speed/max -- the fastest particle of the run, looked at every step,
 // and how many particle-steps went faster than a given speed (e.g. the speed at which a
 // head-on wall impact overlaps half a diameter: the particle can pass through the wall).
-// Documentation: coupling/liggghts/fix_speed_max.md
+// With omega W the speed is the larger of |v| and |v - W z x r|: relative to the walls at
+// rest and to those turning at W about the z axis (a rotor in the lab, the casing in the
+// rotor's frame). Documentation: coupling/liggghts/fix_speed_max.md
 //
-//   fix ID group speed/max [limit V]
+//   fix ID group speed/max [limit V] [omega W]
 //
-// Global vector: 1 the largest |v| since the fix was defined (over restarts), 2 that
-// particle's id, 3 the step, 4 the largest |v| at the last step, 5 particle-steps with
-// |v| > V, 6 the first step with one (-1: none).
+// Global vector: 1 the largest such speed since the fix was defined (over restarts), 2 that
+// particle's id, 3 the step, 4 the largest at the last step, 5 particle-steps above V, 6 the
+// first step with one (-1: none).
 #pragma once
 #include <liggghts/fix.h>
 
@@ -26,6 +28,7 @@ class FixSpeedMax : public Fix {
 
  private:
   double limit_ = -1;            // < 0: no limit
+  double omega_ = 0;             // rad/s about +z: walls turning at it
   // this rank's: fastest since the start (its id and step), at the last step; counts above the limit
   double vmax_ = -1, vmax_id_ = -1, vmax_step_ = -1, v_last_ = 0;
   double above_ = 0, first_above_ = -1;

@@ -164,6 +164,34 @@ class Checks(unittest.TestCase):
         self.assertIsNone(contacts.fastest_particle("ERROR: Lost atoms"))
         self.assertEqual(contacts.fastest_warning(dict(f, above_tunnelling=0)), "")
 
+    def test_rotor_mesh_covers_the_rotor_outline(self):
+        # rotor.stl leaves out the facets hidden inside the other cylinders: every point of
+        # the rotor's outline (a point of a cylinder's circle outside all the other circles)
+        # must still lie on a facet of that cylinder, i.e. that facet's chord is in the file
+        import meshio
+        p = self.params()
+        with tempfile.TemporaryDirectory() as tmp:
+            rc.write_walls(tmp, p)
+            m = meshio.read(os.path.join(tmp, "rotor.stl"))
+        edges = {tuple(sorted((tuple(np.round(m.points[a][:2], 9)), tuple(np.round(m.points[b][:2], 9)))))
+                 for tri in m.cells[0].data for a, b in ((tri[0], tri[1]), (tri[1], tri[2]), (tri[0], tri[2]))}
+        circles = [(0.0, 0.0, p["inner_radius"], 64)] + [(x, y, rc.cylinder_radius(p), 48) for x, y in
+                                                         rc.blade_cylinders(p)]
+        exposed = 0
+        for k, (cx, cy, r, n) in enumerate(circles):
+            for j in range(20 * n):
+                a = 2 * math.pi * (j + 0.5) / (20 * n)
+                x, y = cx + r * math.cos(a), cy + r * math.sin(a)
+                if any(math.hypot(x - ox, y - oy) <= orr for i, (ox, oy, orr, _) in enumerate(circles) if i != k):
+                    continue
+                exposed += 1
+                s = int(a / (2 * math.pi / n))
+                ends = [tuple(np.round((cx + r * math.cos(2 * math.pi * q / n), cy + r * math.sin(2 * math.pi * q / n)),
+                                       9)) for q in (s, s + 1)]
+                self.assertTrue(tuple(sorted(ends)) in edges, f"cylinder {k}: no facet at {math.degrees(a):.2f} deg")
+        self.assertGreater(exposed, 0)
+        self.assertLess(len(m.cells[0].data), 2 * (64 + 18 * 48))      # some facets were left out
+
     def test_blade_cylinders_overlap_by_a_third(self):
         p = self.params()
         cyl = rc.blade_cylinders(p)

@@ -11,8 +11,9 @@ frame angles from the geometry.
     number of particles is conserved; a seed gives one result; with frame_omega the arc stays
     in the lab while the scene turns; a re-entry that cannot be placed stops the run;
 (c) bad arguments refused with a message naming the keyword and the accepted values;
-(d) speed/max: the fastest of three freely falling spheres and the particle-steps above a
-    limit, against the free-fall speeds; continued from a restart file; on two ranks."""
+(d) speed/max: the fastest of four free spheres under gravity and the particle-steps above a
+    limit, against the free-flight speeds, also relative to walls turning about z; continued
+    from a restart file; on one and two ranks."""
 import math
 import os
 import re
@@ -437,54 +438,83 @@ class ExitZone(unittest.TestCase):
 
 
 class SpeedMax(unittest.TestCase):
-    """fix speed/max on three spheres falling freely (tests/liggghts/in.speed_max): after step
-    k of 1 ms under g = 10 m/s2, |v1| = 3 + 0.01 k, |v2| = sqrt(2.5^2 + (0.01 k)^2),
-    |v3| = 0.01 k (velocity Verlet is exact under a constant force). The fastest is sphere 1
-    at the last step; the particle-steps above the limit are counted from those formulas."""
+    """fix speed/max on four spheres flying freely under gravity (tests/liggghts/in.speed_max),
+    against the free-flight speeds after step k of 1 ms under g = 10 m/s2 (velocity Verlet is
+    exact under a constant force): the fastest (sphere 4 thrown up at 15 m/s, at step 0) and
+    the particle-steps above the limit counted from the formulas; with omega W, the speed
+    relative to walls turning at W about z, |v - W z x r|, too. Continued from a restart
+    file (the saved maximum comes from before it, the restart step not counted twice), on
+    one and two ranks."""
     SCRIPT = os.path.join(LIG, "in.speed_max")
+    START = ((0.0, 0.0, 0.0, -3.0), (0.5, 0.0, 2.5, 0.0), (-0.5, 0.0, 0.0, 0.0), (0.0, 0.5, 0.0, 15.0))  # x, y, vx, vz
 
-    def expected(self, nsteps, limit):
-        speeds = lambda k: (3 + 0.01 * k, math.hypot(2.5, 0.01 * k), 0.01 * k)  # noqa: E731
-        above = [(k, s) for k in range(0, nsteps + 1) for s in speeds(k) if s > limit]
-        return 3 + 0.01 * nsteps, len(above), min((k for k, _ in above), default=-1)
+    def speeds(self, k, omega):
+        t = 1e-3 * k
+        out = []
+        for x0, y0, vx, vz0 in self.START:
+            x, vz = x0 + vx * t, vz0 - 10 * t
+            out.append(max(math.hypot(vx, vz), math.sqrt((vx + omega * y0) ** 2 + (omega * x) ** 2 + vz ** 2)))
+        return out
 
-    def run_speed(self, tmp, nsteps, fresh, write, nprocs=1, limit=8.005):
-        r = liggghts(self.SCRIPT, {"nsteps": nsteps, "fresh": fresh, "write": write, "limit": limit}, nprocs=nprocs,
-                     cwd=tmp)
+    def expected(self, nsteps, limit, omega=0.0):
+        table = [(s, k, j + 1) for k in range(nsteps + 1) for j, s in enumerate(self.speeds(k, omega))]
+        vmax, step, pid = max(table)
+        above = [k for s, k, _ in table if s > limit]
+        return [vmax, pid, step, max(self.speeds(nsteps, omega)), len(above), min(above, default=-1)]
+
+    def run_speed(self, tmp, nsteps, fresh, write, nprocs=1, limit=6.005, omega=0, check=True):
+        r = liggghts(self.SCRIPT, {"nsteps": nsteps, "fresh": fresh, "write": write, "limit": limit, "omega": omega},
+                     nprocs=nprocs, cwd=tmp, check=check)
+        if not check:
+            return None, r.stdout + r.stderr
         m = re.search(r"SPEED max (\S+) id (\S+) step (\S+) last (\S+) above (\S+) first (\S+)", r.stdout)
         self.assertIsNotNone(m, r.stdout[-2000:])
         return [float(x) for x in m.groups()], r.stdout
 
-    def check(self, got, nsteps, limit=8.005):
-        vmax, n_above, first = self.expected(nsteps, limit)
-        self.assertAlmostEqual(got[0], vmax, delta=1e-9)
-        self.assertEqual(got[1:3], [1, nsteps])
-        self.assertAlmostEqual(got[3], vmax, delta=1e-9)
-        self.assertEqual(got[4], n_above)
-        self.assertEqual(got[5], first)
+    def check(self, got, nsteps, limit=6.005, omega=0.0):
+        want = self.expected(nsteps, limit, omega)
+        self.assertAlmostEqual(got[0], want[0], delta=1e-9 * want[0])
+        self.assertEqual(got[1:3], want[1:3])
+        self.assertAlmostEqual(got[3], want[3], delta=1e-9 * want[3])
+        self.assertEqual(got[4:], want[4:])
 
     def test_fastest_particle_and_steps_above_the_limit(self):
+        # 700 + 455 + 400 + 900 particle-steps above 6.005 m/s; sphere 4 at 15 m/s at step 0
+        self.assertEqual(self.expected(1000, 6.005), [15.0, 4, 0, 13.0, 2455, 0])
         with tempfile.TemporaryDirectory() as tmp:
             got, out = self.run_speed(tmp, 1000, 1, 0)
-        self.assertEqual(self.expected(1000, 8.005)[1:], (940, 501))   # 500 + 240 + 200 particle-steps
         self.check(got, 1000)
-        self.assertIn("fix speed/max fast: fastest particle 1 at 13 m/s, step 1000; 940 particle-steps faster", out)
+        self.assertIn("fix speed/max fast: fastest particle 4 at 15 m/s, step 0; 2455 particle-steps faster", out)
 
-    def test_continued_from_a_restart_file_and_on_two_ranks(self):
+    def test_relative_to_walls_turning_at_omega(self):
+        # omega 20 rad/s: sphere 2 at x = 0.5 + 2.5 t meets a wall there at 20 x m/s: at step
+        # 1000, sqrt(2.5^2 + 60^2 + 10^2) = 60.88 m/s, the fastest
+        want = self.expected(1000, 30.0, 20.0)
+        self.assertEqual(want[1:3], [2, 1000])
+        self.assertAlmostEqual(want[0], math.sqrt(2.5 ** 2 + 60 ** 2 + 10 ** 2), places=9)
         with tempfile.TemporaryDirectory() as tmp:
-            half, _ = self.run_speed(tmp, 500, 1, 1)
-            self.check(half, 500)                       # 8 m/s at step 500: none above 8.005 yet
-            whole, _ = self.run_speed(tmp, 500, 0, 0)
-            self.check(whole, 1000)
+            got, out = self.run_speed(tmp, 1000, 1, 0, limit=30.0, omega=20.0)
+        self.check(got, 1000, 30.0, 20.0)
+        self.assertIn("(relative to walls at rest or turning at 20 rad/s)", out)
+
+    def test_continued_from_a_restart_file_on_one_and_two_ranks(self):
+        for nprocs in (1, 2):
+            with tempfile.TemporaryDirectory() as tmp:
+                half, _ = self.run_speed(tmp, 500, 1, 1, nprocs=nprocs)
+                self.check(half, 500)
+                whole, _ = self.run_speed(tmp, 500, 0, 0, nprocs=nprocs)
+                self.check(whole, 1000)          # 15 m/s at step 0 kept; step 500 counted once
+                # the same fix ID with another limit: refused, the counts would mix
+                _, out = self.run_speed(tmp, 10, 0, 0, nprocs=nprocs, limit=7.0, check=False)
+                self.assertIn("was defined with limit 6.005 and omega 0 when the restart file was written", out)
         with tempfile.TemporaryDirectory() as tmp:
             two, _ = self.run_speed(tmp, 1000, 1, 0, nprocs=2)
             self.check(two, 1000)
 
     def test_bad_limit_refused(self):
         with tempfile.TemporaryDirectory() as tmp:
-            r = liggghts(self.SCRIPT, {"nsteps": 1, "fresh": 1, "write": 0, "limit": -2}, cwd=tmp, check=False)
-        self.assertNotEqual(r.returncode, 0)
-        self.assertIn("fix speed/max: limit must be > 0, got -2", r.stdout + r.stderr)
+            _, out = self.run_speed(tmp, 1, 1, 0, limit=-2, check=False)
+        self.assertIn("fix speed/max: limit must be > 0, got -2", out)
 
 
 class BadArguments(unittest.TestCase):

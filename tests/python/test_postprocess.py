@@ -154,20 +154,31 @@ ExecutionTime = 0.9 s  ClockTime = 1 s
         # to stop can be just over it when the solver has stopped (CI, 2026-12-17). History:
         # 12 m/s (out of the window), then 10.049 / 10.000 alternating to iteration 400
         # (range 0.049 of 10.0: 0.0049 < 0.005), then three iterations at 9.995 (range 0.054 of
-        # 9.995: 0.0054). The rule fails at 403 but held at 400, and the last three moved by
-        # 0.005 / 10 = 5e-4 < 0.005: the verdict's iteration is 400.
+        # 9.995: 0.0054). The rule fails at 403 but held at 400, where the stop was asked, and
+        # the last three moved by 0.005 / 10 = 5e-4 < 0.005: the verdict's iteration is 400.
         res = {"Ux": [1.0] * 5 + [1e-3] * 995}
         hist = [[12.0] if i < 200 else [10.049 if i % 2 == 0 else 10.0] for i in range(400)]
         stopped = hist + [[9.995]] * 3
         self.assertTrue(airflow.probes_settled(hist, res, 0.005))
         self.assertFalse(airflow.probes_settled(stopped, res, 0.005))
-        self.assertEqual(airflow.settled_at(stopped, res, 0.005), 400)
-        # the same, but the solver went on and the probes fell to 9.9 (1 % > 0.005): refused
+        self.assertEqual(airflow.settled_at(stopped, res, 0.005, stopped_at=400), 400)
+        self.assertEqual(airflow.settled_at(hist, res, 0.005), 400)              # holds at the end
+        # not where the runner asked to stop (no request, or one at 300, where the window still
+        # holds the 12 m/s samples), or the stop took more than STOP_TAIL_MAX
+        self.assertIsNone(airflow.settled_at(stopped, res, 0.005))
+        self.assertFalse(airflow.probes_settled(hist[:300], res, 0.005))
+        self.assertIsNone(airflow.settled_at(hist[:300] + [[10.0]] * 3, res, 0.005, stopped_at=300))
+        late = hist + [[9.995]] * (airflow.STOP_TAIL_MAX + 1)
+        self.assertIsNone(airflow.settled_at(late, res, 0.005, stopped_at=400))
+        # the solver went on and the probes fell by 1 % (> 0.005): refused
         drifted = hist + [[10.0 - 0.1 * (j + 1) / 20] for j in range(20)]
-        self.assertIsNone(airflow.settled_at(drifted, res, 0.005))
-        # the rule never held in the last window (a steady drift): refused; probe_stop 0: never
+        self.assertIsNone(airflow.settled_at(drifted, res, 0.005, stopped_at=400))
+        # the residuals rose above 10^-2.5 of the first after the stop: refused
+        res_up = {"Ux": [1.0] * 5 + [1e-3] * 395 + [5e-3] * 3}
+        self.assertIsNone(airflow.settled_at(stopped, res_up, 0.005, stopped_at=400))
+        # a steady drift never settles; probe_stop 0: never
         self.assertIsNone(airflow.settled_at([[10 * (1 + 1e-4 * i)] for i in range(2000)], res, 0.005))
-        self.assertIsNone(airflow.settled_at(stopped, res, 0.0))
+        self.assertIsNone(airflow.settled_at(stopped, res, 0.0, stopped_at=400))
 
     def test_the_air_of_a_two_phase_transport_dictionary(self):
         # drift-flux layout: the continuous phase's (second) sub-dictionary, nested ones inside it
