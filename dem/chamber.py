@@ -203,12 +203,15 @@ def write_start_positions(path, n, d, seed, zone, in_solid=None):
             f.write(f"create_atoms 1 single {x:.12g} {y:.12g} {z:.12g} units box\n")
 
 
-def input_script(p, box, skin, rotor_period, case, rotor_stl, chamber_stl, nsteps, every, rho_g=None, resume=None):
+def input_script(p, box, skin, rotor_period, case, rotor_stl, chamber_stl, nsteps, every, rho_g=None, resume=None,
+                 rotor_radius=None):
     """The LIGGGHTS input of the chamber scene. skin: neighbour-list skin (m);
     rotor_period: signed period (s) of the rotor's rotation about +z (LIGGGHTS turns a mesh
     positively for a positive period); rho_g: overrides the case's air density in the drag
     fix (benchmarks); resume: a restart file to continue from (the box, the particles and
-    the rotor's angle come from it; the dump is appended to)."""
+    the rotor's angle come from it; the dump is appended to); rotor_radius: the blade tip
+    radius (m), within which (plus a diameter) fix speed/max takes speeds relative to the
+    rotor too (None: everywhere)."""
     if resume:
         start = f"read_restart    {resume}\n"
         atoms = ""
@@ -225,7 +228,8 @@ def input_script(p, box, skin, rotor_period, case, rotor_stl, chamber_stl, nstep
     wall_pair = [q for q in contacts.contact_pairs(c, [(p["d_p"], p["rho_p"])]) if q.wall][0]
     watch = ("# the fastest particle, and the particle-steps faster than the speed whose head-on wall\n"
              "# impact overlaps d/2, relative to the still walls and to the rotor (coupling/liggghts/fix_speed_max.md)\n"
-             + contacts.speed_watch_line(wall_pair, p["d_p"], 2 * math.pi / rotor_period))
+             + contacts.speed_watch_line(wall_pair, p["d_p"], 2 * math.pi / rotor_period,
+                                         rotor_radius + p["d_p"] if rotor_radius else None))
     drag = ""
     thermo = "thermo_style    custom step time atoms f_fast[1] f_fast[5] cpu"
     if p["drag"]:
@@ -305,7 +309,8 @@ def prepare(out, p, geo, air, mesh, case, nsteps, every, rho_g=None, resume=None
     skin = max(4 * p["d_p"], 0.02 * reg["casing_radius"])
     rotor_stl, chamber_stl = dem_walls(out, p, geo, mesh)
     script = input_script(p, reg["dem_box"], skin, 2 * math.pi / air["omega"], os.path.abspath(case),
-                          os.path.abspath(rotor_stl), os.path.abspath(chamber_stl), nsteps, every, rho_g, resume)
+                          os.path.abspath(rotor_stl), os.path.abspath(chamber_stl), nsteps, every, rho_g, resume,
+                          geo["scaled"]["blade_tip_radius"])
     with open(os.path.join(out, "in.chamber"), "w") as f:
         f.write(script)
     zone = reg["dem_start"][p["start"]]

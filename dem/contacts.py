@@ -215,13 +215,13 @@ def rebound_warning(c, v, ratio, kn_min, what="(1 + e) x tip speed"):
             + (f"; kn >= {kn_min:.0f} N/m keeps it below d/2" if kn_min else ""))
 
 
-def speed_watch_line(wall, d, omega=0.0, fix_id="fast"):
+def speed_watch_line(wall, d, omega=0.0, rmax=None, fix_id="fast"):
     """fix speed/max (coupling/liggghts/fix_speed_max.md) watching the fastest particle and
     counting the particle-steps faster than the tunnelling speed; omega (rad/s about +z):
-    the scene has walls turning at it, and the speed watched is the larger of |v| and the
-    speed relative to them, |v - omega z x r|."""
+    the scene has walls turning at it, within rmax (m) of the axis, and the speed watched is
+    the larger of |v| and, there, the speed relative to them, |v - omega z x r|."""
     return (f"fix             {fix_id} all speed/max limit {tunnelling_speed(wall, d):.9g}"
-            + (f" omega {omega:.12g}" if omega else ""))
+            + (f" omega {omega:.12g}" if omega else "") + (f" rmax {rmax:.9g}" if omega and rmax else ""))
 
 
 def fastest_particle(log_text, c=None, wall=None, d=None, v_tip=None):
@@ -233,7 +233,7 @@ def fastest_particle(log_text, c=None, wall=None, d=None, v_tip=None):
     fastest speed over it. None without a summary (a run that stopped on an error)."""
     num = r"(-?[0-9.]+(?:e[+-]?[0-9]+)?)"
     m = re.findall(rf"fix speed/max \S+: fastest particle {num} at {num} m/s, step {num}"
-                   r"(?: \(relative to walls at rest or turning at \S+ rad/s\))?"
+                   r"(?: \(relative to walls at rest or turning at \S+ rad/s(?: within \S+ m of the axis)?\))?"
                    rf"(?:; {num} particle-steps faster than {num} m/s \(the first at step {num}\))?", log_text)
     if not m:
         return None

@@ -378,7 +378,8 @@ def input_script(p, c, dt, nsteps, every, resume=None):
               f"frame_omega {W if rotor_frame else 0.0:.12g} seed {p['seed']}",
               f"fix             events all contact/events walls {' '.join(walls)}",
               # the turning walls: the rotor in the lab, the casing (at -W) in the rotor frame
-              contacts.speed_watch_line(wall_pair(p, c), PARTICLE_SETS[p["particles"]][0], -W if rotor_frame else W),
+              contacts.speed_watch_line(wall_pair(p, c), d, -W if rotor_frame else W,
+                                        None if rotor_frame else p["outer_radius"] - p["blade_tip_gap"] + d),
               "compute         ke all ke",
               "thermo_style    custom step time atoms c_ke f_exit[2] f_events[3] f_events[4] f_events[7] f_events[8] "
               "f_fast[1] f_fast[5] cpu",

@@ -20,10 +20,10 @@ using namespace LAMMPS_NS;
 using namespace FixConst;
 
 namespace {
-const char *kUsage = "fix ID group speed/max [limit V] [omega W]";
+const char *kUsage = "fix ID group speed/max [limit V] [omega W [rmax R]]";
 constexpr std::uint32_t kRestartMagic = drycoat_restart::magic("dcSM");
 constexpr std::uint32_t kRestartVersion = 1;
-constexpr int kRestartValues = 7;   // vmax, its id, its step, particle-steps above, the first step above, limit, omega
+constexpr int kRestartValues = 8;   // vmax, its id, its step, particle-steps above, the first step above, limit, omega, rmax
 }  // namespace
 
 FixSpeedMax::FixSpeedMax(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) {
@@ -40,10 +40,16 @@ FixSpeedMax::FixSpeedMax(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg
       if (iarg + 1 >= narg) fail("keyword omega needs W (rad/s about +z)");
       omega_ = drycoat_fix::number(error, "speed/max", "omega", arg[iarg + 1]);
       iarg += 2;
+    } else if (k == "rmax") {
+      if (iarg + 1 >= narg) fail("keyword rmax needs R (the turning walls' largest distance from the z axis, > 0)");
+      rmax_ = drycoat_fix::number(error, "speed/max", "rmax", arg[iarg + 1]);
+      if (!(rmax_ > 0)) fail("rmax must be > 0, got " + std::string(arg[iarg + 1]));
+      iarg += 2;
     } else {
       fail("unknown keyword '" + k + "'");
     }
   }
+  if (rmax_ > 0 && omega_ == 0) fail("rmax is for the walls turning at omega: give omega W too");
   vector_flag = 1;
   size_vector = 6;
   global_freq = 1;
@@ -70,7 +76,8 @@ void FixSpeedMax::look() {
   for (int i = 0; i < nlocal; ++i) {
     if (!(mask[i] & groupbit)) continue;
     double s2 = v[i][0] * v[i][0] + v[i][1] * v[i][1] + v[i][2] * v[i][2];
-    if (omega_ != 0) {   // relative to a wall turning at omega about z: v - omega z x r
+    if (omega_ != 0 && (rmax_ < 0 || x[i][0] * x[i][0] + x[i][1] * x[i][1] <= rmax_ * rmax_)) {
+      // relative to a wall turning at omega about z, where there is one: v - omega z x r
       const double ux = v[i][0] + omega_ * x[i][1], uy = v[i][1] - omega_ * x[i][0];
       s2 = std::max(s2, ux * ux + uy * uy + v[i][2] * v[i][2]);
     }
@@ -116,7 +123,8 @@ void FixSpeedMax::post_run() {
   int k = std::snprintf(buf, sizeof buf, "fix speed/max %s: fastest particle %.0f at %.6g m/s, step %.0f", id, out[1],
                         out[0], out[2]);
   if (omega_ != 0 && k < static_cast<int>(sizeof buf))
-    k += std::snprintf(buf + k, sizeof buf - k, " (relative to walls at rest or turning at %g rad/s)", omega_);
+    k += std::snprintf(buf + k, sizeof buf - k, " (relative to walls at rest or turning at %g rad/s%s)", omega_,
+                       rmax_ > 0 ? (" within " + drycoat_fix::fmt(rmax_) + " m of the axis").c_str() : "");
   if (limit_ > 0)
     std::snprintf(buf + k, sizeof buf - k, "; %.0f particle-steps faster than %g m/s (the first at step %.0f)", out[4],
                   limit_, out[5]);
@@ -130,7 +138,7 @@ void FixSpeedMax::write_restart(FILE *fp) {
   double out[6];
   reduce(out);
   drycoat_restart::Writer w(kRestartMagic, kRestartVersion);
-  for (double x : {out[0], out[1], out[2], out[4], out[5], limit_, omega_}) w.add(x);
+  for (double x : {out[0], out[1], out[2], out[4], out[5], limit_, omega_, rmax_}) w.add(x);
   w.write(fp, comm->me == 0);
 }
 
@@ -141,10 +149,11 @@ void FixSpeedMax::restart(char *buf) {
                        (r.ok() ? std::string("unexpected size") : r.error()))
                           .c_str());
   const std::vector<double> &v = r.values();
-  if (v[5] != limit_ || v[6] != omega_)
+  if (v[5] != limit_ || v[6] != omega_ || v[7] != rmax_)
     error->all(FLERR, ("fix speed/max: fix " + std::string(id) + " was defined with limit " + drycoat_fix::fmt(v[5]) +
-                       " and omega " + drycoat_fix::fmt(v[6]) + " when the restart file was written, now with " +
-                       drycoat_fix::fmt(limit_) + " and " + drycoat_fix::fmt(omega_) +
+                       ", omega " + drycoat_fix::fmt(v[6]) + " and rmax " + drycoat_fix::fmt(v[7]) +
+                       " when the restart file was written, now with " + drycoat_fix::fmt(limit_) + ", " +
+                       drycoat_fix::fmt(omega_) + " and " + drycoat_fix::fmt(rmax_) +
                        ": its counts would mix two limits; define it as before, or with another ID")
                           .c_str());
   looked_ = update->ntimestep;   // the restart step was counted before the file was written

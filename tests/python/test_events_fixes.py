@@ -448,22 +448,25 @@ class SpeedMax(unittest.TestCase):
     SCRIPT = os.path.join(LIG, "in.speed_max")
     START = ((0.0, 0.0, 0.0, -3.0), (0.5, 0.0, 2.5, 0.0), (-0.5, 0.0, 0.0, 0.0), (0.0, 0.5, 0.0, 15.0))  # x, y, vx, vz
 
-    def speeds(self, k, omega):
+    def speeds(self, k, omega, rmax=None):
         t = 1e-3 * k
         out = []
         for x0, y0, vx, vz0 in self.START:
             x, vz = x0 + vx * t, vz0 - 10 * t
-            out.append(max(math.hypot(vx, vz), math.sqrt((vx + omega * y0) ** 2 + (omega * x) ** 2 + vz ** 2)))
+            turning = rmax is None or math.hypot(x, y0) <= rmax
+            relative = math.sqrt((vx + omega * y0) ** 2 + (omega * x) ** 2 + vz ** 2) if turning else 0.0
+            out.append(max(math.hypot(vx, vz), relative))
         return out
 
-    def expected(self, nsteps, limit, omega=0.0):
-        table = [(s, k, j + 1) for k in range(nsteps + 1) for j, s in enumerate(self.speeds(k, omega))]
+    def expected(self, nsteps, limit, omega=0.0, rmax=None):
+        table = [(s, k, j + 1) for k in range(nsteps + 1) for j, s in enumerate(self.speeds(k, omega, rmax))]
         vmax, step, pid = max(table)
         above = [k for s, k, _ in table if s > limit]
-        return [vmax, pid, step, max(self.speeds(nsteps, omega)), len(above), min(above, default=-1)]
+        return [vmax, pid, step, max(self.speeds(nsteps, omega, rmax)), len(above), min(above, default=-1)]
 
-    def run_speed(self, tmp, nsteps, fresh, write, nprocs=1, limit=6.005, omega=0, check=True):
-        r = liggghts(self.SCRIPT, {"nsteps": nsteps, "fresh": fresh, "write": write, "limit": limit, "omega": omega},
+    def run_speed(self, tmp, nsteps, fresh, write, nprocs=1, limit=6.005, omega=0, rmax=None, check=True):
+        r = liggghts(self.SCRIPT, {"nsteps": nsteps, "fresh": fresh, "write": write, "limit": limit, "omega": omega,
+                                   "rmax": f"rmax {rmax}" if rmax else ""},
                      nprocs=nprocs, cwd=tmp, check=check)
         if not check:
             return None, r.stdout + r.stderr
@@ -471,8 +474,8 @@ class SpeedMax(unittest.TestCase):
         self.assertIsNotNone(m, r.stdout[-2000:])
         return [float(x) for x in m.groups()], r.stdout
 
-    def check(self, got, nsteps, limit=6.005, omega=0.0):
-        want = self.expected(nsteps, limit, omega)
+    def check(self, got, nsteps, limit=6.005, omega=0.0, rmax=None):
+        want = self.expected(nsteps, limit, omega, rmax)
         self.assertAlmostEqual(got[0], want[0], delta=1e-9 * want[0])
         self.assertEqual(got[1:3], want[1:3])
         self.assertAlmostEqual(got[3], want[3], delta=1e-9 * want[3])
@@ -496,6 +499,19 @@ class SpeedMax(unittest.TestCase):
             got, out = self.run_speed(tmp, 1000, 1, 0, limit=30.0, omega=20.0)
         self.check(got, 1000, 30.0, 20.0)
         self.assertIn("(relative to walls at rest or turning at 20 rad/s)", out)
+        # rmax 0.8999: the turning walls reach 0.8999 m from the axis; sphere 2 leaves that
+        # reach after step 159 (x = 0.8975; 0.9 at 160), where it meets them at
+        # sqrt(2.5^2 + 17.95^2 + 1.59^2) = 18.19 m/s, the fastest (sphere 4 at step 0: 18.03)
+        want = self.expected(1000, 15.0, 20.0, 0.8999)
+        self.assertEqual(want[1:3], [2, 159])
+        self.assertAlmostEqual(want[0], math.sqrt(2.5 ** 2 + (20 * 0.8975) ** 2 + 1.59 ** 2), places=9)
+        with tempfile.TemporaryDirectory() as tmp:
+            got, out = self.run_speed(tmp, 1000, 1, 0, limit=15.0, omega=20.0, rmax=0.8999)
+        self.check(got, 1000, 15.0, 20.0, 0.8999)
+        self.assertIn("turning at 20 rad/s within 0.8999 m of the axis)", out)
+        with tempfile.TemporaryDirectory() as tmp:
+            _, out = self.run_speed(tmp, 1, 1, 0, omega=0, rmax=0.5, check=False)
+        self.assertIn("fix speed/max: rmax is for the walls turning at omega: give omega W too", out)
 
     def test_continued_from_a_restart_file_on_one_and_two_ranks(self):
         for nprocs in (1, 2):
@@ -506,7 +522,7 @@ class SpeedMax(unittest.TestCase):
                 self.check(whole, 1000)          # 15 m/s at step 0 kept; step 500 counted once
                 # the same fix ID with another limit: refused, the counts would mix
                 _, out = self.run_speed(tmp, 10, 0, 0, nprocs=nprocs, limit=7.0, check=False)
-                self.assertIn("was defined with limit 6.005 and omega 0 when the restart file was written", out)
+                self.assertIn("was defined with limit 6.005, omega 0 and rmax -1 when the restart file was written", out)
         with tempfile.TemporaryDirectory() as tmp:
             two, _ = self.run_speed(tmp, 1000, 1, 0, nprocs=2)
             self.check(two, 1000)
