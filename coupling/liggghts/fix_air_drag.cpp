@@ -315,11 +315,8 @@ void FixAirDrag::write_restart(FILE *fp) {
 }
 
 void FixAirDrag::restart(char *buf) {
-  const drycoat_restart::Reader r(buf, kRestartMagic, kRestartVersion);
-  if (!r.ok() || r.values().size() != static_cast<size_t>(kRestartValues))
-    error->all(FLERR, ("fix air/drag: cannot continue fix " + std::string(id) + " from the restart file: " +
-                       (r.ok() ? std::string("unexpected size") : r.error()))
-                          .c_str());
+  const drycoat_restart::Reader r =
+      drycoat_restart::read_fix_blob(error, buf, kRestartMagic, kRestartVersion, kRestartValues, style, id);
   const std::vector<double> &v = r.values();
   const bool me0 = comm->me == 0;
   cum_sampled_ = me0 ? v[0] : 0;

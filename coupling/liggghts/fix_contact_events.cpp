@@ -445,11 +445,8 @@ void FixContactEvents::write_restart(FILE *fp) {
 }
 
 void FixContactEvents::restart(char *buf) {
-  const drycoat_restart::Reader r(buf, kRestartMagic, kRestartVersion);
-  if (!r.ok() || r.values().size() != static_cast<size_t>(kRestartValues))
-    error->all(FLERR, ("fix contact/events: cannot continue fix " + std::string(id) + " from the restart file: " +
-                       (r.ok() ? std::string("unexpected size") : r.error()))
-                          .c_str());
+  const drycoat_restart::Reader r =
+      drycoat_restart::read_fix_blob(error, buf, kRestartMagic, kRestartVersion, kRestartValues, style, id);
   if (r.text() != wall_list())
     error->all(FLERR, ("fix contact/events: fix " + std::string(id) + " is redefined with walls '" + wall_list() +
                        "' but the restart file's fix " + id + " counted walls '" + r.text() +

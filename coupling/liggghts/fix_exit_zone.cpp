@@ -369,11 +369,8 @@ void FixExitZone::write_restart(FILE *fp) {
 }
 
 void FixExitZone::restart(char *buf) {
-  const drycoat_restart::Reader r(buf, kRestartMagic, kRestartVersion);
-  if (!r.ok() || r.values().size() != static_cast<size_t>(kRestartValues))
-    error->all(FLERR, ("fix exit/zone: cannot continue fix " + std::string(id) + " from the restart file: " +
-                       (r.ok() ? std::string("unexpected size") : r.error()))
-                          .c_str());
+  const drycoat_restart::Reader r =
+      drycoat_restart::read_fix_blob(error, buf, kRestartMagic, kRestartVersion, kRestartValues, style, id);
   const std::vector<double> &v = r.values();
   n_step_ = v[0];
   n_cum_ = v[1];

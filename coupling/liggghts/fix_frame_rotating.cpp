@@ -258,11 +258,8 @@ void FixFrameRotating::write_restart(FILE *fp) {
 }
 
 void FixFrameRotating::restart(char *buf) {
-  const drycoat_restart::Reader r(buf, kRestartMagic, kRestartVersion);
-  if (!r.ok() || r.values().size() != static_cast<size_t>(kRestartValues))
-    error->all(FLERR, ("fix frame/rotating: cannot continue fix " + std::string(id) + " from the restart file: " +
-                       (r.ok() ? std::string("unexpected size") : r.error()))
-                          .c_str());
+  const drycoat_restart::Reader r =
+      drycoat_restart::read_fix_blob(error, buf, kRestartMagic, kRestartVersion, kRestartValues, style, id);
   converted_ = r.values()[0] != 0;
   drycoat_restart::restore_clock(lmp, r.values()[1], r.values()[2], id, style);
 }

@@ -143,11 +143,8 @@ void FixSpeedMax::write_restart(FILE *fp) {
 }
 
 void FixSpeedMax::restart(char *buf) {
-  const drycoat_restart::Reader r(buf, kRestartMagic, kRestartVersion);
-  if (!r.ok() || r.values().size() != static_cast<size_t>(kRestartValues))
-    error->all(FLERR, ("fix speed/max: cannot continue fix " + std::string(id) + " from the restart file: " +
-                       (r.ok() ? std::string("unexpected size") : r.error()))
-                          .c_str());
+  const drycoat_restart::Reader r =
+      drycoat_restart::read_fix_blob(error, buf, kRestartMagic, kRestartVersion, kRestartValues, style, id);
   const std::vector<double> &v = r.values();
   if (v[5] != limit_ || v[6] != omega_ || v[7] != rmax_)
     error->all(FLERR, ("fix speed/max: fix " + std::string(id) + " was defined with limit " + drycoat_fix::fmt(v[5]) +

@@ -7,6 +7,8 @@
 // many doubles, then a count and that many bytes of text. A blob of another style or
 // version is refused with a message instead of being misread.
 #pragma once
+#include <liggghts/error.h>
+
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
@@ -84,6 +86,18 @@ class Reader {
   std::vector<double> values_;
   std::string text_;
 };
+
+// Fix::restart's blob of fix `id` (style `style`), read: the run stops, naming the fix, unless
+// it is of this magic and version and holds `count` values.
+inline Reader read_fix_blob(LAMMPS_NS::Error *error, const char *buf, std::uint32_t magic, std::uint32_t version,
+                            size_t count, const char *style, const char *id) {
+  Reader r(buf, magic, version);
+  if (!r.ok() || r.values().size() != count)
+    error->all(FLERR, ("fix " + std::string(style) + ": cannot continue fix " + std::string(id) +
+                       " from the restart file: " + (r.ok() ? std::string("unexpected size") : r.error()))
+                          .c_str());
+  return r;
+}
 
 // 4 characters as the magic word of a fix style's blob
 constexpr std::uint32_t magic(const char (&s)[5]) {
