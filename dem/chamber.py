@@ -114,7 +114,7 @@ def apply_kn_rule(p, tip_speed):
     if p["kn_rule"] != "tunnel":
         return None
     c = contact_params(p)
-    wall = [q for q in contacts.contact_pairs(c, [(p["d_p"], p["rho_p"])]) if q.wall][0]
+    wall = contacts.wall_pair(c, (p["d_p"], p["rho_p"]))
     need = round_up(contacts.kn_for_speed(c, wall, p["speed_bound"] * tip_speed, p["d_p"]))
     if need <= p["kn"]:
         return None
@@ -225,7 +225,7 @@ def input_script(p, box, skin, rotor_period, case, rotor_stl, chamber_stl, nstep
     c = contact_params(p)
     contact_lines = "\n".join(contacts.input_lines(c, [(p["d_p"], p["rho_p"])]))
     wall_line = contacts.wall_fix(c, "walls", "mesh n_meshes 2 meshes rotor chamber")
-    wall_pair = [q for q in contacts.contact_pairs(c, [(p["d_p"], p["rho_p"])]) if q.wall][0]
+    wall_pair = contacts.wall_pair(c, (p["d_p"], p["rho_p"]))
     watch = ("# the fastest particle, and the particle-steps faster than the speed whose head-on wall\n"
              "# impact overlaps d/2, relative to the still walls and to the rotor (coupling/liggghts/fix_speed_max.md)\n"
              + contacts.speed_watch_line(wall_pair, p["d_p"], 2 * math.pi / rotor_period,
@@ -400,7 +400,7 @@ def main(argv=None):
     nsteps = max(1, int(round(p["t_end"] / dt)))
     every = max(1, nsteps // p["dumps"])
     c = contact_params(p)
-    wall_pair = [q for q in contacts.contact_pairs(c, [(p["d_p"], p["rho_p"])]) if q.wall][0]
+    wall_pair = contacts.wall_pair(c, (p["d_p"], p["rho_p"]))
     v_reb, ov_reb, kn_reb = contacts.rebound_impact(c, wall_pair, tip, p["d_p"], p["speed_bound"])
     warn = contacts.rebound_warning(c, v_reb, ov_reb, kn_reb, f"speed_bound x tip speed ({p['speed_bound']:g} x)")
     if warn:

@@ -119,6 +119,11 @@ def contact_pairs(p, particles):
     return out
 
 
+def wall_pair(p, particle):
+    """The particle-wall pair of a scene of one particle set, particle = (d, rho)."""
+    return [q for q in contact_pairs(p, [particle]) if q.wall][0]
+
+
 # ---------------------------------------------------------------- analytic impacts
 
 def damping(kn, m_star, e):

@@ -202,7 +202,7 @@ def input_script(p, c, dt, nsteps, every, drag_case, field, resume=None):
              f"neighbor        {max(2 * d, 0.001):.6g} bin", "neigh_modify    delay 0"]
     lines += contacts.input_lines(c, [(d, rho)])
     every_c = max(1, nsteps // p["contact_samples"]) if p["contact_samples"] > 0 else 0
-    wall = [q for q in contacts.contact_pairs(c, [(d, rho)]) if q.wall][0]
+    wall = contacts.wall_pair(c, (d, rho))
     lines += [f"timestep        {dt:.9g}",
               "fix             grav all gravity 9.81 vector 0 -1 0",
               "fix             wall all mesh/surface file pipe_walls.stl type 2",
@@ -307,7 +307,7 @@ def main(argv=None):
            else None}
     rec.update(parse_summaries(log))
     d, rho = PARTICLE_SETS[p["particles"]]
-    rec["fastest"] = contacts.fastest_particle(log, c, [q for q in contacts.contact_pairs(c, [(d, rho)]) if q.wall][0], d)
+    rec["fastest"] = contacts.fastest_particle(log, c, contacts.wall_pair(c, (d, rho)), d)
     json.dump(rec, open(os.path.join(a.out, "pipe_dem.json"), "w"), indent=1)
     if rc != 0 or "ERROR" in log:
         print("pipe: " + liggghts_run.failure_message(rc, log, contacts.lost_particle_message(log),

@@ -188,7 +188,7 @@ def check(p):
 
 def wall_pair(p, c):
     """The particle-wall contact pair of the scene's particle set."""
-    return [q for q in contacts.contact_pairs(c, [PARTICLE_SETS[p["particles"]]]) if q.wall][0]
+    return contacts.wall_pair(c, PARTICLE_SETS[p["particles"]])
 
 
 def tip_overlap(p, c):

@@ -532,7 +532,8 @@ def main(argv=None):
     for phase in ("settle", "oscillate"):
         log = os.path.join(a.out, f"log.liggghts.{phase}")
         if os.path.exists(log):
-            loops += [float(l.split()[3]) for l in open(log, errors="replace") if l.startswith("Loop time of")]
+            with open(log, errors="replace") as f:
+                loops += liggghts_run.loop_times(f.read())
     rec.update(wall_s=walls, loop_s=loops, exit_code=0, restarted_from_step=restarted.get("oscillate"),
                restarted={k: v for k, v in restarted.items() if v is not None})
     # the steps the logs' loops ran: each phase from its restart step if it continued one

@@ -282,7 +282,8 @@ def settled_at(speeds, res, tol, stopped_at=None):
 def stop_request(case):
     """The iteration at which stop_monitor asked the solver to stop, or None."""
     try:
-        return int(json.load(open(os.path.join(case, STOP_RECORD)))["iteration"])
+        with open(os.path.join(case, STOP_RECORD)) as f:
+            return int(json.load(f)["iteration"])
     except (OSError, ValueError, KeyError, TypeError):
         return None
 
@@ -342,13 +343,13 @@ def analyse(case, p, names, tip_speed):
     verdict["probe_drift_last20pct"] = drift
     verdict["probe_speeds"] = dict(zip(names, last))
     blowup = any(v[-1] > 10 * max(first[f], 1e-30) and v[-1] > 0.1 for f, v in res.items())
+    settled = settled_at(speeds, res, p["probe_stop"], stop_request(case))
     if blowup or any(not math.isfinite(x) for x in last) or max(last) > 20 * tip_speed:
         verdict.update(status="diverged", reason="residuals or probe speeds grew without bound")
     elif reached and drift < p["probe_tol"]:
         verdict.update(status="converged", reason="residual targets reached and probes steady")
-    elif settled_at(speeds, res, p["probe_stop"], stop_request(case)) is not None:
-        m = settled_at(speeds, res, p["probe_stop"], stop_request(case))
-        verdict["probes_settled_at"] = m
+    elif settled is not None:
+        m = verdict["probes_settled_at"] = settled
         verdict.update(status="converged", reason=f"probes settled at iteration {m} (range < {p['probe_stop']:g} of the "
                        f"fastest over the last max({STOP_WINDOW_MIN}, {STOP_WINDOW_FRACTION:.0%}) iterations, "
                        f"residuals >= {STOP_DECADES:g} decades down) and moved < {p['probe_stop']:g} after it")
