@@ -20,11 +20,9 @@ import os
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-sys.path[:0] = [os.path.join(ROOT, "postprocess"), os.path.join(ROOT, "openfoam-cases"), os.path.join(ROOT, "meshes")]
-from params import Param, ParamError, ParamSet  # noqa: E402
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import contacts  # noqa: E402
-import liggghts_run  # noqa: E402
+from drycoat.params import Param, ParamError, ParamSet
+from drycoat import contacts
+from drycoat import liggghts_run
 
 DRIVER = liggghts_run.driver_path()
 CORES = os.cpu_count() or 1
@@ -82,7 +80,7 @@ def radial_zones(case, reg):
     """Inner / Middle / Blade from the air field's speed profile at mid-depth over the blade span
     (postprocess/air_regions.py), as {inner, middle, blade: [r_lo, r_hi], rule, edges}; the
     geometry's thirds of the span are kept beside them in the record."""
-    import air_regions
+    from drycoat import air_regions
     got = air_regions.radial_regions(case, 0.5 * reg["chamber_depth"], reg["hub_radius"], reg["tip_radius"])
     e1, e2 = got["edges"]
     return {"inner": [0.0, e1], "middle": [e1, e2], "blade": [e2, reg["casing_radius"]], "rule": got["rule"],
@@ -90,7 +88,7 @@ def radial_zones(case, reg):
 
 
 def caserunner_error():
-    import caserunner
+    from drycoat import caserunner
     return caserunner.FoamError
 
 
@@ -164,8 +162,8 @@ def check(p):
     """Every check of the DEM stage that needs no computed field: the start zone's room and
     the time step at the tip speed of the rpm and geometry asked for (the field's own rpm is
     checked again when the stage starts)."""
-    import hybridizer
-    import airflow
+    from drycoat import hybridizer
+    from drycoat import airflow
     geo = hybridizer.validate({**hybridizer.DEFAULTS, **{k: p[k] for k in hybridizer.DEFAULTS if k in p}})
     air = {**airflow.DEFAULTS, **{k: p[k] for k in airflow.DEFAULTS if k in p}}
     check_start_zone(p, hybridizer.regions(geo))
@@ -282,7 +280,7 @@ def dem_walls(out, p, geo, mesh):
             if json.load(f).get("walls") == want:
                 return rotor, cham
     import gmsh
-    import hybridizer
+    from drycoat import hybridizer
     os.makedirs(out, exist_ok=True)
     gmsh.initialize(["gmsh", "-v", "0"])
     try:
@@ -316,7 +314,7 @@ def prepare(out, p, geo, air, mesh, case, nsteps, every, rho_g=None, resume=None
     zone = reg["dem_start"][p["start"]]
     in_solid = None
     if zone.get("avoid_rotor"):
-        import hybridizer
+        from drycoat import hybridizer
         in_solid = lambda x: hybridizer.in_rotor(geo["params"], x, margin=1.01 * p["d_p"])  # noqa: E731
     write_start_positions(os.path.join(out, "atoms.in"), p["n"], p["d_p"], p["seed"], zone, in_solid)
     return os.path.join(out, "in.chamber")
@@ -351,7 +349,7 @@ def check_field_finished(case):
 
 def field_of(case, mesh):
     """The air field's own quantities, and a refusal if it was made on other walls."""
-    import airflow
+    from drycoat import airflow
     geo = read_json(os.path.join(mesh, "geometry.json"), "the mesh stage writes it (meshes/hybridizer.py)")
     rec_path = os.path.join(case, airflow.CASE_RECORD)
     if not os.path.exists(rec_path):

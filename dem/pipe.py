@@ -39,13 +39,11 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-sys.path[:0] = [HERE, os.path.join(ROOT, "postprocess"), os.path.join(ROOT, "meshes"),
-                os.path.join(ROOT, "openfoam-cases")]
-from params import Param, ParamError, ParamSet  # noqa: E402
-import contacts  # noqa: E402
-import liggghts_run  # noqa: E402
-import reduced_chamber  # noqa: E402
-from reduced_chamber import CONTACT_DUMPS, PARTICLE_SETS, cylinder_strip  # noqa: E402
+from drycoat.params import Param, ParamError, ParamSet
+from drycoat import contacts
+from drycoat import liggghts_run
+from drycoat import reduced_chamber
+from drycoat.reduced_chamber import CONTACT_DUMPS, PARTICLE_SETS, cylinder_strip
 
 DRIVER = liggghts_run.driver_path()
 PARAMS = ParamSet("pipe-dem", [
@@ -130,7 +128,7 @@ def start_positions(p, field, rng):
     polygon less 1.05 r) and, in both the straight and the bent pipe, of each other (1.05 d
     apart); with the bent points."""
     import numpy as np
-    import straight_pipe
+    from drycoat import straight_pipe
     d = PARTICLE_SETS[p["particles"]][0]
     rp, L = field["radius_m"], field["length_m"]
     rmax = rp * math.cos(math.pi / p["wall_segments"]) - 1.05 * d / 2
@@ -156,7 +154,7 @@ def start_positions(p, field, rng):
 def start_velocities(p, field, bent_case, straight, bent):
     """The air's velocity at each start place (straight frame for the straight pipe), or zero."""
     import numpy as np
-    import straight_pipe
+    from drycoat import straight_pipe
     if p["start"] == "rest":
         return np.zeros((len(bent), 3))
     U, valid = straight_pipe.sample_case(bent_case, bent)
@@ -260,7 +258,7 @@ def main(argv=None):
     except ParamError as e:
         print(f"pipe: {e}", file=sys.stderr)
         return 2
-    import hybridizer
+    from drycoat import hybridizer
     os.makedirs(a.out, exist_ok=True)
     rp, L = field["radius_m"], field["length_m"]
     if p["pipe"] == "bent":

@@ -27,11 +27,9 @@ import shutil
 import sys
 import time
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import caserunner  # noqa: E402
+from drycoat import caserunner
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "postprocess"))
-from params import Param, ParamError, ParamSet  # noqa: E402
+from drycoat.params import Param, ParamError, ParamSet
 
 PARAMS = ParamSet("castellated-mesh", [
     Param("cells_per_radius", 25, "-", "background cubes across the casing radius (cell side casing_radius / "

@@ -61,7 +61,6 @@ import shutil
 import subprocess
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import castellated  # noqa: E402  (the castellated mesh's dictionaries)
 
 EXAMPLES = "/usr/share/doc/openfoam-examples/examples"

@@ -43,12 +43,10 @@ import shutil
 import sys
 import time
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import caserunner  # noqa: E402
-import airflow  # noqa: E402  (omega, probe points, radial lines: the single-phase case's places)
+from drycoat import caserunner
+from drycoat import airflow  # (omega, probe points, radial lines: the single-phase case's places)
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "postprocess"))
-from params import Param, ParamError, ParamSet  # noqa: E402
+from drycoat.params import Param, ParamError, ParamSet
 
 TEMPLATE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "hybridizer-drift")
 CORES = os.cpu_count() or 1

@@ -19,9 +19,8 @@ import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from liggghts_dump import DumpError, read_dump  # noqa: E402
-from particle_series import ParticleSeries  # noqa: E402
+from drycoat.liggghts_dump import DumpError, read_dump
+from drycoat.particle_series import ParticleSeries
 
 
 def main(argv=None):

@@ -20,12 +20,10 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-sys.path[:0] = [HERE, os.path.join(ROOT, "dem")]
-import chamber_zones  # noqa: E402
-import concurrent_runs  # noqa: E402
-import contacts  # noqa: E402
-import reduced_chamber  # noqa: E402
-from params import Param, ParamError, ParamSet  # noqa: E402
+from drycoat import concurrent_runs
+from drycoat import contacts
+from drycoat import reduced_chamber
+from drycoat.params import Param, ParamError, ParamSet
 
 CORES = os.cpu_count() or 1
 PARAMS = ParamSet("dt-study", [
@@ -92,6 +90,7 @@ def main(argv=None):
             why = [l.strip() for l in open(out + ".log", errors="replace") if "failed" in l or "ERROR" in l][-1:]
             row["status"] = f"stopped (exit {codes[out]}): " + (why[0] if why else f"see {out}.log")
             continue
+        import chamber_zones  # numpy: imported where used, so that the scene loads before setup
         s = chamber_zones.analyse(out, os.path.join(out, "report"))
         rec = json.load(open(os.path.join(out, "chamber.json")))
         row.update(status="ok", dt_s=rec["dt"], wall_s=rec["wall_s"], nsteps=rec["nsteps"],

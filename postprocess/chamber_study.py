@@ -50,12 +50,10 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-sys.path[:0] = [HERE, os.path.join(ROOT, "dem")]
-import chamber_zones  # noqa: E402
-import concurrent_runs  # noqa: E402
-import contacts  # noqa: E402
-import reduced_chamber  # noqa: E402
-from params import Param, ParamError, ParamSet  # noqa: E402
+from drycoat import concurrent_runs
+from drycoat import contacts
+from drycoat import reduced_chamber
+from drycoat.params import Param, ParamError, ParamSet
 
 CORES = os.cpu_count() or 1
 N_RANGE = reduced_chamber.PARAMS.params["n"].range
@@ -219,6 +217,7 @@ def air_outside_pct(rec):
 
 
 def analyse_run(out):
+    import chamber_zones  # numpy: imported where used, so that the scene loads before setup
     s = chamber_zones.analyse(out, os.path.join(out, "report"))
     rec = json.load(open(os.path.join(out, "chamber.json")))
     n, T = s["n"], s["t_end"]

@@ -57,10 +57,8 @@ import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(1, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "dem"))
-from liggghts_dump import DumpError, read_dump  # noqa: E402
-from particle_series import ParticleSeries  # noqa: E402
+from drycoat.liggghts_dump import DumpError, read_dump
+from drycoat.particle_series import ParticleSeries
 
 
 def zone_radii(r_in, r_out, n):
@@ -307,7 +305,7 @@ def contact_statistics(run, d, radii, vol, depth=None, contact_law=None, windows
             n_samp = max(len(frames), 1)
             stored = terms = None
             if contact_law is not None:
-                import contacts
+                from drycoat import contacts
                 terms = contacts.stored_contact_energy(contact_law, fn, delta)
                 stored = np.bincount(k, weights=terms, minlength=len(vol))
             for z in range(len(vol)):

@@ -20,11 +20,9 @@ import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-sys.path[:0] = [HERE, os.path.join(ROOT, "dem")]
-import concurrent_runs  # noqa: E402
-import sector  # noqa: E402
-import sector_diagnostics  # noqa: E402
-from params import Param, ParamError, ParamSet  # noqa: E402
+from drycoat import concurrent_runs
+from drycoat import sector
+from drycoat.params import Param, ParamError, ParamSet
 
 PY = "/usr/bin/python3"
 F_RANGE = sector.PARAMS.params["f"].range
@@ -58,6 +56,7 @@ def run_many(jobs, tasks):
 
 
 def asymmetry_at(out_root, freqs, jobs, sector_args, skip):
+    import sector_diagnostics  # numpy: imported where used, so that the scene loads before setup
     tasks = []
     for f in freqs:
         out = os.path.join(out_root, f"f{f:.4f}")
@@ -94,6 +93,7 @@ def zero_crossing(fa, Aa, fb, Ab):
 
 
 def main(argv=None):
+    import sector_diagnostics  # numpy: imported where used, so that the scene loads before setup
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", required=True)
     ap.add_argument("params", nargs="*", help="freqs=..., rounds=..., jobs=..., and sector parameters (bed=...)")

@@ -22,7 +22,6 @@ import math
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import pitot  # noqa: E402
 
 

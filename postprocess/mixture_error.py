@@ -18,8 +18,6 @@ import json
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "openfoam-cases"))
 import mixture_study  # noqa: E402
 
 FIGURES = (("speed_blade", "blade-region |U| (m/s)"), ("speed_centre", "chamber-centre |U| (m/s)"),

@@ -25,8 +25,6 @@ import math
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "openfoam-cases"))
 import mixture_study  # noqa: E402
 from scale_study import CUTS, departure  # noqa: E402
 

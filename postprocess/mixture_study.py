@@ -31,7 +31,6 @@ import math
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import pitot  # noqa: E402  (latest_line_dir, mag)
 from scale_study import read_csv_columns  # noqa: E402
 
@@ -49,7 +48,7 @@ def load(case):
 
 def window_means(case, t0, t1):
     """Time-weighted means over [t0, t1] of the probes' U (vectors), p and alpha."""
-    import caserunner
+    from drycoat import caserunner
     out = {}
     for field in ("U", "p", "alpha.particles"):
         ts, rows = caserunner.read_probes(case, field)
@@ -239,7 +238,7 @@ def plot(cases, profs, out):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    import caserunner
+    from drycoat import caserunner
     fig, ax = plt.subplots(len(CUTS), 3, figsize=(14, 4 * len(CUTS)), squeeze=False)
     for c, pr in zip(cases, profs):
         lab = f"α = {c['alpha']:g}" + (" (air alone)" if c["alpha"] == 0 else "")
@@ -281,7 +280,6 @@ def main(argv=None):
     ap.add_argument("--out", required=True)
     ap.add_argument("cases", nargs="+")
     a = ap.parse_args(argv)
-    sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "openfoam-cases"))
     cases = [load(c) for c in a.cases]
     if not any(c["alpha"] == 0 for c in cases):
         print("mixture_study: no case with particle fraction 0 (the air alone, the reference)", file=sys.stderr)

@@ -20,7 +20,6 @@ import json
 import os
 import sys
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 STATE = r'''# drycoat ParaView view, written by postprocess/paraview_view.py -- open with
 #   paraview --script=THIS_FILE   (or render: postprocess/render_view.py THIS_FILE out.png, which also

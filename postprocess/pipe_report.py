@@ -36,9 +36,8 @@ import sys
 import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path[:0] = [HERE, os.path.join(os.path.dirname(HERE), "meshes")]
-from liggghts_dump import DumpError, read_dump  # noqa: E402
-from particle_series import ParticleSeries  # noqa: E402
+from drycoat.liggghts_dump import DumpError, read_dump
+from drycoat.particle_series import ParticleSeries
 from chamber_zones import contact_event_totals  # noqa: E402
 
 NBINS = 40
@@ -115,7 +114,7 @@ def analyse(run, skip=None, series=None):
     frames = read_dump(os.path.join(run, "dump.pipe"))
     ss, vs = [], []
     ps = ParticleSeries(series) if series else None
-    import hybridizer
+    from drycoat import hybridizer
     geo_params = field.get("geometry_params")      # the bent pipe's inside test (hybridizer.in_pipe)
     outside = 0
     for step, fr in frames:

@@ -32,7 +32,6 @@ import os
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, HERE)
 import pitot  # noqa: E402
 
 CUTS = ("radial_mid_depth", "radial_front")

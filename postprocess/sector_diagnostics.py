@@ -49,9 +49,8 @@ import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from liggghts_dump import DumpError, read_dump  # noqa: E402,F401  (also used by the tests)
-from particle_series import ParticleSeries  # noqa: E402
+from drycoat.liggghts_dump import DumpError, read_dump  # noqa: F401  (also used by the tests)
+from drycoat.particle_series import ParticleSeries
 
 ALPHA = 5.0
 

@@ -16,10 +16,8 @@ import os
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, HERE)
 import fcrit  # noqa: E402
-import sector_diagnostics  # noqa: E402
-from params import Param, ParamError, ParamSet  # noqa: E402
+from drycoat.params import Param, ParamError, ParamSet
 
 sector = fcrit.sector
 PARAMS = ParamSet("frame-study", [
@@ -41,6 +39,7 @@ def stats(xs):
 
 
 def main(argv=None):
+    import sector_diagnostics  # numpy: imported where used, so that the scene loads before setup
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", required=True)
     ap.add_argument("--skip-cycles", type=int, default=1)

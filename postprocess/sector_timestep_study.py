@@ -13,10 +13,8 @@ import os
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-sys.path.insert(0, HERE)
 import fcrit  # noqa: E402
-import sector_diagnostics  # noqa: E402
-from params import Param, ParamError, ParamSet  # noqa: E402
+from drycoat.params import Param, ParamError, ParamSet
 
 PARAMS = ParamSet("dt-study", [
     Param("jobs", fcrit.sector.CORES, "-", "runs at once (one core each; at most the cores)", (1, fcrit.sector.CORES)),
@@ -25,6 +23,7 @@ SECTOR_PARAMS = fcrit.sector.PARAMS.without("steps_per_contact")
 
 
 def main(argv=None):
+    import sector_diagnostics  # numpy: imported where used, so that the scene loads before setup
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", required=True)
     ap.add_argument("--spc", default="10,20,50")

@@ -37,8 +37,8 @@ VARIANTS = {"before": ["algorithm=simple", "probe_stop=0"], "after": ["algorithm
 def replay(cases, tol=0.005):
     """The probe-stop rule replayed on recorded runs."""
     import math
-    import airflow
-    import caserunner
+    from drycoat import airflow
+    from drycoat import caserunner
     print("| case | iterations run | verdict | rule holds at | ratio | largest probe change after it, over the "
           "fastest / over its own |")
     print("|---|---|---|---|---|---|")

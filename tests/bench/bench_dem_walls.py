@@ -30,7 +30,7 @@ def split(text, what):
 
 
 def run(case, mesh, walls, n, steps, extra):
-    import airflow
+    from drycoat import airflow
     import chamber
     geo = json.load(open(os.path.join(mesh, "geometry.json")))
     p = chamber.parse_params([f"n={n}", f"walls={walls}"] + extra)

@@ -29,7 +29,7 @@ def run(case, mesh, n, steps, drag, rho_g=None):
     """The chamber scene's input at dt = 2e-6 s (above the scene's time-step guard, which
     protects studies, not this cost measurement), n particles of 75 um from the hub zone."""
     import json
-    import airflow
+    from drycoat import airflow
     import chamber
     geo = json.load(open(os.path.join(mesh, "geometry.json")))
     p = chamber.parse_params([f"n={n}", "dt=9e-8", f"drag={drag}"])

@@ -6,8 +6,11 @@ import sys
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 BUILD = os.environ.get("DRYCOAT_BUILD", os.path.join(ROOT, "build"))
 DRIVER = os.path.join(BUILD, "coupling", "liggghts", "drycoat-liggghts")
-for d in ("meshes", "openfoam-cases", "postprocess", "dem"):
-    sys.path.insert(0, os.path.join(ROOT, d))
+# the package, and the stage folders (the tests import stage scripts to test their functions)
+sys.path.insert(0, os.path.join(ROOT, "coupling", "python"))
+sys.path += [os.path.join(ROOT, d) for d in ("meshes", "openfoam-cases", "postprocess", "dem")]
+os.environ["PYTHONPATH"] = os.pathsep.join([os.path.join(ROOT, "coupling", "python")]
+                                           + [x for x in os.environ.get("PYTHONPATH", "").split(os.pathsep) if x])
 
 
 def liggghts(script, variables, nprocs=1, cwd=None, check=True):
@@ -27,8 +30,8 @@ def one_particle_lab_path(p, c, out, start):
     with one particle at rest in the lab at `start`, run in `out`: (its lab path [(t, x, y)]
     at the dumps -- rotor-frame positions turned by the rotor's angle --, LIGGGHTS' output)."""
     import math
-    import liggghts_dump
-    import reduced_chamber as rc
+    from drycoat import liggghts_dump
+    from drycoat import reduced_chamber as rc
     os.makedirs(out, exist_ok=True)
     rc.write_walls(out, p)
     rc.write_data(os.path.join(out, "initial.data"), p, [start], [(0.0, 0.0, 0.0)])

@@ -16,7 +16,7 @@ import sys
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 INPUT = os.path.join(ROOT, "tests", "liggghts", "in.frame_container")
 sys.path[:0] = [os.path.join(ROOT, "dem"), os.path.join(ROOT, "postprocess")]
-import sector  # noqa: E402
+from drycoat import sector
 
 # dem/sector.py's unary bed (thesis table 7.1)
 _U = sector.BEDS["unary"]

@@ -62,7 +62,7 @@ class AirSmoke(unittest.TestCase):
     def test_air_swirls_with_the_rotor(self):
         # omega > 0 in MRFProperties is a rotation about +z: the air between the blades
         # must swirl that way (tangential velocity > 0 at every blade-region probe)
-        import airflow
+        from drycoat import airflow
         import pitot
         air = airflow.case_air(self.case)
         self.assertAlmostEqual(air["rpm"], 5000.0, places=6)
@@ -82,7 +82,7 @@ class AirSmoke(unittest.TestCase):
         import shutil
         import meshio
         import numpy as np
-        import airflow
+        from drycoat import airflow
         reverse = os.path.join(self.tmp, "reversed")
         os.makedirs(os.path.join(reverse, "constant"))
         for fn in ("transportProperties", "MRFProperties"):
@@ -147,7 +147,7 @@ class AirSmoke(unittest.TestCase):
         """The chamber scene's own input (dem/chamber.py) on this case; returns the last
         frame of the dump and LIGGGHTS' output."""
         from common import liggghts
-        import airflow
+        from drycoat import airflow
         import chamber
         out = tempfile.mkdtemp(dir=self.tmp)
         geo = json.load(open(os.path.join(self.mesh, "geometry.json")))
@@ -185,8 +185,8 @@ class AirSmoke(unittest.TestCase):
         # radius: one light particle at rest in the lab midway between two blades, 0.3 ms in
         # the air; the rotor-frame run (static blades, frozen MRF zone) mapped to the lab must
         # follow the lab-frame run (turning blade mesh, MRF zone turning in the lab)
-        import contacts
-        import reduced_chamber as rc
+        from drycoat import contacts
+        from drycoat import reduced_chamber as rc
         from common import one_particle_lab_path
         lab = {}
         for frame in ("lab", "rotor"):
@@ -212,7 +212,7 @@ class AirSmoke(unittest.TestCase):
         import re
         import shutil
         from common import BUILD
-        import caserunner
+        from drycoat import caserunner
         case = os.path.join(self.tmp, "analytic")
         shutil.copytree(self.case, case, ignore=shutil.ignore_patterns("processor*", "VTK"))
         latest = max((d for d in os.listdir(case) if re.fullmatch(r"[0-9.]+", d) and d != "0"), key=float)

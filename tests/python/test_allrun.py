@@ -2,8 +2,6 @@
 before any work, confined run names, typed parameter records, a lock, and resume that
 checks the outputs on disk (a missing or changed output redoes its stage and the later
 ones). The resume tests run a tiny sector scene (a few seconds)."""
-import importlib.machinery
-import importlib.util
 import json
 import os
 import subprocess
@@ -23,11 +21,12 @@ def allrun(*args, runs, timeout=600):
 
 
 def load_allrun():
-    loader = importlib.machinery.SourceFileLoader("allrun_module", ALLRUN)
-    spec = importlib.util.spec_from_loader("allrun_module", loader)
-    mod = importlib.util.module_from_spec(spec)
-    loader.exec_module(mod)
-    return mod
+    """The engine's pieces the tests use, from the package (Allrun is only its entry point)."""
+    import types
+    from drycoat import PY, aircache, engine, records, scenes
+    return types.SimpleNamespace(SCENES={sc.name: sc for sc in scenes.all_scenes().values()}, Scene=engine.Scene,
+                                 Stage=engine.Stage, write_record=records.write_record,
+                                 air_field_in=aircache.air_field_in, PY=PY)
 
 
 class Declarations(unittest.TestCase):
@@ -40,32 +39,34 @@ class Declarations(unittest.TestCase):
             keys = [k.strip() for k in line[len("parameters:"):].split(",")]
             self.assertEqual(len(keys), len(set(keys)), f"{name}: a key listed twice: {keys}")
             for k in keys:                       # every key has a table row: default, unit, range, stage
-                row = [l for l in r.stdout.splitlines() if l.strip().startswith(k + "=")]
+                row = [l for l in r.stdout.splitlines() if l.startswith(f"  {k}=")]
                 self.assertEqual(len(row), 1, f"{name}: {k}")
                 self.assertRegex(row[0], r"(number in|integer in|one of|a word|list of)")
 
     def test_a_collision_is_refused_when_the_scene_is_declared(self):
         mod = load_allrun()
-        from params import Param, ParamSet
+        from drycoat.params import Param, ParamSet
         a = ParamSet("air", [Param("rho", 1.2, "kg/m3", "air density", (0.1, 10.0))])
         b = ParamSet("dem", [Param("rho", 2500.0, "kg/m3", "particle density", (10.0, 1e4))])
         with self.assertRaises(TypeError) as cm:
-            mod.Scene("x", [a, b], lambda p: [])
+            mod.Scene("x", "a scene", [a, b], lambda p: [])
         self.assertIn("rho", str(cm.exception))
 
     def test_list_names_scenes(self):
         with tempfile.TemporaryDirectory() as d:
             r = allrun("--list", runs=d)
         self.assertEqual(r.returncode, 0)
-        for s in ("air", "air-sweep", "air-gci", "air-scale", "air-mixture", "chamber-air", "pipe-dem", "sector",
-                  "sector-fcrit", "sector-dt"):
+        for s in ("air", "air-sweep", "air-gci", "air-scale", "air-mixture", "full-chamber", "pipe-dem", "sector",
+                  "sector-fcrit", "sector-dt", "reduced-chamber", "reduced-chamber-study", "original-size"):
             self.assertRegex(r.stdout, rf"(?m)^{s}\s+\S")
+        for old in ("chamber-air", "chamber-dem", "chamber-study", "chamber-dt"):     # the old names, as aliases
+            self.assertRegex(r.stdout, rf"\(old name: {old}\)")
 
 
 class BadInput(unittest.TestCase):
     CASES = (
         ("pipe-dem", "n=0", "n=0: accepted range is [1, 20000]"),
-        ("pipe-dem", "pipe=bent", "this scene has no parameter 'pipe'"),
+        ("pipe-dem", "pipe=bent", "has no parameter 'pipe'"),
         ("pipe-dem", "wall_segments=4", "wall_segments=4: accepted range is [8, 360]"),
         ("pipe-dem", "kn=20", "meeting the pipe wall head-on at the tip speed 49.7 m/s"),
         ("air", "rpm=-1", "rpm"), ("air", "blade_tip_radius=0.5", "blade_tip_radius"),

@@ -16,9 +16,9 @@ import numpy as np
 from common import ROOT, liggghts, one_particle_lab_path
 
 import chamber_zones as cz
-import contacts
-import reduced_chamber as rc
-from params import ParamError
+from drycoat import contacts
+from drycoat import reduced_chamber as rc
+from drycoat.params import ParamError
 
 
 class Zones(unittest.TestCase):
@@ -363,7 +363,7 @@ class ChamberStudy(unittest.TestCase):
 
     def test_small_study(self):
         import chamber_study as cs
-        import liggghts_dump
+        from drycoat import liggghts_dump
         with tempfile.TemporaryDirectory() as tmp:
             args = ["--out", tmp, "loadings=20,40", "rpms=5000,8000", "t_end=0.0004", "jobs=1", "dumps=5"]
             self.assertEqual(cs.main(args), 0)

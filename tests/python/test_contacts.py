@@ -20,8 +20,8 @@ import unittest
 
 from common import ROOT, liggghts
 
-import contacts
-from params import ParamError
+from drycoat import contacts
+from drycoat.params import ParamError
 
 SCRIPT = os.path.join(ROOT, "tests/liggghts/in.impact")
 SPEEDS = (0.1, 1.0, 10.0, 50.0)

@@ -8,7 +8,7 @@ import unittest
 
 from common import ROOT
 
-import hybridizer
+from drycoat import hybridizer
 
 
 class Validation(unittest.TestCase):

@@ -72,7 +72,7 @@ class MixtureSmoke(unittest.TestCase):
         # 1996): U_dm = (1 - alpha) (rho_air / rho_m) v_pq, v_pq = tau_p g, tau_p = rho_p d^2 /
         # (18 mu_air): straight down at 1.30e-4 m/s for 20 um silicon at 10 % in air; the
         # solver's own Udm field at the probes (alpha there within 0.1 % of 0.1)
-        import caserunner
+        from drycoat import caserunner
         tau = 2330 * 20e-6 ** 2 / (18 * 1.2 * 1.5e-5)
         self.assertAlmostEqual(tau, 2.877e-3, delta=1e-6)
         rho_m = 0.1 * 2330 + 0.9 * 1.2
@@ -106,7 +106,7 @@ class MixtureSmoke(unittest.TestCase):
         # field and the air's (continuous phase's) rho and mu, not the particles' rho that comes
         # first in the two-phase transportProperties; light particles released at rest in the
         # gap in front of the blades swirl with the mixture (+z) within 0.45 ms
-        import airflow
+        from drycoat import airflow
         import chamber
         from common import liggghts
         air = airflow.case_air(self.t("mix"))

@@ -9,7 +9,7 @@ import time
 import unittest
 
 import common  # noqa: F401  (sets the import path)
-import liggghts_run
+from drycoat import liggghts_run
 
 
 class StopOrphans(unittest.TestCase):

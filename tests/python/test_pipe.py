@@ -25,8 +25,8 @@ import numpy as np
 
 from common import ROOT, liggghts
 
-import hybridizer  # noqa: E402
-import straight_pipe  # noqa: E402
+from drycoat import hybridizer
+from drycoat import straight_pipe
 
 LOOP = os.path.join(ROOT, "tests", "liggghts", "in.pipe_loop")
 D = 0.001

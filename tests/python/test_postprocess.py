@@ -5,9 +5,9 @@ import os
 import unittest
 
 import common  # noqa: F401  (sets the import path)
-import airflow
+from drycoat import airflow
 import grid_convergence
-import hybridizer
+from drycoat import hybridizer
 import pitot
 import scale_study
 
@@ -232,7 +232,7 @@ class ScaleStudy(unittest.TestCase):
 
     def test_y_plus_lines_of_the_function_object(self):
         """The lines OpenFOAM v1912's yPlus function object prints (copied from a run's log)."""
-        import caserunner
+        from drycoat import caserunner
         text = ("    patch chamber_walls y+ : min = 13.728301, max = 391.1084, average = 67.190547\n"
                 "    patch rotor_walls y+ : min = 9.9853386, max = 377.53426, average = 89.147363\n")
         got = {m.group(1): [float(m.group(i)) for i in (2, 3, 4)] for m in caserunner.YPLUS_RE.finditer(text)}
@@ -295,7 +295,7 @@ class AirRegions(unittest.TestCase):
 
     def test_linear_profile_gives_thirds_of_the_span(self):
         import numpy as np
-        import air_regions
+        from drycoat import air_regions
         r = np.linspace(0.015, 0.072, 58)
         edges, lo, hi = air_regions.edges_from_profile(r, 5 + 400 * r)
         span = 0.072 - 0.015
@@ -307,7 +307,7 @@ class AirRegions(unittest.TestCase):
         # u = r^2: f = (r^2 - r0^2) / (r1^2 - r0^2) reaches q at sqrt(r0^2 + q (r1^2 - r0^2));
         # NaN radii (inside the rotor) are skipped; linear interpolation between 400 samples
         import numpy as np
-        import air_regions
+        from drycoat import air_regions
         r0, r1 = 0.02, 0.07
         r = np.linspace(r0, r1, 400)
         u = r ** 2

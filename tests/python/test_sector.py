@@ -13,7 +13,7 @@ import numpy as np
 
 from common import ROOT
 
-import sector
+from drycoat import sector
 import sector_diagnostics as sd
 
 PY = "/usr/bin/python3"

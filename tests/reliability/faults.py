@@ -34,7 +34,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(os.path.dirname(HERE))
 ALLRUN = os.path.join(ROOT, "Allrun")
 PY = "/usr/bin/python3"
-sys.path[:0] = [os.path.join(ROOT, d) for d in ("postprocess", "openfoam-cases", "dem", "meshes")]
+sys.path[:0] = [os.path.join(ROOT, "coupling", "python")]
 
 results = []
 # the first frame after a LIGGGHTS restart (100 steps on): largest position difference against
@@ -72,9 +72,9 @@ CROSS = [   # checks that need more than one value, or the geometry (scene, kind
     ("air", "blades nearly touching at the hub", "blade_thickness", ["n_blades=24", "blade_thickness=0.0078"]),
     ("air", "impossible geometry", "blade_tip_radius", ["blade_tip_radius=0.2"]),
     ("air", "ranks above the cores", "nprocs", [f"nprocs={(os.cpu_count() or 1) + 1}"]),
-    ("chamber-air", "time step too long", "dt", ["d_p=1e-6", "dt=1e-7"]),
-    ("chamber-air", "start zone too small", "n", ["n=100000", "d_p=1e-3"]),
-    ("chamber-air", "air field missing", "air", ["air=nosuchrun"]),
+    ("full-chamber", "time step too long", "dt", ["d_p=1e-6", "dt=1e-7"]),
+    ("full-chamber", "start zone too small", "n", ["n=100000", "d_p=1e-3"]),
+    ("full-chamber", "air field missing", "air", ["air=nosuchrun"]),
     ("sector", "bed does not fit", "n_scale", ["n_scale=10"]),
     ("sector", "overdamped contact", "damping_scale", ["damping_scale=100"]),
     ("sector-fcrit", "one frequency", "freqs", ["freqs=2"]),
@@ -86,14 +86,9 @@ SHELL = ["name=$(touch INJECTED)", "name=`touch INJECTED`", "name=a;touch INJECT
 
 
 def bad_input():
-    import importlib.machinery
-    import importlib.util
-    loader = importlib.machinery.SourceFileLoader("allrun_module", ALLRUN)
-    spec = importlib.util.spec_from_loader("allrun_module", loader)
-    mod = importlib.util.module_from_spec(spec)
-    loader.exec_module(mod)
+    from drycoat.scenes import all_scenes
     with tempfile.TemporaryDirectory() as runs, tempfile.TemporaryDirectory() as cwd:
-        for scene, sc in mod.SCENES.items():
+        for scene, sc in {sc.name: sc for sc in all_scenes().values()}.items():
             tried = []
             # every kind of bad value, each on up to three parameters spread over the
             # scene's stages (one parser checks them all; the spread catches a stage whose
@@ -220,7 +215,7 @@ def compare_resumed_sector(runs, restart_step):
     full-step velocities (a continued run used the half-step ones in the damping), so the
     states part at round-off and, the bed being chaotic, grow apart; the first frame after the
     restart must still agree to a small fraction of a particle diameter (RESUMED_DEV_D)."""
-    from liggghts_dump import read_dump
+    from drycoat.liggghts_dump import read_dump
     a = read_dump(os.path.join(runs, "straight", "dem", "dump.sector"))
     b = read_dump(os.path.join(runs, "killed", "dem", "dump.sector"))
     before = [(fa, fb) for fa, fb in zip(a, b) if fa[0] <= restart_step]

@@ -13,8 +13,8 @@ PROGRESS_EVERY_S = 10.0
 def driver_path():
     """drycoat's LIGGGHTS driver (with our fixes registered): $DRYCOAT_BUILD (made absolute,
     since the stages run LIGGGHTS in their own folders) or the checkout's build/."""
-    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    build = os.path.abspath(os.environ.get("DRYCOAT_BUILD", os.path.join(root, "build")))
+    from drycoat import ROOT
+    build = os.path.abspath(os.environ.get("DRYCOAT_BUILD", os.path.join(ROOT, "build")))
     return os.path.join(build, "coupling", "liggghts", "drycoat-liggghts")
 
 

@@ -20,12 +20,9 @@ Inner region none of the span, and is refused.
 Without an air field the scenes keep the thirds of the blade span.
 """
 import math
-import os
-import sys
 
 import numpy as np
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "openfoam-cases"))
 
 RULE = "air-speed profile: thirds of the range of the azimuthal-mean speed over the blade span"
 
@@ -33,7 +30,7 @@ RULE = "air-speed profile: thirds of the range of the azimuthal-mean speed over 
 def speed_profile(case, z, r_lo, r_hi, n_r=60, n_theta=180):
     """(r, u): the azimuthal mean of |U| at n_r radii in [r_lo, r_hi] on the plane z (NaN where no
     point of the circle lies in the mesh's air)."""
-    import straight_pipe
+    from drycoat import straight_pipe
     r = np.linspace(r_lo, r_hi, n_r)
     th = 2 * math.pi * np.arange(n_theta) / n_theta
     pts = np.array([[rr * math.cos(t), rr * math.sin(t), z] for rr in r for t in th])

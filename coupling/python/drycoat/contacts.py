@@ -62,12 +62,9 @@ and mesh walls alike, tests/python/test_contacts.py).
 """
 import math
 import re
-import os
-import sys
 from collections import namedtuple
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "postprocess"))
-from params import Param, ParamError, ParamSet  # noqa: E402
+from drycoat.params import Param, ParamError, ParamSet
 
 MODELS = ("walton-braun", "spring-dashpot")
 

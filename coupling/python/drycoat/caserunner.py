@@ -20,8 +20,7 @@ import subprocess
 import sys
 import time
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "dem"))
-import liggghts_run  # noqa: E402  (stop_orphans: the same /proc search for a solver's ranks)
+from drycoat import liggghts_run  # (stop_orphans: the same /proc search for a solver's ranks)
 
 FOAM_ENV = {"WM_PROJECT_DIR": "/usr/share/openfoam"}
 PROGRESS_EVERY_S = 10.0
