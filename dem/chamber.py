@@ -22,6 +22,8 @@ import sys
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 from drycoat.params import Param, ParamError, ParamSet
 from drycoat import contacts
+from drycoat.constants import GRAVITY
+from drycoat.particles import PARTICLE_SETS
 from drycoat import liggghts_run
 
 DRIVER = liggghts_run.driver_path()
@@ -29,8 +31,8 @@ CORES = os.cpu_count() or 1
 
 PARAMS = ParamSet("dem", [
     Param("n", 200, "-", "number of particles", (1, 10 ** 6)),
-    Param("d_p", 75e-6, "m", "particle diameter", (1e-6, 5e-3)),
-    Param("rho_p", 2500.0, "kg/m3", "particle density", (10.0, 30000.0)),
+    Param("d_p", PARTICLE_SETS["light"][0], "m", "particle diameter", (1e-6, 5e-3)),
+    Param("rho_p", PARTICLE_SETS["light"][1], "kg/m3", "particle density", (10.0, 30000.0)),
     Param("t_end", 0.01, "s", "simulated time", (1e-6, 100.0)),
     Param("dt", -1.0, "s", "DEM time step (-1: thesis eq. 3.1 from the contacts; a given one must resolve the "
           "stiffest contact in 10 steps)", (-1.0, 1e-3)),
@@ -131,7 +133,9 @@ def check_time_step(p, tip_speed):
     dt = time_step(p)
     contacts.check_time_step(dt, pairs)
     ratio = contacts.check_wall_impact(c, [q for q in pairs if q.wall][0], tip_speed, p["d_p"],
-                                       f"struck by a blade tip at {tip_speed:.1f} m/s", "blade")
+                                       f"struck by a blade tip at {tip_speed:.1f} m/s", "blade",
+                                       "" if p["kn_rule"] == "tunnel" else
+                                       "; or kn_rule=tunnel, which raises kn for impacts at speed_bound x tip speed")
     return dt, ratio
 
 
@@ -167,7 +171,10 @@ def check(p):
     geo = hybridizer.validate({**hybridizer.DEFAULTS, **{k: p[k] for k in hybridizer.DEFAULTS if k in p}})
     air = {**airflow.DEFAULTS, **{k: p[k] for k in airflow.DEFAULTS if k in p}}
     check_start_zone(p, hybridizer.regions(geo))
-    check_time_step(p, airflow.tip_speed(air, hybridizer.scaled(geo)))
+    tip = airflow.tip_speed(air, hybridizer.scaled(geo))
+    q = dict(p)
+    apply_kn_rule(q, tip)           # kn_rule=tunnel: checked at the kn the stage will run with
+    check_time_step(q, tip)
     return p
 
 
@@ -248,7 +255,7 @@ neigh_modify    delay 0
 # contacts (dem/contacts.py): particles type 1, walls type 2
 {contact_lines}
 timestep        {time_step(p):.9g}
-fix             grav all gravity 9.81 vector 0 -1 0
+fix             grav all gravity {GRAVITY:g} vector 0 -1 0
 # walls: the same Gmsh model as the CFD mesh (meshes/hybridizer.py; walls={p['walls']})
 fix             rotor all mesh/surface file {rotor_stl} type 2 curvature 1e-6
 fix             chamber all mesh/surface file {chamber_stl} type 2 curvature 1e-6

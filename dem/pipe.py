@@ -43,14 +43,16 @@ from drycoat.params import Param, ParamError, ParamSet
 from drycoat import contacts
 from drycoat import liggghts_run
 from drycoat import reduced_chamber
-from drycoat.reduced_chamber import CONTACT_DUMPS, PARTICLE_SETS, cylinder_strip
+from drycoat.constants import GRAVITY
+from drycoat.particles import PARTICLE_SETS, REDUCED_SETS
+from drycoat.reduced_chamber import CONTACT_DUMPS, cylinder_strip
 
 DRIVER = liggghts_run.driver_path()
 PARAMS = ParamSet("pipe-dem", [
     Param("pipe", "bent", "-", "bent: our pipe with its CFD field; straight: the thesis' straight pipe of the same "
           "length with that air mapped to it", choices=("bent", "straight")),
     Param("particles", "light", "-", "particle set: light (75 um, 2500 kg/m3) or heavy (400 um, 5000 kg/m3)",
-          choices=tuple(PARTICLE_SETS)),
+          choices=REDUCED_SETS),
     Param("n", 200, "-", "particles in the pipe (thesis 100-400)", (1, 20000)),
     Param("t_end", 0.1, "s", "simulated time (a light particle crosses the bent pipe in ~0.04 s at 5000 rpm)",
           (1e-6, 100.0)),
@@ -202,7 +204,7 @@ def input_script(p, c, dt, nsteps, every, drag_case, field, resume=None):
     every_c = max(1, nsteps // p["contact_samples"]) if p["contact_samples"] > 0 else 0
     wall = contacts.wall_pair(c, (d, rho))
     lines += [f"timestep        {dt:.9g}",
-              "fix             grav all gravity 9.81 vector 0 -1 0",
+              f"fix             grav all gravity {GRAVITY:g} vector 0 -1 0",
               "fix             wall all mesh/surface file pipe_walls.stl type 2",
               contacts.wall_fix(c, "w_pipe", "mesh n_meshes 1 meshes wall store_force yes"),
               f"fix             drag all air/drag field {drag_case} interpolation linear frame stationary",

@@ -23,5 +23,4 @@ PARAM_SETS = [hybridizer.PARAMS, airflow.PARAMS, AIR_SOURCE, chamber.PARAMS, con
 CHECKS = [hybridizer.check, airflow.check, chamber.check]
 
 SCENE = Scene("full-chamber", "particles in the chamber with the rotor turning and air drag from the air field "
-              "(one-way)", PARAM_SETS, build, CHECKS, reuses_air=True, aliases=("chamber-air",),
-              runtime="1 min on a finished air field (200 particles, 10 ms)")
+              "(one-way)", PARAM_SETS, build, CHECKS, reuses_air=True, aliases=("chamber-air",))

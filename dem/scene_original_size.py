@@ -1,6 +1,7 @@
 """Scene original-size: the full chamber with the pipe, 1 mm particles, air drag, the rotor turning
 (thesis 5.2's original-size DEM); the DEM walls tessellated from the same Gmsh model."""
 from drycoat.engine import Scene
+from drycoat.particles import PARTICLE_SETS
 
 from scene_chamber_air import CHECKS, PARAM_SETS, build
 
@@ -11,5 +12,5 @@ from scene_chamber_air import CHECKS, PARAM_SETS, build
 SCENE = Scene("original-size", "the full chamber with the pipe, 1 mm particles, air drag, the rotor turning (thesis "
               "5.2's original-size DEM); DEM walls tessellated for the DEM from the same Gmsh model", PARAM_SETS,
               build, CHECKS, reuses_air=True,
-              defaults={"d_p": 1e-3, "n": 1000, "walls": "dem", "kn": 2e5, "kn_rule": "tunnel", "t_end": 0.05,
-                        "start": "chamber"}, runtime="about 1 h per 50 ms (1000 particles)")
+              defaults={"d_p": PARTICLE_SETS["original"][0], "rho_p": PARTICLE_SETS["original"][1], "n": 1000, "walls": "dem", "kn": 2e5, "kn_rule": "tunnel", "t_end": 0.05,
+                        "start": "chamber"})

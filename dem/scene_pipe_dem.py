@@ -48,5 +48,4 @@ SCENE = Scene("pipe-dem", "particles in the recirculation pipe with its air: the
               "length (the bent pipe's air mapped onto it) against our bent pipe with its CFD field; transit, "
               "collisions, forces along the pipe",
               [hybridizer.PARAMS, airflow.PARAMS, AIR_SOURCE, PIPE_FIELD, PIPE_DEM, contacts.PARAMS], build,
-              [hybridizer.check, airflow.check, check], reuses_air=True,
-              runtime="a few min on a finished air field (200 particles, 0.15 s)")
+              [hybridizer.check, airflow.check, check], reuses_air=True)

@@ -16,4 +16,4 @@ def build(p):
 
 
 SCENE = Scene("sector", "oscillating sectorial container, 2D DEM (no CFD, no drag): heaps, locus, mixing, snapshots",
-              [sector.PARAMS], build, [sector.check], runtime="about 1 min per cycle (unary bed, 2 cores)")
+              [sector.PARAMS], build, [sector.check])

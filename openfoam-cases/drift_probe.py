@@ -61,6 +61,7 @@ import shutil
 import subprocess
 import sys
 
+from drycoat.constants import GRAVITY
 import castellated  # noqa: E402  (the castellated mesh's dictionaries)
 
 EXAMPLES = "/usr/share/doc/openfoam-examples/examples"
@@ -238,7 +239,7 @@ writeFormat ascii; writePrecision 6; writeCompression off; timeFormat general; t
 runTimeModifiable no; adjustTimeStep no; maxCo 1; maxDeltaT 1;""")
     w("0/U", "volVectorField", "dimensions [0 1 -1 0 0 0 0]; internalField uniform (0 0 0);\n"
       "boundaryField { \".*\" { type noSlip; } }")
-    drift_flux_fields(w, alpha=0.01, g_y=-9.81, v0_y=-tau * 9.81)
+    drift_flux_fields(w, alpha=0.01, g_y=-GRAVITY, v0_y=-tau * GRAVITY)
     w("constant/MRFProperties", "dictionary", "MRF1 { cellZone rotor_zone; active yes; nonRotatingPatches (chamber); "
       "origin (0 0 0); axis (0 0 1); omega 523.598775598; }")
     lid = os.path.join(out, "lid-driftFluxFoam")

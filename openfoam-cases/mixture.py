@@ -46,6 +46,7 @@ import time
 from drycoat import caserunner
 from drycoat import airflow  # (omega, probe points, radial lines: the single-phase case's places)
 
+from drycoat.constants import GRAVITY
 from drycoat.params import Param, ParamError, ParamSet
 
 TEMPLATE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "hybridizer-drift")
@@ -96,7 +97,7 @@ def fill_template(case, p, geo, t_start, t_name=None):
     tip = airflow.omega(p["rpm"]) * geo["scaled"]["blade_tip_radius"]
     k0 = 1.5 * (0.05 * tip) ** 2                   # 5 % intensity at tip speed, as the single-phase case
     eps0 = 0.09 ** 0.75 * k0 ** 1.5 / (0.1 * geo["scaled"]["chamber_depth"])
-    g = 9.81
+    g = GRAVITY
     h_min = geo["scaled"]["casing_radius"] / 50    # the smallest castellated cell at the default level
     tokens = {
         "ALPHA": f"{p['alpha']:.9g}", "K_INIT": f"{k0:.6g}", "EPSILON_INIT": f"{eps0:.6g}", "G_Y": f"{-g:g}",
@@ -152,7 +153,7 @@ def write_case_record(case, p, geo, mesh_dir, cmesh, init, t_start):
            "castellated": json.load(open(os.path.join(cmesh, "castellated.json"))), "init": init,
            "t_start": t_start, "omega_rad_per_s": airflow.omega(p["rpm"]),
            "tip_speed_m_per_s": airflow.omega(p["rpm"]) * geo["scaled"]["blade_tip_radius"], "tau_p_s": tau_p(p),
-           "settling_velocity_m_per_s": tau_p(p) * 9.81, "regions": geo["regions"]}
+           "settling_velocity_m_per_s": tau_p(p) * GRAVITY, "regions": geo["regions"]}
     json.dump(rec, open(os.path.join(case, CASE_RECORD), "w"), indent=1)
 
 

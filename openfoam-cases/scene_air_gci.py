@@ -20,4 +20,4 @@ def build(p):
 
 SCENE = Scene("air-gci", "air field on coarse/medium/fine meshes: grid convergence index and error vs wall time",
               [hybridizer.PARAMS.without("mesh"), airflow.PARAMS], build,
-              [lambda p: hybridizer.check(dict(p, mesh="coarse"))], runtime="about 1 h (2 cores)")
+              [lambda p: hybridizer.check(dict(p, mesh="coarse"))])

@@ -111,4 +111,4 @@ SCENE = Scene("air-mixture", "air-particle mixture (drift-flux, driftFluxFoam MR
               "0, 1, 3, 10 %: castellated mesh, the air spun up once, each fraction from it; velocity, pressure and "
               "particle-fraction table against the air alone",
               [hybridizer.PARAMS, castellated.PARAMS, mixture.AIR, mixture.PARAMS.without("alpha", "t_end"),
-               MIXTURE_STUDY], build, [check], runtime="about 1 h (2 cores)")
+               MIXTURE_STUDY], build, [check])

@@ -60,5 +60,4 @@ def build(p):
 
 SCENE = Scene("air-scale", "air field of the device at 0.2x, 1x and 5x size at constant tip speed: normalised "
               "radial profiles, departures from 1x, y+ on the walls",
-              [hybridizer.PARAMS.without("scale"), airflow.PARAMS.without("rpm"), SCALE_STUDY], build, [check],
-              runtime="about 15 min (coarse)")
+              [hybridizer.PARAMS.without("scale"), airflow.PARAMS.without("rpm"), SCALE_STUDY], build, [check])

@@ -58,4 +58,4 @@ SCENE = Scene("air-scale-mixture", "the mixture (drift-flux) at 0.2x, 1x and 5x 
               "from 1x, y+", [hybridizer.PARAMS.without("scale"), castellated.PARAMS, mixture.AIR.without("rpm"),
                               mixture.PARAMS.without("alpha", "t_end"), SCALE_STUDY.without("baseline"),
                               MIXTURE_STUDY.without("fractions", "error_study", "error_fraction"), SCALE_MIXTURE],
-              build, [check], runtime="about 1 h (2 cores)")
+              build, [check])

@@ -21,4 +21,4 @@ def build(p):
 
 SCENE = Scene("air-sweep", "air field at several rpm on one mesh (default 5000, 8000, 10000, 15000); pitot tables "
               "and the linear-scaling fit", [hybridizer.PARAMS, airflow.PARAMS.without("rpm"), SWEEP], build,
-              [hybridizer.check], runtime="about 3 min per rpm (coarse)")
+              [hybridizer.check])

@@ -16,4 +16,4 @@ def build(p):
 SCENE = Scene("reduced-chamber-dt", "the reduced chamber at 10/20/40/80 steps per collision, 10x and 100x stiffness "
               "and 15000 rpm: error against run time, stability", [st.CHAMBER_PARAMS, st.CONTACT_PARAMS, st.PARAMS],
               build, [lambda p: reduced_chamber.check(dict(p, steps_per_collision=80))],
-              defaults={"n": 500, "t_end": 0.002}, aliases=("chamber-dt",), runtime="about 10 min")
+              defaults={"n": 500, "t_end": 0.002}, aliases=("chamber-dt",))

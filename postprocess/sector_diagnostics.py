@@ -49,6 +49,8 @@ import sys
 
 import numpy as np
 
+from drycoat.constants import GRAVITY
+
 from drycoat.liggghts_dump import DumpError, read_dump  # noqa: F401  (also used by the tests)
 from drycoat.particle_series import ParticleSeries
 
@@ -93,7 +95,7 @@ def bessel_j1(x, terms=30):
     return s
 
 
-def rigid_bed_frequency(theta0_deg, L, g=9.81):
+def rigid_bed_frequency(theta0_deg, L, g=GRAVITY):
     """The frequency at which a bed moving rigidly with the container feels no net torque
     about the pivot at the oscillation's frequency (PHYSICS.md section 5). The walls must
     supply sum_i m_i r_i (r_i theta'' + g sin(theta + phi_i)) (r_i, phi_i: a disc's radius
@@ -114,7 +116,7 @@ def pendulum_length(r, phi, m):
     return float(np.dot(m, r * r) / np.dot(m, r * np.cos(phi)))
 
 
-def rigid_bed_lower_bound(theta0_deg, R2, psi_deg, g=9.81):
+def rigid_bed_lower_bound(theta0_deg, R2, psi_deg, g=GRAVITY):
     """The smallest rigid-bed frequency of any bed inside the sector. L = sum m r^2 / sum m
     r cos(phi) is a mass-weighted mediant of the discs' r / cos(phi) (all cos(phi) > 0 for
     psi < 180 deg), so it never exceeds the largest of them, R2 / cos(psi/2) at the outer

@@ -1,8 +1,11 @@
-# drycoat tests, all in ctest, with labels:
-#   unit         fast checks of one piece (C++ GoogleTest, Python parsing/analysis, Allrun's checks)
-#   integration  a tool chain runs for real (LIGGGHTS with our fix, OpenFOAM smoke case, sector DEM)
+# drycoat tests, all in ctest, with labels (README.md "Tests" gives each tier's time):
+#   unit         no Gmsh, OpenFOAM or LIGGGHTS run: C++ GoogleTest, Python parsing/analysis, the CLI
+#                without numpy; < 20 s in all
+#   integration  a tool runs for real (LIGGGHTS with our fixes, the OpenFOAM smoke case, Gmsh, sector DEM,
+#                the fault suite)
 #   regression   golden outputs of whole scenes (tests/regression/<case>/, regress.py)
-# ctest -L unit runs the fast suite alone.
+#   fresh        the README's first command on a bare Debian 12 root (debootstrap; tests/fresh/)
+# ./Allrun --test runs all but fresh; .ci/run runs fresh after it.
 add_executable(coupling_unit_tests
   cpp/test_drag_law.cpp cpp/test_drag_integrator.cpp cpp/test_locator.cpp cpp/test_sampler.cpp
   cpp/test_rotating_frame.cpp)
@@ -10,34 +13,48 @@ target_link_libraries(coupling_unit_tests PRIVATE drycoat_coupling GTest::gtest_
 include(GoogleTest)
 gtest_discover_tests(coupling_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
 
-# Python tests (Debian's interpreter has gmsh, meshio, numpy, matplotlib)
+# Python tests: one ctest entry per unittest.TestCase class (a failure names the case), found by
+# tests/list_tests.py from the test files (each states its tier: TIER = "unit" | "integration").
 set(DRYCOAT_PY /usr/bin/python3)
-set(DRYCOAT_PY_UNIT geometry postprocess allrun regression_runner orphans)
-set(DRYCOAT_PY_INTEGRATION liggghts_drag sector air_smoke paraview frame_fix contacts events_fixes chamber_dem
-    fix_restart drift_probe mixture pipe)
-foreach(t ${DRYCOAT_PY_UNIT} ${DRYCOAT_PY_INTEGRATION})
-  add_test(NAME python_${t}
-           COMMAND ${DRYCOAT_PY} -m unittest -v test_${t}
+file(GLOB _py_tests ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_py_tests} ${CMAKE_CURRENT_SOURCE_DIR}/list_tests.py)
+execute_process(COMMAND ${DRYCOAT_PY} ${CMAKE_CURRENT_SOURCE_DIR}/list_tests.py
+                OUTPUT_VARIABLE _py_cases RESULT_VARIABLE _py_rc)
+if(NOT _py_rc EQUAL 0)
+  message(FATAL_ERROR "tests/list_tests.py failed: ${_py_rc}")
+endif()
+string(REPLACE "\n" ";" _py_cases "${_py_cases}")
+foreach(_line ${_py_cases})
+  if(_line STREQUAL "")
+    continue()
+  endif()
+  string(REPLACE " " ";" _f "${_line}")
+  list(GET _f 0 _tier)
+  list(GET _f 1 _serial)
+  list(GET _f 2 _case)
+  add_test(NAME py.${_case} COMMAND ${DRYCOAT_PY} -m unittest -v ${_case}
            WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
-  set_tests_properties(python_${t} PROPERTIES ENVIRONMENT "DRYCOAT_BUILD=${CMAKE_BINARY_DIR}" TIMEOUT 1500)
+  if(_tier STREQUAL "unit")
+    set(_timeout 60)
+  else()
+    set(_timeout 1500)
+  endif()
+  set_tests_properties(py.${_case} PROPERTIES LABELS ${_tier} TIMEOUT ${_timeout}
+                       ENVIRONMENT "DRYCOAT_BUILD=${CMAKE_BINARY_DIR}")
+  if(_serial)
+    set_tests_properties(py.${_case} PROPERTIES RUN_SERIAL TRUE)
+  endif()
 endforeach()
-foreach(t ${DRYCOAT_PY_UNIT})
-  set_tests_properties(python_${t} PROPERTIES LABELS unit)
-endforeach()
-foreach(t ${DRYCOAT_PY_INTEGRATION})
-  set_tests_properties(python_${t} PROPERTIES LABELS integration)
-endforeach()
-set_tests_properties(python_air_smoke python_mixture PROPERTIES RUN_SERIAL TRUE)
-# fix frame/rotating through LIGGGHTS (a lab-frame moving-mesh run among them, ~1 min)
-set_tests_properties(python_frame_fix PROPERTIES LABELS integration)
-# fixes contact/events and exit/zone through LIGGGHTS (some runs on 2 MPI ranks, ~1.5 min)
-set_tests_properties(python_events_fixes PROPERTIES LABELS integration)
-# our fixes continued from LIGGGHTS restart files against uninterrupted runs (~10 s)
 
 # fault injection: bad input table, kill -9 and resume, corrupted outputs, the lock
 add_test(NAME reliability_faults COMMAND ${DRYCOAT_PY} ${CMAKE_CURRENT_SOURCE_DIR}/reliability/faults.py)
 set_tests_properties(reliability_faults PROPERTIES LABELS integration TIMEOUT 2400 RUN_SERIAL TRUE
                      ENVIRONMENT "DRYCOAT_BUILD=${CMAKE_BINARY_DIR}")
+
+# the bare machine: debootstrap, python3 + git, git clone, the CLI with the standard library,
+# then ./Allrun --setup air (about 13 min: setup is 8)
+add_test(NAME fresh_machine COMMAND ${DRYCOAT_PY} ${CMAKE_CURRENT_SOURCE_DIR}/fresh/fresh_machine.py)
+set_tests_properties(fresh_machine PROPERTIES LABELS fresh TIMEOUT 3600 RUN_SERIAL TRUE)
 
 # golden regressions: one ctest entry per case folder; a case that reuses another's air
 # field runs after it (the runs folder is shared)

@@ -2,14 +2,19 @@
 before any work, confined run names, typed parameter records, a lock, and resume that
 checks the outputs on disk (a missing or changed output redoes its stage and the later
 ones). The resume tests run a tiny sector scene (a few seconds)."""
+import contextlib
+import io
 import json
 import os
 import subprocess
 import tempfile
 import time
+import types
 import unittest
 
 from common import ROOT
+
+TIER = "unit"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
 
 ALLRUN = os.path.join(ROOT, "Allrun")
 TINY_SECTOR = ("sector", "n_scale=0.01", "f=10", "cycles=1", "settle=0.005", "steps_per_contact=5",
@@ -31,10 +36,13 @@ def load_allrun():
 
 class Declarations(unittest.TestCase):
     def test_no_parameter_has_two_owners_and_help_shows_units_and_ranges(self):
+        from drycoat import cli
         mod = load_allrun()
         for name in mod.SCENES:
-            r = subprocess.run([ALLRUN, name, "--help"], capture_output=True, text=True, timeout=60)
-            self.assertEqual(r.returncode, 0, r.stderr)
+            out = io.StringIO()
+            with contextlib.redirect_stdout(out):
+                self.assertEqual(cli.main([name, "--help"]), 0, name)
+            r = types.SimpleNamespace(stdout=out.getvalue())
             line = [l for l in r.stdout.splitlines() if l.startswith("parameters:")][0]
             keys = [k.strip() for k in line[len("parameters:"):].split(",")]
             self.assertEqual(len(keys), len(set(keys)), f"{name}: a key listed twice: {keys}")
@@ -96,12 +104,16 @@ class BadInput(unittest.TestCase):
     )
 
     def test_refused_before_any_work_naming_the_parameter(self):
+        """In one process (the CLI's own entry, cli.main): the subprocess path is test_bare_cli's."""
+        from drycoat import cli
         with tempfile.TemporaryDirectory() as d:
             for scene, args, needle in self.CASES:
                 t0 = time.time()
-                r = allrun(scene, *args.split(), runs=d)
-                self.assertEqual(r.returncode, 2, f"{scene} {args}: {r.stdout} {r.stderr}")
-                self.assertIn(needle, r.stderr, f"{scene} {args}")
+                err = io.StringIO()
+                with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+                    rc = cli.main([scene, *args.split(), "--runs", d])
+                self.assertEqual(rc, 2, f"{scene} {args}: {err.getvalue()}")
+                self.assertIn(needle, err.getvalue(), f"{scene} {args}")
                 self.assertLess(time.time() - t0, 20)
             self.assertEqual(os.listdir(d), [], "a refused run wrote something")
 
@@ -133,7 +145,45 @@ class AirCache(unittest.TestCase):
                 self.assertEqual(len(m.air_field_in(run)), found, status)
 
 
+class DeclaredAirInput(unittest.TestCase):
+    def test_the_reduced_chambers_air_field_is_a_stage_input(self):
+        """air_field=RUN is an input of the dem stage (its cfd record's digest): a recomputed
+        field changes the dem stage's inputs, so a rerun redoes it (was: the command held the
+        folder name only, and a new field in the same folder was not noticed)."""
+        m = load_allrun()
+        from drycoat.scenes import air_input_stages
+        with tempfile.TemporaryDirectory() as runs:
+            run = os.path.join(runs, "field")
+            mesh_dir, cfd_dir = os.path.join(run, "mesh"), os.path.join(run, "cfd")
+            os.makedirs(mesh_dir)
+            os.makedirs(cfd_dir)
+            with open(os.path.join(mesh_dir, "hybridizer.msh"), "w") as f:
+                f.write("mesh")
+            mrec = m.write_record(run, m.Stage("mesh", "mesh", None, kind="mesh", identity={}), mesh_dir, ["m"], {},
+                                  1.0)
+            digests = []
+            for text in ("first field", "recomputed field"):
+                with open(os.path.join(cfd_dir, "convergence.json"), "w") as f:
+                    json.dump({"status": "converged", "note": text}, f)
+                m.write_record(run, m.Stage("cfd", "cfd", None, deps=["mesh"], kind="cfd", identity={"rpm": 1}),
+                               cfd_dir, ["c"], {"mesh": mrec["digest"]}, 1.0)
+                os.environ["DRYCOAT_RUNS"] = runs
+                st = air_input_stages("field", "air_field")
+                self.assertEqual(len(st), 1)
+                self.assertEqual(st[0].external[0], run)
+                digests.append(st[0].external[1]["digest"])
+                sc = m.SCENES["reduced-chamber"]
+                dem = [s for s in sc.build(dict(sc.defaults(), air_field="field")) if s.name == "dem"][0]
+                self.assertEqual(dem.deps, ["air-field-1"])
+            self.assertNotEqual(digests[0], digests[1])
+            with self.assertRaises(Exception) as cm:
+                air_input_stages("nosuch", "air_field")
+            self.assertIn("air_field=nosuch", str(cm.exception))
+
+
 class Resume(unittest.TestCase):
+    tier = "integration"    # runs a tiny sector scene (LIGGGHTS)
+
     def test_resume_checks_outputs_and_parameters_compare_as_typed_values(self):
         with tempfile.TemporaryDirectory() as d:
             r = allrun(*TINY_SECTOR, "name=tiny", runs=d)

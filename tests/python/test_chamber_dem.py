@@ -20,8 +20,12 @@ from drycoat import contacts
 from drycoat import reduced_chamber as rc
 from drycoat.params import ParamError
 
+TIER = "integration"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
+
 
 class Zones(unittest.TestCase):
+    tier = "unit"      # no tool runs (tests/list_tests.py)
+
     def test_equal_volumes(self):
         r = cz.zone_radii(0.015, 0.075, 7)
         areas = [math.pi * (b * b - a * a) for a, b in zip(r, r[1:])]
@@ -57,6 +61,8 @@ class Zones(unittest.TestCase):
 
 
 class KineticPressure(unittest.TestCase):
+    tier = "unit"      # no tool runs (tests/list_tests.py)
+
     def test_the_same_in_the_lab_and_the_rotor_frame_and_blind_to_the_swirl(self):
         # particles swirling with a radial profile plus random agitation of known variance
         rng = np.random.default_rng(3)
@@ -308,6 +314,8 @@ class ContactSampling(unittest.TestCase):
 
 
 class CoatingTime(unittest.TestCase):
+    tier = "unit"      # no tool runs (tests/list_tests.py)
+
     def test_crossing_and_extrapolation(self):
         # area growing as A(t) = c t: the target N 4 pi r^2 is reached at N 4 pi r^2 / c,
         # interpolated between dumps, or extrapolated at the mean rate when the run ends first

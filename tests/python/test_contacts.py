@@ -23,6 +23,8 @@ from common import ROOT, liggghts
 from drycoat import contacts
 from drycoat.params import ParamError
 
+TIER = "integration"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
+
 SCRIPT = os.path.join(ROOT, "tests/liggghts/in.impact")
 SPEEDS = (0.1, 1.0, 10.0, 50.0)
 PARTICLES = {"light": (75e-6, 2500.0), "heavy": (400e-6, 5000.0)}
@@ -316,6 +318,8 @@ class HookeHysteresis(unittest.TestCase):
 
 
 class Guard(unittest.TestCase):
+    tier = "unit"      # no tool runs (tests/list_tests.py)
+
     def test_eq31_accepted_and_limit(self):
         p = contacts.DEFAULTS
         for name, (d, rho) in PARTICLES.items():
@@ -376,6 +380,8 @@ class Tunnelling(unittest.TestCase):
 
 
 class Mapping(unittest.TestCase):
+    tier = "unit"      # no tool runs (tests/list_tests.py)
+
     def test_params(self):
         p = contacts.parse_params(["contact_model=spring-dashpot", "mu_wall=0.5"])
         self.assertEqual((p["contact_model"], p["kn"], p["restitution"], p["mu"], p["mu_wall"],

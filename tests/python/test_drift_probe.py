@@ -14,6 +14,8 @@ import unittest
 
 from common import ROOT
 
+TIER = "integration"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
+
 
 class DriftProbe(unittest.TestCase):
     def test_p_rgh_solvers_need_orthogonal_meshes_here(self):

@@ -25,6 +25,8 @@ import numpy as np
 
 from common import ROOT, liggghts
 
+TIER = "integration"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
+
 LIG = os.path.join(ROOT, "tests", "liggghts")
 PAIR = os.path.join(LIG, "in.events_pair")
 WALL = os.path.join(LIG, "in.events_wall")

@@ -31,6 +31,8 @@ import numpy as np
 
 from common import ROOT, liggghts
 
+TIER = "integration"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
+
 LIG = os.path.join(ROOT, "tests", "liggghts")
 BED = os.path.join(LIG, "in.restart_bed")
 EXIT = os.path.join(LIG, "in.exit_zone")

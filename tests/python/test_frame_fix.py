@@ -17,6 +17,8 @@ from common import ROOT, liggghts
 
 import frame_scene as fs
 
+TIER = "integration"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
+
 
 LIG = os.path.join(ROOT, "tests", "liggghts")
 FREE3D = os.path.join(LIG, "in.frame_free3d")

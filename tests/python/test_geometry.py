@@ -10,8 +10,12 @@ from common import ROOT
 
 from drycoat import hybridizer
 
+TIER = "integration"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
+
 
 class Validation(unittest.TestCase):
+    tier = "unit"      # no tool runs (tests/list_tests.py)
+
     def refused(self, pairs, needle):
         with self.assertRaises(hybridizer.GeometryError) as cm:
             hybridizer.validate(hybridizer.parse_params(pairs))

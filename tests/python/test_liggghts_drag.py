@@ -9,6 +9,8 @@ import unittest
 
 from common import ROOT, liggghts
 
+TIER = "integration"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
+
 SCRIPT = os.path.join(ROOT, "tests/liggghts/in.single_particle")
 RHO_G, MU_G = 1.2, 1.8e-5
 D_INTER, N_INTER = 18.5, 0.6

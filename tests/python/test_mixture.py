@@ -19,6 +19,9 @@ import unittest
 
 from common import ROOT
 
+TIER = "integration"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
+SERIAL = True  # a CFD case on both cores
+
 PY = "/usr/bin/python3"
 MIX = os.path.join(ROOT, "openfoam-cases", "mixture.py")
 CAST = os.path.join(ROOT, "openfoam-cases", "castellated.py")

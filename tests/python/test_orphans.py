@@ -11,6 +11,8 @@ import unittest
 import common  # noqa: F401  (sets the import path)
 from drycoat import liggghts_run
 
+TIER = "unit"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
+
 
 class StopOrphans(unittest.TestCase):
     def setUp(self):

@@ -13,6 +13,8 @@ from common import ROOT
 sys.path.insert(0, os.path.join(ROOT, "postprocess"))
 import render_view  # noqa: E402
 
+TIER = "integration"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
+
 BACKGROUND = (0.32, 0.34, 0.43)
 
 

@@ -28,6 +28,8 @@ from common import ROOT, liggghts
 from drycoat import hybridizer
 from drycoat import straight_pipe
 
+TIER = "integration"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
+
 LOOP = os.path.join(ROOT, "tests", "liggghts", "in.pipe_loop")
 D = 0.001
 R = D / 2
@@ -159,6 +161,8 @@ class PipeLoop(unittest.TestCase):
 
 
 class PipePath(unittest.TestCase):
+    tier = "unit"      # no tool runs (tests/list_tests.py)
+
     def setUp(self):
         self.p = hybridizer.check(hybridizer.parse_params([]))
         self.path = hybridizer.pipe_path(self.p)

@@ -11,6 +11,8 @@ from drycoat import hybridizer
 import pitot
 import scale_study
 
+TIER = "unit"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
+
 
 class GridConvergence(unittest.TestCase):
     def test_recovers_known_order_and_limit(self):

@@ -11,6 +11,8 @@ from common import ROOT
 sys.path.insert(0, os.path.join(ROOT, "tests", "regression"))
 import regress  # noqa: E402
 
+TIER = "unit"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
+
 REFERENCE = {"pitot.json": {"cases": [{"status": "converged", "rows": [
     {"quantity": "mean_air_speed", "computed": 24.76, "pass": False},
     {"quantity": "air_speed", "computed": 40.81, "pass": True}]}]}}

@@ -13,8 +13,10 @@ import numpy as np
 
 from common import ROOT
 
-from drycoat import sector
+from drycoat import contacts, sector
 import sector_diagnostics as sd
+
+TIER = "integration"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
 
 PY = "/usr/bin/python3"
 
@@ -31,6 +33,8 @@ def run_sector(out, *pairs):
 
 
 class Parameters(unittest.TestCase):
+    tier = "unit"      # no tool runs (tests/list_tests.py)
+
     def test_refused_with_range(self):
         for pair, needle in (("f=0", "f=0.0"), ("bed=ternary", "unary, binary"), ("steps_per_contact=2", "[5, 1000]"),
                              ("damping_scale=500", "damping_scale")):
@@ -45,8 +49,8 @@ class Parameters(unittest.TestCase):
         self.assertAlmostEqual(dt, tc / 20)
         m = 2500 * math.pi * 0.4e-3 ** 3 / 6
         # particle-particle (m* = m/2) and particle-wall (m* = m): the shorter one
-        tc_pp = sector.contact_time(230.5, 0.0013, m / 2)
-        tc_pw = sector.contact_time(461.0, 0.0027, m)
+        tc_pp = contacts.dashpot_contact_time(230.5, 0.0013, m / 2)
+        tc_pw = contacts.dashpot_contact_time(461.0, 0.0027, m)
         self.assertAlmostEqual(tc, min(tc_pp, tc_pw))
 
     def test_consistent_contacts_reproduce_the_unary_table_and_fix_the_binary(self):
@@ -66,12 +70,12 @@ class Parameters(unittest.TestCase):
         for i in range(2):
             for j in range(2):
                 ms = m[i] * m[j] / (m[i] + m[j])
-                self.assertAlmostEqual(sector.restitution(b["kn_pp"][i][j], b["eta_pp"][i][j], ms), 0.5, places=9)
-            self.assertAlmostEqual(sector.restitution(b["kn_pw"][i], b["eta_pw"][i], m[i]), 0.5, places=9)
+                self.assertAlmostEqual(contacts.dashpot_restitution(b["kn_pp"][i][j], b["eta_pp"][i][j], ms), 0.5, places=9)
+            self.assertAlmostEqual(contacts.dashpot_restitution(b["kn_pw"][i], b["eta_pw"][i], m[i]), 0.5, places=9)
         # the printed binary table: e from 0.055 (small-small) to 0.71 (large-large)
         b = sector.bed_setup(sector.parse_params(["bed=binary"]))
-        self.assertAlmostEqual(sector.restitution(77.79, 0.0045, m[0] / 2), 0.055, delta=0.002)
-        self.assertAlmostEqual(sector.restitution(1556.0, 0.0090, m[1] / 2), 0.713, delta=0.002)
+        self.assertAlmostEqual(contacts.dashpot_restitution(77.79, 0.0045, m[0] / 2), 0.055, delta=0.002)
+        self.assertAlmostEqual(contacts.dashpot_restitution(1556.0, 0.0090, m[1] / 2), 0.713, delta=0.002)
 
     def test_mass_preserving_2d_density(self):
         b = sector.bed_setup(sector.parse_params(["bed=binary"]))
@@ -145,8 +149,8 @@ class Contacts(unittest.TestCase):
         d, rho, kn, eta = 0.4e-3, 2500.0, 230.5, 0.0013
         m = rho * math.pi * d ** 3 / 6
         rho2d = m / (math.pi * d * d / 4)
-        e_exact = sector.restitution(kn, eta, m / 2)
-        tc = sector.contact_time(kn, eta, m / 2)
+        e_exact = contacts.dashpot_restitution(kn, eta, m / 2)
+        tc = contacts.dashpot_contact_time(kn, eta, m / 2)
         from common import liggghts
         with tempfile.TemporaryDirectory() as tmp:
             out = os.path.join(tmp, "v")

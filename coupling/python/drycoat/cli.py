@@ -127,6 +127,7 @@ def _main(argv):
     force = "--force" in argv
     dry_run = "--dry-run" in argv
     runs_dir, args = runs_folder([a for a in argv if a not in ("--force", "--dry-run")])
+    os.environ["DRYCOAT_RUNS"] = runs_dir       # the checks and the stages find run folders by name there
     if not args or args[0] in ("-h", "--help"):
         print(USAGE)
         return 0
@@ -135,8 +136,11 @@ def _main(argv):
         return 0
     if args[0] == "--test":
         rc = setup_and_build()
+        sel = args[1:]
+        if not any(a.startswith(("-L", "-LE", "-R", "-E")) for a in sel):
+            sel = ["-LE", "fresh"] + sel          # the bare-machine test on its own: ./Allrun --test -L fresh
         return rc or subprocess.call(["ctest", "--test-dir", os.path.join(ROOT, "build"),
-                                      "--output-on-failure", "-j2"] + args[1:])
+                                      "--output-on-failure", "-j2"] + sel)
     if args[0] == "--setup":
         if len(args) > 1:           # refuse a bad scene line before the long install
             check_scene_line(args[1:], runs_dir)

@@ -135,6 +135,22 @@ def _zeta(pair):
     return damping(pair.kn, pair.m_star, pair.e) / (2 * math.sqrt(pair.kn * pair.m_star))
 
 
+def dashpot_contact_time(kn, eta, m_star):
+    """Duration of a linear spring-dashpot contact given its absolute damping eta (N s/m):
+    pi / sqrt(kn/m* - (eta/2m*)^2) (the sector's table 7.1 gives kn and eta, thesis ch. 7)."""
+    w2 = kn / m_star - (eta / (2 * m_star)) ** 2
+    if w2 <= 0:
+        raise ParamError("overdamped contact (eta too large for kn): no rebound; lower damping_scale")
+    return math.pi / math.sqrt(w2)
+
+
+def dashpot_restitution(kn, eta, m_star):
+    """Coefficient of restitution of the linear spring-dashpot given eta: exp(-pi z / sqrt(1 - z^2)),
+    z = eta / (2 sqrt(kn m*))."""
+    z = eta / (2 * math.sqrt(kn * m_star))
+    return math.exp(-math.pi * z / math.sqrt(1 - z * z))
+
+
 def contact_time(pair):
     """Duration of the contact force of a head-on impact (independent of the speed):
     walton-braun (pi/2) sqrt(m*/k1) (1 + e); spring-dashpot pi/w_d (touch to delta = 0)."""
@@ -285,8 +301,7 @@ def restitution(pair):
     """Separation over approach speed: e for either model, at every speed."""
     if pair.model == "walton-braun":
         return math.sqrt(pair.kn / unloading_stiffness(pair))
-    z = _zeta(pair)
-    return math.exp(-math.pi * z / math.sqrt(1 - z * z))
+    return dashpot_restitution(pair.kn, damping(pair.kn, pair.m_star, pair.e), pair.m_star)
 
 
 def unloading_stiffness(pair):

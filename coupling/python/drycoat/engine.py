@@ -28,11 +28,12 @@ class Stage:
     """One step of a scene. cmd(paths) -> argv, run in the run folder; paths maps each
     stage's name to its output folder (absolute; a reused stage's lies in another run).
     kind + identity: what the stage makes and from which parameters (the air-field cache).
+    show: its output is a table the user reads (the pitot table): printed on the console too.
     """
 
-    def __init__(self, name, out, cmd, deps=(), kind=None, identity=None):
+    def __init__(self, name, out, cmd, deps=(), kind=None, identity=None, show=False):
         self.name, self.out, self.cmd, self.deps = name, out, cmd, list(deps)
-        self.kind, self.identity = kind, identity
+        self.kind, self.identity, self.show = kind, identity, show
         self.external = None        # run folder holding this stage when it is reused
 
 
@@ -175,7 +176,7 @@ def run_scene(sc, pairs, force, runs_dir, dry_run=False):
 
 def stage_paths(sc, p, run, external):
     stages = sc.build(p)
-    paths = {st.name: os.path.join(run, st.out) for st in stages}
+    paths = {st.name: st.external[1]["out"] if st.external else os.path.join(run, st.out) for st in stages}
     if external:
         other, mrec, rec = external
         for st in stages:
@@ -272,6 +273,11 @@ def execute(sc, p, run, external, force):
         if rc != 0:
             print(f"drycoat: stage {st.name} failed; see {log}", file=sys.stderr)
             return rc
+        if st.show:
+            with open(log, errors="replace") as f:
+                for line in f:
+                    if not line.startswith(("#", "progress:")):
+                        print(f"  | {line.rstrip()}")
         if not os.path.isdir(paths[st.name]):
             print(f"drycoat: stage {st.name} wrote no {paths[st.name]}", file=sys.stderr)
             return 3
@@ -283,7 +289,7 @@ def execute(sc, p, run, external, force):
             if fn.endswith((".png", ".csv")) and "report" in dirpath:
                 print(f"  result:   {os.path.join(dirpath, fn)}")
     if "view" in paths and os.path.exists(os.path.join(paths["view"], "view.pvsm")):
-        print(f"  ParaView: paraview --state {shlex.quote(os.path.join(paths['view'], 'view.pvsm'))}")
+        print(f"  ParaView: paraview --state={shlex.quote(os.path.join(paths['view'], 'view.pvsm'))}")
     elif "view" in paths and os.path.exists(os.path.join(paths["view"], "view.py")):
         print(f"  ParaView (needs ParaView's Python): paraview --script="
               f"{shlex.quote(os.path.join(paths['view'], 'view.py'))}")

@@ -31,11 +31,12 @@ from drycoat import liggghts_run
 
 DRIVER = liggghts_run.driver_path()
 # thesis text (table 3.1 says "radius" and 3.5 g/cc): light magnesium, heavy titanium
-PARTICLE_SETS = {"light": (75e-6, 2500.0), "heavy": (400e-6, 5000.0)}
+from drycoat.constants import GRAVITY  # noqa: E402
+from drycoat.particles import PARTICLE_SETS, REDUCED_SETS  # noqa: E402
 L = (1e-4, 10.0)
 PARAMS = ParamSet("dem", [
     Param("particles", "light", "-", "particle set: light (75 um, 2500 kg/m3) or heavy (400 um, 5000 kg/m3)",
-          choices=tuple(PARTICLE_SETS)),
+          choices=REDUCED_SETS),
     Param("n", 1000, "-", "number of particles (thesis 500-1500)", (1, 200000)),
     Param("rpm", 5000.0, "rpm", "rotor speed (positive: about +z)", (100.0, 20000.0)),
     Param("t_end", 0.005, "s", "simulated time (thesis 1-2 s)", (1e-6, 100.0)),
@@ -360,9 +361,9 @@ def input_script(p, c, dt, nsteps, every, resume=None):
             lines.append(wall("w_mesh", "mesh n_meshes 2 meshes casing rotor"))
             walls.append("w_mesh")
         lines += drag + ["fix             integr all nve/sphere",
-                         f"fix             frame all frame/rotating omega constant {W:.12g} gravity 9.81 0 -1 0"]
+                         f"fix             frame all frame/rotating omega constant {W:.12g} gravity {GRAVITY:g} 0 -1 0"]
     else:
-        lines += ["fix             grav all gravity 9.81 vector 0 -1 0",
+        lines += [f"fix             grav all gravity {GRAVITY:g} vector 0 -1 0",
                   "fix             casing all mesh/surface file casing.stl type 2",
                   "fix             rotor all mesh/surface file rotor.stl type 2",
                   wall("w_mesh", "mesh n_meshes 2 meshes casing rotor"),

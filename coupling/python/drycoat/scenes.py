@@ -44,7 +44,7 @@ def cfd_stage(p, name="cfd", mesh="mesh", keep_not_converged=False):
 
 def pitot_stage(cases, name="pitot"):
     return Stage(name, "report", lambda P: [PY, script("postprocess/pitot.py"), "--out", P[name]]
-                 + [P[c] for c in cases], deps=cases)
+                 + [P[c] for c in cases], deps=cases, show=True)
 
 
 def view_stage(deps, title, case=None, mesh=None, walls=(), particles=None, wall_series=()):
@@ -63,6 +63,27 @@ def view_stage(deps, title, case=None, mesh=None, walls=(), particles=None, wall
             c += ["--particles", os.path.join(P[particles[0]], particles[1])]
         return c
     return Stage("view", "view", cmd, deps=deps)
+
+
+def air_input_stages(names, key):
+    """The air fields a DEM stage reads by run-folder name (the reduced chamber's air_field=,
+    the study's air_fields=), as declared inputs: one reused stage per field, whose record
+    digest the DEM stage depends on, so that a recomputed field redoes it (the same mechanism
+    as the full chamber's air=). names: the run folder names ("none": no air)."""
+    from drycoat.aircache import air_field_in
+    from drycoat.params import ParamError
+    runs = os.environ.get("DRYCOAT_RUNS") or os.path.join(os.path.expanduser("~"), "drycoat-runs")
+    out = []
+    for i, nm in enumerate(n for n in names.split(",") if n and n != "none"):
+        run = nm if os.path.isabs(nm) else os.path.join(runs, nm)
+        found = [(m, r) for m, r in air_field_in(run) if os.path.normpath(r["out"]) == os.path.join(run, "cfd")]
+        if not found:
+            raise ParamError(f"{key}={nm}: {run} holds no finished, converged air field in cfd/ (./Allrun air ... "
+                             f"name={nm} makes one)")
+        st = Stage(f"air-field-{i + 1}", "cfd", None, kind="cfd", identity=found[0][1].get("identity"))
+        st.external = (run, found[0][1])
+        out.append(st)
+    return out
 
 
 _REGISTRY = None

@@ -39,6 +39,8 @@ import os
 import random
 import sys
 
+from drycoat import contacts
+from drycoat.constants import GRAVITY
 from drycoat.params import Param, ParamError, ParamSet
 from drycoat import liggghts_run
 
@@ -76,7 +78,7 @@ PARAMS = ParamSet("dem", [
     Param("dumps_per_cycle", 40, "-", "particle dumps per oscillation cycle", (4, 10000)),
     Param("theta0_deg", -1.0, "deg", "oscillation amplitude (-1: the table's)", (-1.0, 89.0)),
     Param("nprocs", 1, "-", "MPI ranks of LIGGGHTS (at most the cores)", (1, CORES)),
-    Param("g", 9.81, "m/s2", "gravity", (0.0, 1000.0)),
+    Param("g", GRAVITY, "m/s2", "gravity", (0.0, 1000.0)),
     Param("v_init", 100.0, "d/s", "half range of the random start velocities, particle diameters per second",
           (0.0, 1e4)),
     Param("start", "thesis", "-", "thesis: random velocities given to the settled bed when the oscillation starts; "
@@ -171,29 +173,14 @@ def bed_setup(p):
     return b
 
 
-def contact_time(kn, eta, mstar):
-    """Duration of a linear spring-dashpot contact: pi / sqrt(kn/m* - (eta/2m*)^2)."""
-    w2 = kn / mstar - (eta / (2 * mstar)) ** 2
-    if w2 <= 0:
-        raise ParamError("overdamped contact (eta too large for kn): no rebound; lower damping_scale")
-    return math.pi / math.sqrt(w2)
-
-
-def restitution(kn, eta, mstar):
-    """Coefficient of restitution of the linear spring-dashpot: exp(-pi z / sqrt(1 - z^2)),
-    z = eta / (2 sqrt(kn m*))."""
-    z = eta / (2 * math.sqrt(kn * mstar))
-    return math.exp(-math.pi * z / math.sqrt(1 - z * z))
-
-
 def time_step(b, spc):
     tcs = []
     ts = b["types"]
     for i, ti in enumerate(ts):
         for j, tj in enumerate(ts):
             ms = ti["mass"] * tj["mass"] / (ti["mass"] + tj["mass"])
-            tcs.append(contact_time(b["kn_pp"][i][j], b["eta_pp"][i][j], ms))
-        tcs.append(contact_time(b["kn_pw"][i], b["eta_pw"][i], ti["mass"]))
+            tcs.append(contacts.dashpot_contact_time(b["kn_pp"][i][j], b["eta_pp"][i][j], ms))
+        tcs.append(contacts.dashpot_contact_time(b["kn_pw"][i], b["eta_pw"][i], ti["mass"]))
     tc = min(tcs)
     return tc / spc, tc
 
@@ -482,8 +469,8 @@ def main(argv=None):
     n_osc = 0 if a.settle_only else int(round(p["cycles"] * p["dumps_per_cycle"])) * dump_every   # ends on a dump
     theta0 = b["theta0_deg"]
     ts = b["types"]
-    e_pp = restitution(b["kn_pp"][0][0], b["eta_pp"][0][0], ts[0]["mass"] / 2)
-    e_pw = restitution(b["kn_pw"][0], b["eta_pw"][0], ts[0]["mass"])
+    e_pp = contacts.dashpot_restitution(b["kn_pp"][0][0], b["eta_pp"][0][0], ts[0]["mass"] / 2)
+    e_pw = contacts.dashpot_restitution(b["kn_pw"][0], b["eta_pw"][0], ts[0]["mass"])
     rec = {"params": p, "bed": {k: b[k] for k in ("R1", "R2", "psi_deg", "theta0_deg", "types", "kn_pp", "eta_pp",
                                                   "kn_pw", "eta_pw", "mu_pp", "mu_pw")},
            "dt": dt, "contact_time": tc, "n_settle": n_settle, "n_osc": n_osc, "dump_every": dump_every,
