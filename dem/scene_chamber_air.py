@@ -15,7 +15,7 @@ def build(p):
                    lambda P: [PY, script("postprocess/chamber_dem.py"), P["dem"], P["mesh"], "--out",
                               P["dem-report"]], deps=["dem", "mesh"])
     view = view_stage(["cfd", "mesh", "dem-report"], f"{p['n']} particles, air field {p['rpm']:g} rpm", case="cfd",
-                      mesh="mesh", particles=("dem-report", "particles.pvd"))
+                      mesh="mesh", particles=("dem-report", "particles.pvd"), rotor_series=("dem-report", "rotor.pvd"))
     return [mesh_stage(p), cfd_stage(p), Stage("dem", "dem", dem, deps=["mesh", "cfd"]), report, view]
 
 

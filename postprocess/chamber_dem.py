@@ -23,6 +23,23 @@ from drycoat.liggghts_dump import DumpError, read_dump
 from drycoat.particle_series import ParticleSeries
 
 
+def write_rotor_series(stl, omega, times, base):
+    """The rotor at each particle time: its STL (the t = 0 position, the CFD's and the DEM's
+    start) turned by omega t about +z through the origin, the way the DEM turns it (fix
+    move/mesh rotate, dem/chamber.py), as a ParaView time series (base.pvd) beside the
+    particles'."""
+    import meshio
+    m = meshio.read(stl)
+    tri = m.cells_dict["triangle"]
+    pts = np.asarray(m.points, float)
+    rotor = ParticleSeries(base)
+    for t in times:
+        c, s = math.cos(omega * t), math.sin(omega * t)
+        rotor.add_surface(t, np.column_stack([c * pts[:, 0] - s * pts[:, 1], s * pts[:, 0] + c * pts[:, 1], pts[:, 2]]),
+                          tri)
+    return rotor.close()
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("run")
@@ -61,6 +78,8 @@ def main(argv=None):
         series.add(step * dt, np.column_stack([x, y, z]), {"velocity": v, "speed": np.linalg.norm(v, axis=1),
                                                            "id": fr["id"].astype(float), "zone": zone.astype(float)})
     series.close()
+    write_rotor_series(os.path.join(a.mesh, "rotor.stl"), rec["omega_rad_per_s"], [step * dt for step, _ in frames],
+                       os.path.join(a.out, "rotor"))
     with open(os.path.join(a.out, "regions.csv"), "w", newline="") as f:
         wr = csv.DictWriter(f, fieldnames=list(rows[0]))
         wr.writeheader()
@@ -68,16 +87,16 @@ def main(argv=None):
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    t = [r["t"] for r in rows]
+    t = [1e3 * r["t"] for r in rows]            # ms: the ticks of a few-ms run stay apart
     fig, ax = plt.subplots(1, 2, figsize=(10, 4))
     for k in ("inner", "middle", "blade"):
         ax[0].plot(t, [r[k] for r in rows], label=k)
-    ax[0].set_xlabel("t (s)")
+    ax[0].set_xlabel("t (ms)")
     ax[0].set_ylabel("particles")
     ax[0].legend()
     ax[1].plot(t, [r["mean_swirl_m_per_s"] for r in rows], label="swirl")
     ax[1].plot(t, [r["mean_axial_m_per_s"] for r in rows], label="axial")
-    ax[1].set_xlabel("t (s)")
+    ax[1].set_xlabel("t (ms)")
     ax[1].set_ylabel("mean particle velocity (m/s)")
     ax[1].legend()
     fig.tight_layout()

@@ -29,6 +29,23 @@ import os
 from paraview.simple import *
 
 CFG = json.loads(r"""@CFG@""")
+# the paths in CFG are relative to this file's folder: a run folder moved or copied keeps its view
+try:
+    HERE = os.path.dirname(os.path.abspath(__file__))
+except NameError:                      # paraview --script: no __file__; run it from the view folder
+    HERE = os.getcwd()
+
+
+def here(path):
+    return path if os.path.isabs(path) else os.path.normpath(os.path.join(HERE, path))
+
+
+for key in ("case", "particles"):
+    if CFG.get(key):
+        CFG[key] = here(CFG[key])
+CFG["walls"] = [here(w) for w in CFG.get("walls", [])]
+CFG["wall_series"] = [here(w) for w in CFG.get("wall_series", [])]
+
 view = GetActiveViewOrCreate("RenderView")
 view.ViewSize = [1000, 800]
 try:
@@ -48,15 +65,25 @@ def report(name, src):
 
 times = []
 coloured = []
+moving = bool(CFG.get("particles") or CFG.get("wall_series"))   # a time axis of the particles' own
 if CFG.get("case"):
     foam = OpenFOAMReader(registrationName="air field", FileName=CFG["case"])
     foam.MeshRegions = ["internalMesh"]
     foam.CellArrays = ["U", "p", "k"]
-    times += list(foam.TimestepValues) if hasattr(foam.TimestepValues, "__len__") else [foam.TimestepValues]
+    foam_times = list(foam.TimestepValues) if hasattr(foam.TimestepValues, "__len__") else [foam.TimestepValues]
     cut = Slice(registrationName="air speed, mid-depth", Input=foam)
     cut.SliceType = "Plane"
     cut.SliceType.Origin = CFG["slice_origin"]
     cut.SliceType.Normal = CFG["normal"]
+    if moving:
+        # the steady field's "times" are solver iterations, not seconds: keep them off the time
+        # axis (it is the particles'), and show the converged iteration at every particle time
+        GetTimeKeeper().SuppressedTimeSources = [foam]
+        cut = ForceTime(registrationName="air speed, mid-depth (converged iteration)", Input=cut)
+        cut.ForcedTime = max(foam_times)
+        cut.IgnorePipelineTime = 1
+    else:
+        times += foam_times
     d = Show(cut, view)
     ColorBy(d, ("POINTS", "U", "Magnitude"))
     GetColorTransferFunction("U").ApplyPreset("Viridis (matplotlib)", True)
@@ -104,6 +131,9 @@ for k, (d, array, title) in enumerate(coloured):
     bar.ComponentTitle = ""
     bar.WindowLocation = corners[k % 2]
     bar.ScalarBarLength = 0.3
+    bar.AutomaticLabelFormat = 0          # "62.0", not "6.2e+01"
+    bar.LabelFormat = "%-#6.3g"
+    bar.RangeLabelFormat = "%-#6.3g"
     d.SetScalarBarVisibility(view, True)
 view.ResetCamera()
 cam = view.GetActiveCamera()
@@ -124,18 +154,39 @@ if shot:
     SaveScreenshot(shot, view, ImageResolution=[1000, 800])
     print(f"view: screenshot {shot}")
     # the same view as a ParaView state file, which the GUI opens without Python
-    state = os.path.join(os.path.dirname(os.path.abspath(__file__)), "view.pvsm")
+    state = os.path.join(HERE, "view.pvsm")
     SaveState(state)
+    # ParaView writes absolute file names: make those inside the run folder relative to the view
+    # folder, so that `cd RUN/view && paraview --state=view.pvsm` opens a moved or copied run
+    # folder too (a reused air field of another run keeps its absolute name)
+    with open(state) as f:
+        text = f.read()
+    files = [CFG.get("case"), CFG.get("particles")] + CFG["walls"] + CFG["wall_series"]
+    run = os.path.dirname(HERE)
+    for path in sorted({p for p in files if p and p.startswith(run + os.sep)}, key=len, reverse=True):
+        text = text.replace(f'value="{path}"', f'value="{os.path.relpath(path, HERE)}"')
+    with open(state + ".tmp", "w") as f:
+        f.write(text)
+    os.replace(state + ".tmp", state)
     print(f"view: state {state}")
 '''
 
 
 def write_view(out, case=None, walls=(), particles=None, normal=(0.0, 0.0, 1.0), view_up=(0.0, 1.0, 0.0),
                slice_origin=(0.0, 0.0, 0.0), title="", point_size=4, wall_series=()):
+    """Every path inside the run folder is stored relative to `out` (the view folder)."""
     os.makedirs(out, exist_ok=True)
-    cfg = {"case": os.path.abspath(case) if case else None, "walls": [os.path.abspath(w) for w in walls],
-           "wall_series": [os.path.abspath(w) for w in wall_series],
-           "particles": os.path.abspath(particles) if particles else None, "normal": list(normal),
+
+    run = os.path.dirname(os.path.abspath(out))
+
+    def rel(path):
+        """Inside the run folder: relative to the view folder (the folder may move); outside
+        (an air field reused from another run): absolute."""
+        path = os.path.abspath(path)
+        return os.path.relpath(path, os.path.abspath(out)) if path.startswith(run + os.sep) else path
+    cfg = {"case": rel(case) if case else None, "walls": [rel(w) for w in walls],
+           "wall_series": [rel(w) for w in wall_series],
+           "particles": rel(particles) if particles else None, "normal": list(normal),
            "view_up": list(view_up), "slice_origin": list(slice_origin), "title": title, "point_size": point_size}
     path = os.path.join(out, "view.py")
     with open(path, "w") as f:
@@ -151,14 +202,21 @@ def main(argv=None):
     ap.add_argument("--walls", nargs="*", default=[], help="static walls (STL)")
     ap.add_argument("--wall-series", nargs="*", default=[], help="moving walls (.pvd series)")
     ap.add_argument("--particles", help="a .pvd particle series")
+    ap.add_argument("--rotor-series", help="the rotor turning with the particle time (.pvd, a lab-frame DEM's "
+                    "report): shown instead of the mesh's rotor.stl at t = 0")
     ap.add_argument("--title", default="")
     ap.add_argument("--render", action="store_true", help="also render view.png (pvbatch under Xvfb)")
     a = ap.parse_args(argv)
     walls = list(a.walls)
     origin, point_size = (0.0, 0.0, 0.0), 6
     if a.mesh:
-        walls += [os.path.join(a.mesh, "rotor.stl"), os.path.join(a.mesh, "chamber.stl")]
-        geo = json.load(open(os.path.join(a.mesh, "geometry.json")))
+        if a.rotor_series:        # a lab-frame DEM run: the rotor turns with the particle time
+            walls += [os.path.join(a.mesh, "chamber.stl")]
+            a.wall_series = list(a.wall_series) + [a.rotor_series]
+        else:
+            walls += [os.path.join(a.mesh, "rotor.stl"), os.path.join(a.mesh, "chamber.stl")]
+        with open(os.path.join(a.mesh, "geometry.json")) as f:
+            geo = json.load(f)
         origin = (0.0, 0.0, 0.5 * geo["regions"]["chamber_depth"])
         point_size = 3
     for f in walls + a.wall_series + ([a.particles] if a.particles else []):
@@ -184,7 +242,7 @@ def main(argv=None):
             if line.startswith("view:"):
                 print(line)
         if rc == 0:
-            print(f"paraview_view: open with  paraview --state={os.path.join(a.out, 'view.pvsm')}")
+            print(f"paraview_view: open with  cd {os.path.abspath(a.out)} && paraview --state=view.pvsm")
         if rc != 0:
             print(f"paraview_view: rendering view.png failed (exit {rc}); the view itself is written:\n"
                   + "\n".join(out.splitlines()[:5]), file=sys.stderr)

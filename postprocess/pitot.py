@@ -206,26 +206,70 @@ def fit_through_origin(x, y):
 
 
 def plot(results, path):
+    """Each reference quantity: the computed speed (filled: inside the thesis' band, cross:
+    outside) on the band scaled with the tip speed (grey)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    labels = [f"{r['quantity']}\n{r['location']}" for r in results[0]["rows"]]
-    fig, ax = plt.subplots(figsize=(10, 5))
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+    labels = [short_name(r) for r in results[0]["rows"]]
+    fig, ax = plt.subplots(figsize=(9, 5))
     w = 0.8 / len(results)
     for j, res in enumerate(results):
         for i, row in enumerate(res["rows"]):
             x = i + (j - (len(results) - 1) / 2) * w
             ax.add_patch(matplotlib.patches.Rectangle((x - w / 2, row["low"]), w, row["high"] - row["low"],
                                                       color="0.85", zorder=0))
-            ax.plot(x, row["computed"], "o" if row["pass"] else "x", color=f"C{j}", ms=8,
-                    label=f"{res['rpm']:g} rpm" if i == 0 else None)
+            ax.plot(x, row["computed"], "o" if row["pass"] else "x", color=f"C{j}", ms=9, mew=2)
     ax.set_xticks(range(len(labels)))
-    ax.set_xticklabels(labels, fontsize=7)
-    ax.set_ylabel("air speed (m/s)")
-    ax.set_title("drycoat air field vs thesis (grey: reference band, scaled with the tip speed)")
-    ax.legend()
+    ax.set_xticklabels(labels, fontsize=11)
+    ax.set_ylabel("air speed (m/s)", fontsize=11)
+    ax.set_title("drycoat's air field against the thesis' pitot statements", fontsize=12)
+    handles = [Line2D([], [], color=f"C{j}", marker="o", ls="", ms=8, label=f"{res['rpm']:g} rpm")
+               for j, res in enumerate(results)]
+    handles += [Patch(color="0.85", label="thesis band (scaled with the tip speed)"),
+                Line2D([], [], color="k", marker="o", ls="", label="inside the band"),
+                Line2D([], [], color="k", marker="x", ls="", mew=2, label="outside the band")]
+    ax.legend(handles=handles, fontsize=10)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_convergence(results, path):
+    """Per air field: the initial residual of each equation against the iteration (over
+    restarts, caserunner.read_logs) and the probe speeds against the iteration: what
+    Debian's OpenFOAM leaves out (no foamLog, no foamMonitor)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from drycoat import caserunner
+    fig, axs = plt.subplots(len(results), 2, figsize=(11, 3.6 * len(results)), squeeze=False)
+    for (ax_r, ax_p), res in zip(axs, results):
+        res_hist, _ = caserunner.parse_residuals(caserunner.read_logs(res["case"], "simpleFoam"))
+        for k, (field, hist) in enumerate(sorted(res_hist.items())):
+            ax_r.semilogy(range(1, len(hist) + 1), hist, color=f"C{k}", label=field)
+        ax_r.set_xlabel("iteration")
+        ax_r.set_ylabel("initial residual")
+        ax_r.set_title(f"{res['rpm']:g} rpm: residuals ({res['status']}, {res['iterations']} it)", fontsize=10)
+        ax_r.legend(fontsize=8, ncol=3)
+        try:
+            its, U = caserunner.read_probes(res["case"])
+        except (OSError, ValueError):
+            its, U = [], []
+        names = list(((case_regions(res["case"]) or {}).get("probes") or {}).keys())
+        if U:
+            for i in range(len(U[0])):
+                ax_p.plot(its, [mag(row[i]) for row in U], color=f"C{i}", lw=1,
+                          label=names[i].replace("_", " ") if len(names) == len(U[0]) else f"probe {i + 1}")
+        ax_p.set_xlabel("iteration")
+        ax_p.set_ylabel("probe |U| (m/s)")
+        ax_p.set_title(f"{res['rpm']:g} rpm: probe speeds", fontsize=10)
+        if U:
+            ax_p.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
     plt.close(fig)
 
 
@@ -255,22 +299,57 @@ def read_line(case, name):
     return dist, speed
 
 
+def case_regions(case):
+    """The regions the mesh stage recorded for the case (drycoat-case.json), or None."""
+    try:
+        with open(os.path.join(case, "drycoat-case.json")) as f:
+            return json.load(f)["regions"]
+    except (OSError, ValueError, KeyError):
+        return None
+
+
+CUT_WHERE = {"radial_mid_depth": "mid depth, between two blades", "radial_front": "in front of the hub (front gap)"}
+
+
 def plot_profiles(results, path):
-    """|U| along the radial cuts (mid depth between blades; in front of the hub), scaled
-    by the tip speed so that rpm can be compared (the thesis: profiles barely change)."""
+    """|U| along the radial cuts against the radius r (mid depth between blades; in front of
+    the hub), with the hub and blade-tip radii marked and the thesis' blade-region band of
+    each rpm (ch. 8: 30-50 m/s at 5000 rpm, scaled with the tip speed)."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    fig, axs = plt.subplots(1, 2, figsize=(10, 4))
+    fig, axs = plt.subplots(1, 2, figsize=(11, 4.5))
     for ax, name in zip(axs, ("radial_mid_depth", "radial_front")):
+        marked = False
         for j, res in enumerate(results):
             line = read_line(res["case"], name)
-            if line:
-                ax.plot(line[0], line[1], color=f"C{j}", label=f"{res['rpm']:g} rpm")
-        ax.set_xlabel("distance along the cut (m)")
-        ax.set_ylabel("|U| (m/s)")
-        ax.set_title(name.replace("_", " "))
-        ax.legend(fontsize=7)
+            reg = case_regions(res["case"])
+            if not line:
+                continue
+            x, label = line[0], "distance along the cut (m)"
+            cut = (reg or {}).get("radial_cuts", {}).get(name)
+            if cut:
+                (a, b) = cut
+                L = math.dist(a, b) or 1.0
+                x = [math.hypot(a[0] + s * (b[0] - a[0]) / L, a[1] + s * (b[1] - a[1]) / L) for s in line[0]]
+                label = "radius r (m)"
+            ax.plot(x, line[1], color=f"C{j}", label=f"{res['rpm']:g} rpm")
+            band = [r for r in res["rows"] if r["quantity"] == "air_speed"]
+            if band:
+                ax.axhspan(band[0]["low"], band[0]["high"], color=f"C{j}", alpha=0.12,
+                           label=f"thesis blade region, {res['rpm']:g} rpm")
+            if reg and not marked and cut:
+                for key, txt in (("hub_radius", "hub"), ("tip_radius", "blade tip"),
+                                 ("casing_radius", "casing")):
+                    if key in reg:
+                        ax.axvline(reg[key], color="0.5", ls=":", lw=1)
+                        ax.text(reg[key], ax.get_ylim()[1] * 0.98, txt, rotation=90, va="top", ha="right",
+                                fontsize=8, color="0.3")
+                marked = True
+            ax.set_xlabel(label, fontsize=10)
+        ax.set_ylabel("|U| (m/s)", fontsize=10)
+        ax.set_title(f"{name.replace('_', ' ')}: {CUT_WHERE.get(name, '')}", fontsize=10)
+        ax.legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -316,6 +395,7 @@ def main(argv=None):
         for res in results) + f" -- {n_pass} of {n_all} reference bands met")
     plot(results, os.path.join(a.out, "pitot.png"))
     plot_profiles(results, os.path.join(a.out, "radial_profiles.png"))
+    plot_convergence(results, os.path.join(a.out, "convergence.png"))
     if len({r["rpm"] for r in results}) > 1:      # a speed sweep, not a mesh study
         scaling(results, a.out)
     return 0 if ok else 4

@@ -42,7 +42,7 @@ class SectorView(unittest.TestCase):
                                capture_output=True, text=True, timeout=900)
             self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
             run = os.path.join(d, "v")
-            self.assertIn(f"ParaView: paraview --state={run}/view/view.pvsm", r.stdout)
+            self.assertIn(f"ParaView: cd {run}/view && paraview --state=view.pvsm", r.stdout)
             self.assertTrue(os.path.getsize(os.path.join(run, "view", "view.png")) > 10000)
             png = os.path.join(d, "again.png")
             rc, out = render_view.render(os.path.join(run, "view", "view.py"), png)
@@ -55,11 +55,16 @@ class SectorView(unittest.TestCase):
             print(f"\nsector view: {100 * differs:.1f} % of the pixels drawn, {warm} particle-coloured pixels; {lines}")
             self.assertGreater(differs, 0.005)      # not blank
             self.assertGreater(warm, 5 * n)          # the discs, in their colour map (several pixels each)
-            # the state file the README tells users to open loads and shows the same objects
-            loader = os.path.join(d, "load_state.py")
+            # the state file the README tells users to open loads and shows the same objects, also
+            # from a copy of the run folder whose original is gone (its paths are relative)
+            import shutil
+            moved = os.path.join(d, "moved")
+            shutil.copytree(run, moved)
+            shutil.rmtree(run)
+            loader = os.path.join(moved, "view", "load_state.py")     # pvbatch runs in the view folder
             open(loader, "w").write(
                 "import os\nfrom paraview.simple import *\n"
-                f"LoadState({os.path.join(run, 'view', 'view.pvsm')!r})\n"
+                "LoadState('view.pvsm')\n"
                 "v = GetActiveViewOrCreate('RenderView')\nv.ViewSize = [1000, 800]\n"
                 "print('state sources:', len(GetSources()))\n"
                 "SaveScreenshot(os.environ['DRYCOAT_SCREENSHOT'], v, ImageResolution=[1000, 800])\n")

@@ -351,7 +351,7 @@ def monitor_steady(app, max_iter, probe_names=None, case=None):
         rs = ", ".join(f"{k} {v[-1]:.2e}" for k, v in res.items() if v)
         done = it - state["first_it"]
         rate = done / max(time.time() - t0, 1e-9)
-        left = (max_iter - it) / rate if rate > 0 else float("nan")
+        left = f"at most {(max_iter - it) / rate:.0f} s left" if rate > 0 else "time left not known yet"
         drift = ""
         if case:
             try:
@@ -365,7 +365,7 @@ def monitor_steady(app, max_iter, probe_names=None, case=None):
             except (OSError, ValueError, IndexError):
                 pass
         progress(f"{app}: iteration {it:g} of {max_iter}, initial residuals {rs}{drift}; "
-                 f"{rate:.2f} it/s, at most {left:.0f} s left")
+                 + (f"{rate:.2f} it/s, " if rate > 0 else "") + left)
     return mon
 
 

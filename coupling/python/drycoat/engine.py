@@ -289,7 +289,7 @@ def execute(sc, p, run, external, force):
             if fn.endswith((".png", ".csv")) and "report" in dirpath:
                 print(f"  result:   {os.path.join(dirpath, fn)}")
     if "view" in paths and os.path.exists(os.path.join(paths["view"], "view.pvsm")):
-        print(f"  ParaView: paraview --state={shlex.quote(os.path.join(paths['view'], 'view.pvsm'))}")
+        print(f"  ParaView: cd {shlex.quote(paths['view'])} && paraview --state=view.pvsm")
     elif "view" in paths and os.path.exists(os.path.join(paths["view"], "view.py")):
         print(f"  ParaView (needs ParaView's Python): paraview --script="
               f"{shlex.quote(os.path.join(paths['view'], 'view.py'))}")

@@ -74,7 +74,7 @@ def run(cmd, cwd, segments, n_particles, dt, label="liggghts", log="log.liggghts
     t0 = time.time()
     with open(out_path, "w") as out:
         proc = subprocess.Popen(cmd, cwd=cwd, stdout=out, stderr=subprocess.STDOUT, env=env)
-        prev = (t0, 0)
+        first = None          # (time, step) of the first step seen: the rate is the mean since then
         while True:
             try:
                 rc = proc.wait(timeout=PROGRESS_EVERY_S)
@@ -89,11 +89,15 @@ def run(cmd, cwd, segments, n_particles, dt, label="liggghts", log="log.liggghts
                 k = min(runs, len(segments)) - 1
                 done = sum(segments[:k]) + step if reset_each_run else step
                 now = time.time()
-                rate = (done - prev[1]) * n_particles / max(now - prev[0], 1e-9)
-                prev = (now, done)
-                left = (total - done) * n_particles / rate if rate > 0 else float("nan")
+                if first is None:
+                    first = (now, done)
+                # LIGGGHTS writes its thermo lines in bursts: a 10-s window's rate swings 2x; the mean
+                # since the first step seen does not, and neither does the time left from it
+                rate = (done - first[1]) * n_particles / (now - first[0]) if now > first[0] else 0.0
+                left = f"about {(total - done) * n_particles / rate:.0f} s left" if rate > 0 else \
+                    "time left not known yet"
                 print(f"progress: {label}: step {done} of {total} (t = {done * dt:.4g} s simulated), "
-                      f"{rate:.3g} particle-steps/s, about {left:.0f} s left", flush=True)
+                      + (f"{rate:.3g} particle-steps/s, " if rate > 0 else "") + left, flush=True)
     wall = time.time() - t0
     text = open(out_path, errors="replace").read()
     return rc, wall, text

@@ -47,8 +47,10 @@ def pitot_stage(cases, name="pitot"):
                  + [P[c] for c in cases], deps=cases, show=True)
 
 
-def view_stage(deps, title, case=None, mesh=None, walls=(), particles=None, wall_series=()):
-    """The ParaView view of the run (view/view.py, and view/view.png when pvbatch is there)."""
+def view_stage(deps, title, case=None, mesh=None, walls=(), particles=None, wall_series=(), rotor_series=None):
+    """The ParaView view of the run (view/view.py, and view/view.png when pvbatch is there).
+    rotor_series: (stage, .pvd) of a lab-frame DEM run's rotor turning with the particle time,
+    shown instead of the mesh's rotor at t = 0."""
     def cmd(P):
         c = [PY, script("postprocess/paraview_view.py"), "--out", P["view"], "--render", "--title", title]
         if case:
@@ -61,6 +63,8 @@ def view_stage(deps, title, case=None, mesh=None, walls=(), particles=None, wall
             c += ["--wall-series"] + [os.path.join(P[s], f) for s, f in wall_series]
         if particles:
             c += ["--particles", os.path.join(P[particles[0]], particles[1])]
+        if rotor_series:
+            c += ["--rotor-series", os.path.join(P[rotor_series[0]], rotor_series[1])]
         return c
     return Stage("view", "view", cmd, deps=deps)
 
