@@ -19,12 +19,12 @@ import math
 import os
 import sys
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 from drycoat.params import Param, ParamError, ParamSet
 from drycoat import contacts
 from drycoat.constants import GRAVITY
 from drycoat.particles import PARTICLE_SETS
 from drycoat import liggghts_run
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 DRIVER = liggghts_run.driver_path()
 CORES = os.cpu_count() or 1
@@ -226,13 +226,15 @@ def input_script(p, box, skin, rotor_period, case, rotor_stl, chamber_stl, nstep
                  "create_box      2 box\n")
         atoms = ("# particles start at rest in the start zone (create_atoms lines of dem/chamber.py): the\n"
                  "# same start on any number of MPI ranks, unlike insert/pack\n"
-                 f"include         atoms.in\nset             group all diameter {p['d_p']:.9g} density {p['rho_p']:.9g}\n")
+                 "include         atoms.in\n"
+                 f"set             group all diameter {p['d_p']:.9g} density {p['rho_p']:.9g}\n")
     c = contact_params(p)
     contact_lines = "\n".join(contacts.input_lines(c, [(p["d_p"], p["rho_p"])]))
     wall_line = contacts.wall_fix(c, "walls", "mesh n_meshes 2 meshes rotor chamber")
     wall_pair = contacts.wall_pair(c, (p["d_p"], p["rho_p"]))
     watch = ("# the fastest particle, and the particle-steps faster than the speed whose head-on wall\n"
-             "# impact overlaps d/2, relative to the still walls and to the rotor (coupling/liggghts/fix_speed_max.md)\n"
+             "# impact overlaps d/2, relative to the still walls and to the rotor "
+             "(coupling/liggghts/fix_speed_max.md)\n"
              + contacts.speed_watch_line(wall_pair, p["d_p"], 2 * math.pi / rotor_period,
                                          rotor_radius + p["d_p"] if rotor_radius else None))
     drag = ""
@@ -242,7 +244,8 @@ def input_script(p, box, skin, rotor_period, case, rotor_stl, chamber_stl, nstep
         drag = (f"# one-way air drag from the field (rho, mu and omega read from the case)\n"
                 f"fix             drag all air/drag field {case} interpolation {p['interpolation']} "
                 f"frame {p['frame']}{extra}\n")
-        thermo = "thermo_style    custom step time atoms f_drag[1] f_drag[2] f_drag[3] f_drag[4] f_fast[1] f_fast[5] cpu"
+        thermo = ("thermo_style    custom step time atoms f_drag[1] f_drag[2] f_drag[3] f_drag[4] "
+                  "f_fast[1] f_fast[5] cpu")
     return f"""# drycoat: particles in the hybridizer chamber (written by dem/chamber.py)
 atom_style      granular
 atom_modify     map array sort 0 0
@@ -399,7 +402,8 @@ def main(argv=None):
         print(f"chamber: {e}", file=sys.stderr)
         return 2
     except KeyError as e:
-        print(f"chamber: {os.path.join(a.mesh, 'geometry.json')}: no {e} (not written by this drycoat's mesh stage: rerun with air=new)",
+        print(f"chamber: {os.path.join(a.mesh, 'geometry.json')}: no {e} (not written by this drycoat's mesh stage: "
+              "rerun with air=new)",
               file=sys.stderr)
         return 2
     nsteps = max(1, int(round(p["t_end"] / dt)))
@@ -420,14 +424,18 @@ def main(argv=None):
     out = open(os.path.join(a.out, "log.liggghts.run"), errors="replace").read()
     loops = liggghts_run.loop_times(out)
     fast = contacts.fastest_particle(out, c, wall_pair, p["d_p"], tip)
-    rec = {"params": p, "kn_given": kn_given, "fastest": fast, "rpm": air["rpm"], "steps_in_last_run": nsteps - (restarted or 0), "omega_rad_per_s": air["omega"], "rho_g": air["rho"], "mu_g": air["mu"],
+    rec = {"params": p, "kn_given": kn_given, "fastest": fast, "rpm": air["rpm"],
+           "steps_in_last_run": nsteps - (restarted or 0), "omega_rad_per_s": air["omega"], "rho_g": air["rho"],
+           "mu_g": air["mu"],
            "tip_speed_m_per_s": tip, "dt": dt, "tip_overlap_d": tip_overlap,
-           "rebound_speed_m_per_s": v_reb, "rebound_overlap_d": ov_reb, "nsteps": nsteps, "wall_s": wall, "loop_s": loops, "exit_code": r_code,
+           "rebound_speed_m_per_s": v_reb, "rebound_overlap_d": ov_reb, "nsteps": nsteps, "wall_s": wall,
+           "loop_s": loops, "exit_code": r_code,
            "geometry_id": geo["geometry_id"], "radial_zones": zones,
            "radial_zones_thirds": reg["radial_zones"], "restarted_from_step": restarted}
     json.dump(rec, open(os.path.join(a.out, "chamber.json"), "w"), indent=1)
     if r_code != 0:
-        print("chamber: " + liggghts_run.failure_message(r_code, out, contacts.lost_particle_message(out, kn_reb, c["kn"]),
+        print("chamber: " + liggghts_run.failure_message(r_code, out,
+                                                         contacts.lost_particle_message(out, kn_reb, c["kn"]),
                                                          os.path.join(a.out, "log.liggghts.run")), file=sys.stderr)
         return 3
     if contacts.fastest_warning(fast):

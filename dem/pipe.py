@@ -37,8 +37,6 @@ import os
 import random
 import sys
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(HERE)
 from drycoat.params import Param, ParamError, ParamSet
 from drycoat import contacts
 from drycoat import liggghts_run
@@ -46,6 +44,8 @@ from drycoat import reduced_chamber
 from drycoat.constants import GRAVITY
 from drycoat.particles import PARTICLE_SETS, REDUCED_SETS
 from drycoat.reduced_chamber import CONTACT_DUMPS, cylinder_strip
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
 
 DRIVER = liggghts_run.driver_path()
 PARAMS = ParamSet("pipe-dem", [
@@ -170,7 +170,8 @@ def write_data(path, p, pts, v, box):
     d, rho = PARTICLE_SETS[p["particles"]]
     with open(path, "w") as f:
         f.write(f"drycoat pipe start ({p['pipe']})\n\n{len(pts)} atoms\n2 atom types\n\n"
-                f"{box[0]:.9g} {box[1]:.9g} xlo xhi\n{box[2]:.9g} {box[3]:.9g} ylo yhi\n{box[4]:.9g} {box[5]:.9g} zlo zhi"
+                f"{box[0]:.9g} {box[1]:.9g} xlo xhi\n{box[2]:.9g} {box[3]:.9g} ylo yhi\n"
+                f"{box[4]:.9g} {box[5]:.9g} zlo zhi"
                 "\n\nAtoms\n\n")
         for i, (x, y, z) in enumerate(pts, 1):
             f.write(f"{i} 1 {d:.9g} {rho:.9g} {x:.15g} {y:.15g} {z:.15g}\n")
@@ -230,8 +231,9 @@ def parse_summaries(log):
     out = {}
     for line in log.splitlines():
         if line.startswith("fix pipe/loop summary:"):
-            m = re.search(r"\((-?[\d.]+) since the fix was defined\); ([\d.]+) whole transits, mean ([\d.eE+-]+) s, min "
-                          r"([\d.eE+-]+) s, max ([\d.eE+-]+) s; ([\d.]+) places moved on off a particle; ([\d.]+) back", line)
+            m = re.search(r"\((-?[\d.]+) since the fix was defined\); ([\d.]+) whole transits, "
+                          r"mean ([\d.eE+-]+) s, min ([\d.eE+-]+) s, max ([\d.eE+-]+) s; "
+                          r"([\d.]+) places moved on off a particle; ([\d.]+) back", line)
             if m:
                 out.update(passes=int(float(m.group(1))), transits=int(float(m.group(2))),
                            transit_mean_s=float(m.group(3)), transit_min_s=float(m.group(4)),

@@ -12,5 +12,6 @@ from scene_chamber_air import CHECKS, PARAM_SETS, build
 SCENE = Scene("original-size", "the full chamber with the pipe, 1 mm particles, air drag, the rotor turning (thesis "
               "5.2's original-size DEM); DEM walls tessellated for the DEM from the same Gmsh model", PARAM_SETS,
               build, CHECKS, reuses_air=True,
-              defaults={"d_p": PARTICLE_SETS["original"][0], "rho_p": PARTICLE_SETS["original"][1], "n": 1000, "walls": "dem", "kn": 2e5, "kn_rule": "tunnel", "t_end": 0.05,
+              defaults={"d_p": PARTICLE_SETS["original"][0], "rho_p": PARTICLE_SETS["original"][1], "n": 1000,
+                        "walls": "dem", "kn": 2e5, "kn_rule": "tunnel", "t_end": 0.05,
                         "start": "chamber"})

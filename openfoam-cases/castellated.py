@@ -76,7 +76,7 @@ addLayersControls {{ relativeSizes true; layers {{}} expansionRatio 1.0; finalLa
 meshQualityControls {{ maxNonOrtho 65; maxBoundarySkewness 20; maxInternalSkewness 4; maxConcave 80; minVol 1e-13;
     minTetQuality 1e-15; minArea -1; minTwist 0.02; minDeterminant 0.001; minFaceWeight 0.05; minVolRatio 0.01;
     minTriangleTwist -1; nSmoothScale 4; errorReduction 0.75; }}
-mergeTolerance 1e-6;""")
+mergeTolerance 1e-6;""")  # noqa: E501  (an OpenFOAM dictionary: wrapping would change it)
     if not os.path.exists(os.path.join(case, "system/controlDict")):
         write(case, "system/controlDict", "dictionary", "application snappyHexMesh; startFrom startTime; startTime 0; "
               "stopAt endTime; endTime 1; deltaT 1; writeControl timeStep; writeInterval 1; writeFormat ascii; "

@@ -18,7 +18,8 @@ each run for a few dozen time steps, the largest Courant number per step recorde
 Measured here (2026-12-17, the project's VM; the largest Courant numbers as the logs print
 them, one line per step after the solver's initial one): 1 stable (0, 0, 0.107, 0.057,
 0.054), 2 diverges (0, 0, 0.128, 6.6e6, 5.2e22, then a floating-point exception), 3 stable
-(2.1e-6 ... 1e-5), 4 diverges (7.8e-5, 1.99, 1.3e9, 1.1e19), 5 stable (0, 2.5e-6 ... 1e-5). Also measured by hand with the same dictionaries (drycoat's coarse hybridizer mesh,
+(2.1e-6 ... 1e-5), 4 diverges (7.8e-5, 1.99, 1.3e9, 1.1e19), 5 stable (0, 2.5e-6 ... 1e-5).
+Also measured by hand with the same dictionaries (drycoat's coarse hybridizer mesh,
 56 544 tets; a gmsh tet box; its polyDualMesh; extruded-triangle prisms): driftFluxFoam
 diverges on every non-orthogonal mesh within 1-9 steps -- pure carrier or sludge/water,
 g = 0 or not, MRF on or off, laminar or k-epsilon, fixedFluxPressure or zeroGradient
@@ -35,7 +36,8 @@ corrected and none). So the divergence is not the air/particle density ratio, no
 MRF zone, nor the closed loop, nor the blades: it is these p_rgh solvers (interFoam and
 driftFluxFoam reconstruct the cell velocity from the face fluxes, pimpleFoam does not)
 on meshes whose cells are widely non-orthogonal or skewed, in this build; case 6, whose
-cells are orthogonal but at its refinement interfaces (25.5 deg at most, 8.5 mean), runs. We cannot rebuild the solvers (no
+cells are orthogonal but at its refinement interfaces (25.5 deg at most, 8.5 mean), runs.
+We cannot rebuild the solvers (no
 headers ship). Route: a castellated (Cartesian, staircase) hex mesh of the chamber (case 6), or
 another shipped solver (docs: openfoam-cases/MIXTURE.md).
 
@@ -205,7 +207,8 @@ runTimeModifiable no; adjustTimeStep no; maxCo 1; maxAlphaCo 1; maxDeltaT 1;""")
           "tolerance 1e-6; relTol 0; } }\n" + pimple)
     else:
         drift_flux_fields(w, alpha=0.0, g_y=0.0, v0_y=0.0)
-        w("system/fvSchemes", "dictionary", lap + """divSchemes { default none; div(rhoPhi,U) Gauss linearUpwind grad(U);
+        w("system/fvSchemes", "dictionary",
+          lap + """divSchemes { default none; div(rhoPhi,U) Gauss linearUpwind grad(U);
 div(tauDm) Gauss linear; "div\\(phi,alpha.*\\)" Gauss vanLeer; "div\\(phirb,alpha.*\\)" Gauss linear;
 div(((rho*nuEff)*dev2(T(grad(U))))) Gauss linear; }""")
         w("system/fvSolution", "dictionary", """solvers {
@@ -233,7 +236,8 @@ def castellated_chamber(out, mesh_dir, steps):
     w = lambda rel, cls, body: open(os.path.join(case, rel), "w").write(  # noqa: E731
         HEADER.format(cls=cls, obj=os.path.basename(rel)) + body + "\n")
     tau = 2330 * (20e-6) ** 2 / (18 * 1.8e-5)        # Stokes relaxation time of a 20 um silicon particle
-    w("system/controlDict", "dictionary", f"""application driftFluxFoam; startFrom startTime; startTime 0; stopAt endTime;
+    w("system/controlDict", "dictionary",
+      f"""application driftFluxFoam; startFrom startTime; startTime 0; stopAt endTime;
 endTime {steps * 2e-5:g}; deltaT 2e-5; writeControl timeStep; writeInterval 100000; purgeWrite 0;
 writeFormat ascii; writePrecision 6; writeCompression off; timeFormat general; timePrecision 6;
 runTimeModifiable no; adjustTimeStep no; maxCo 1; maxDeltaT 1;""")

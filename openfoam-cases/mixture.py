@@ -105,7 +105,8 @@ def fill_template(case, p, geo, t_start, t_name=None):
         "NU": f"{p['nu_air']:.9g}", "RHO": f"{p['rho_air']:.9g}", "V0_Y": f"{-(1 - p['alpha']) * tau_p(p) * g:.9g}",
         "TAU_P": f"{tau_p(p):.6g}", "D_P": f"{p['d_p']:.6g}", "NPROCS": str(p["nprocs"]),
         "PREF_POINT": "(%.6g %.6g %.6g)" % tuple(geo["regions"]["probes"]["chamber_centre"]),
-        "T_START": t_name or f"{t_start:.9g}", "T_END": f"{p['t_end']:.9g}", "T_AVG_START": f"{p['t_end'] - p['t_avg']:.9g}",
+        "T_START": t_name or f"{t_start:.9g}", "T_END": f"{p['t_end']:.9g}",
+        "T_AVG_START": f"{p['t_end'] - p['t_avg']:.9g}",
         "DT_INIT": f"{0.1 * p['max_co'] * h_min / tip:.6g}", "DT_MAX": f"{10 * p['max_co'] * h_min / tip:.6g}",
         "MAX_CO": f"{p['max_co']:g}", "WRITE_DT": f"{p['write_dt']:.9g}",
         "PROBES": "\n".join(f"            ({x:.6g} {y:.6g} {z:.6g})  // {n}"
@@ -149,7 +150,8 @@ def same_case(case, p, geo, init, cm):
 
 
 def write_case_record(case, p, geo, mesh_dir, cmesh, init, t_start):
-    rec = {"geometry_id": geo["geometry_id"], "geometry": geo["params"], "scaled": geo["scaled"], "mixture": p, "mesh_dir": os.path.abspath(mesh_dir),
+    rec = {"geometry_id": geo["geometry_id"], "geometry": geo["params"], "scaled": geo["scaled"], "mixture": p,
+           "mesh_dir": os.path.abspath(mesh_dir),
            "castellated": json.load(open(os.path.join(cmesh, "castellated.json"))), "init": init,
            "t_start": t_start, "omega_rad_per_s": airflow.omega(p["rpm"]),
            "tip_speed_m_per_s": airflow.omega(p["rpm"]) * geo["scaled"]["blade_tip_radius"], "tau_p_s": tau_p(p),
@@ -161,7 +163,8 @@ def write_case_record(case, p, geo, mesh_dir, cmesh, init, t_start):
 # reading what the solver wrote
 # ----------------------------------------------------------------------------------
 STEP_RE = re.compile(r"(?m)^Courant Number mean: (\S+) max: (\S+)\s*\n(?:deltaT = \S+\s*\n)?Time = (\S+)")
-ALPHA_RE = re.compile(r"Phase-1 volume fraction = (\S+)\s+Min\(alpha\.particles\) = (\S+)\s+Max\(alpha\.particles\) = (\S+)")
+ALPHA_RE = re.compile(r"Phase-1 volume fraction = (\S+)\s+Min\(alpha\.particles\) = (\S+)\s+"
+                      r"Max\(alpha\.particles\) = (\S+)")
 
 
 def parse_log(text):

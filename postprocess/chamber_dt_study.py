@@ -18,12 +18,12 @@ import json
 import os
 import sys
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(HERE)
 from drycoat import concurrent_runs
 from drycoat import contacts
 from drycoat import reduced_chamber
 from drycoat.params import Param, ParamError, ParamSet
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
 
 CORES = os.cpu_count() or 1
 PARAMS = ParamSet("dt-study", [
@@ -87,7 +87,7 @@ def main(argv=None):
         if not out:
             continue
         if codes[out] != 0:
-            why = [l.strip() for l in open(out + ".log", errors="replace") if "failed" in l or "ERROR" in l][-1:]
+            why = [ln.strip() for ln in open(out + ".log", errors="replace") if "failed" in ln or "ERROR" in ln][-1:]
             row["status"] = f"stopped (exit {codes[out]}): " + (why[0] if why else f"see {out}.log")
             continue
         import chamber_zones  # numpy: imported where used, so that the scene loads before setup

@@ -48,12 +48,12 @@ import os
 import re
 import sys
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(HERE)
 from drycoat import concurrent_runs
 from drycoat import contacts
 from drycoat import reduced_chamber
 from drycoat.params import Param, ParamError, ParamSet
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
 
 CORES = os.cpu_count() or 1
 N_RANGE = reduced_chamber.PARAMS.params["n"].range
@@ -233,14 +233,16 @@ def analyse_run(out):
             "blade_region_share_end": s["blade_region_share_last"],
             "outer_zone_share_end": dens[-1] / sum(dens) if sum(dens) > 0 else 0.0,
             "reentries_per_s": s.get("reentries", 0) / T if T > 0 else None,
-            "mean_normal_force_N": s.get("mean_normal_force_N"), "mean_tangential_force_N": s.get("mean_tangential_force_N"),
+            "mean_normal_force_N": s.get("mean_normal_force_N"),
+            "mean_tangential_force_N": s.get("mean_tangential_force_N"),
             "max_overlap_pw_d": s.get("max_overlap_pw_d"), "rebound_overlap_d": rec.get("rebound_overlap_over_d"),
             "outside_field_pct": air_outside_pct(rec),
             "tip_overlap_d": rec.get("tip_speed_overlap_over_d"),
             "particle_steps_per_s": s["particle_steps_per_s"], "wall_s": rec.get("wall_s"), "lost": s["lost"]}
 
 
-COLUMNS = [("n", "{:d}", "n"), ("rpm", "{:g}", "rpm"), ("air", "{}", "air"), ("pp_events_per_particle_per_s", "{:.4g}", "pp ev/(p s)"),
+COLUMNS = [("n", "{:d}", "n"), ("rpm", "{:g}", "rpm"), ("air", "{}", "air"),
+           ("pp_events_per_particle_per_s", "{:.4g}", "pp ev/(p s)"),
            ("pw_events_per_particle_per_s", "{:.4g}", "pw ev/(p s)"), ("pw_over_pp", "{:.3g}", "pw/pp"),
            ("steps_per_pp_contact", "{:.1f}", "steps/pp"), ("steps_per_pw_contact", "{:.1f}", "steps/pw"),
            ("blade_region_share_end", "{:.2f}", "Blade share"), ("outer_zone_share_end", "{:.2f}", "zone 7 share"),
@@ -262,7 +264,8 @@ def write_outputs(out, rows, tr, o, q):
         w.writeheader()
         w.writerows(rows)
     json.dump({"rows": rows, "trends": [dict(zip(("id", "statement", "drycoat", "thesis", "verdict"), t)) for t in tr],
-               "params": dict(q, loadings=o["loadings"], rpms=o["rpms"], air_fields=o["air_fields"])}, open(os.path.join(out, "study.json"), "w"),
+               "params": dict(q, loadings=o["loadings"], rpms=o["rpms"], air_fields=o["air_fields"])},
+              open(os.path.join(out, "study.json"), "w"),
               indent=1)
     air = "without and with air (" + o["air_fields"] + ")" if o["air_fields"] != "none" else "no air"
     lines = [f"# chamber-dem study: {q['particles']} particles, {q['frame']} frame, t_end = {q['t_end']:g} s, "

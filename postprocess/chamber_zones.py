@@ -76,17 +76,17 @@ def cap_fraction(a, r):
     return (2 * np.pi * r ** 3 / 3 - np.pi * a * (r ** 2 - a ** 2 / 3)) / (4 * np.pi * r ** 3 / 3)
 
 
-def zone_weights(l, rad, radii):
+def zone_weights(r_c, rad, radii):
     """(n_particles, n_zones) volume fractions of each particle in each zone: a particle
     whose sphere crosses a boundary r_k gives the cap beyond it to the zone on the other
     side (the circle taken as a plane; a particle larger than a zone is split the same way
     at each boundary it crosses)."""
     n = len(radii) - 1
-    w = np.zeros((len(l), n))
+    w = np.zeros((len(r_c), n))
     # fraction of each particle inside radius r_k: the cap beyond r_k seen from outside
-    inside = np.empty((len(l), n + 1))
+    inside = np.empty((len(r_c), n + 1))
     for k, rk in enumerate(radii):
-        a = l - rk                       # > 0: centre outside the circle
+        a = r_c - rk                       # > 0: centre outside the circle
         inside[:, k] = cap_fraction(a, rad)   # the part on the far (inner) side of r_k
     # inside[:, k] with a < -r is 1 (whole sphere inside), a > r gives 0
     for k in range(n):
@@ -100,17 +100,17 @@ def kinetic_pressure(x, y, v, wm, volume):
     linearly in the radius l. The zone's mean flow is a swirl: about a Cartesian mean (near
     zero for an annulus) the swirl itself would count as agitation, and the linear part in
     l is where the rotor frame's -W x r enters, so both frames give the same pressure."""
-    l = np.hypot(x, y)
-    er = np.column_stack([x, y]) / np.maximum(l, 1e-300)[:, None]
+    r_c = np.hypot(x, y)
+    er = np.column_stack([x, y]) / np.maximum(r_c, 1e-300)[:, None]
     dv = np.column_stack([v[:, 0] * er[:, 0] + v[:, 1] * er[:, 1], -v[:, 0] * er[:, 1] + v[:, 1] * er[:, 0], v[:, 2]])
     tot = wm.sum()
     if tot <= 0:
         return 0.0
     dv -= wm @ dv / tot
-    lbar = wm @ l / tot
-    var = wm @ (l - lbar) ** 2
+    r_c_mean = wm @ r_c / tot
+    var = wm @ (r_c - r_c_mean) ** 2
     if var > 0:
-        dv[:, 1] -= (wm @ ((l - lbar) * dv[:, 1]) / var) * (l - lbar)
+        dv[:, 1] -= (wm @ ((r_c - r_c_mean) * dv[:, 1]) / var) * (r_c - r_c_mean)
     return float(wm @ (dv ** 2).sum(axis=1) / (3 * volume))
 
 
@@ -139,9 +139,9 @@ def analyse(run, out, n_zones=7):
     series = ParticleSeries(os.path.join(out, "particles"))
     for step, fr in frames:
         t = step * dt
-        l = np.hypot(fr["x"], fr["y"])
+        r_c = np.hypot(fr["x"], fr["y"])
         rad, m = fr["radius"], fr["mass"]
-        wgt = zone_weights(l, rad, radii)
+        wgt = zone_weights(r_c, rad, radii)
         inertia = 0.4 * m * rad ** 2
         erot = 0.5 * inertia * (fr["omegax"] ** 2 + fr["omegay"] ** 2 + (fr["omegaz"] - lab_spin) ** 2)
         v = np.column_stack([fr["vx"], fr["vy"], fr["vz"]])
@@ -152,8 +152,8 @@ def analyse(run, out, n_zones=7):
             zrows.append({"t": t, "zone": k + 1, "r_lo": radii[k], "r_hi": radii[k + 1], "particles": nk,
                           "number_density": nk / vol[k], "rot_energy_density": (wk @ erot) / vol[k],
                           "kinetic_pressure": pk})
-        reg = np.digitize(l, region_edges)
-        rrows.append({"t": t, "n": len(l), "inner": int((reg == 0).sum()), "middle": int((reg == 1).sum()),
+        reg = np.digitize(r_c, region_edges)
+        rrows.append({"t": t, "n": len(r_c), "inner": int((reg == 0).sum()), "middle": int((reg == 1).sum()),
                       "blade": int((reg == 2).sum())})
         pp = fr.get("f_events[1]")
         pw = fr.get("f_events[2]")
@@ -170,7 +170,8 @@ def analyse(run, out, n_zones=7):
     summary = {"particles": p["particles"], "n": p["n"], "rpm": p["rpm"], "frame": p["frame"],
                # the run's end (the events are counted over the whole run; the last dump
                # may come a few steps before it)
-               "t_end": rec.get("nsteps", frames[-1][0]) * dt, "t_last_dump": frames[-1][0] * dt, "zones": n_zones, "zone_radii_m": radii, "dt": dt,
+               "t_end": rec.get("nsteps", frames[-1][0]) * dt, "t_last_dump": frames[-1][0] * dt, "zones": n_zones,
+               "zone_radii_m": radii, "dt": dt,
                "particle_steps_per_s": rec.get("particle_steps_per_s"),
                "region_edges_m": list(region_edges), "region_rule": region_rule}
     # the totals since the fixes were defined: a run resumed from a restart file has in its

@@ -18,11 +18,11 @@ import os
 import sys
 import time
 
-HERE = os.path.dirname(os.path.abspath(__file__))
-ROOT = os.path.dirname(HERE)
 from drycoat import concurrent_runs
 from drycoat import sector
 from drycoat.params import Param, ParamError, ParamSet
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
 
 PY = "/usr/bin/python3"
 F_RANGE = sector.PARAMS.params["f"].range
@@ -128,7 +128,8 @@ def main(argv=None):
                     "particle_steps_per_s", "pendulum_length_m", "f_rigid_bed_hz"])
         for f in fs:
             s = points[f]
-            w.writerow([f"{f:.5g}", f"{s['asymmetry_deg']:.4f}", f"{s['asymmetry_sem_deg']:.4f}", f"{s['swing_deg']:.4f}",
+            w.writerow([f"{f:.5g}", f"{s['asymmetry_deg']:.4f}", f"{s['asymmetry_sem_deg']:.4f}",
+                        f"{s['swing_deg']:.4f}",
                         f"{s['mean_e_trans']:.4g}", f"{s['wall_s']:.1f}", f"{s['particle_steps_per_s']:.4g}",
                         f"{s['pendulum_length_m']:.6g}", f"{s['f_rigid_bed_hz']:.4g}"])
     swing = [points[f]["swing_deg"] for f in fs]

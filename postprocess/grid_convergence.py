@@ -84,7 +84,8 @@ def main(argv=None):
               f"{100 * g['gci_fine']:8.2f}%" + ("  (oscillatory)" if g["oscillatory"] else ""))
     with open(os.path.join(a.out, "gci.csv"), "w", newline="") as f:
         w = csv.writer(f)
-        w.writerow(["quantity", "coarse", "medium", "fine", "r21", "r32", "p", "phi_ext", "gci_fine_pct", "oscillatory"])
+        w.writerow(["quantity", "coarse", "medium", "fine", "r21", "r32", "p", "phi_ext", "gci_fine_pct",
+                    "oscillatory"])
         for q, phi, g in rows:
             w.writerow([q, f"{phi[2]:.4f}", f"{phi[1]:.4f}", f"{phi[0]:.4f}", f"{g['r21']:.4f}", f"{g['r32']:.4f}",
                         f"{g['p']:.4f}", f"{g['phi_ext']:.4f}", f"{100 * g['gci_fine']:.3f}", g["oscillatory"]])
@@ -101,7 +102,8 @@ def main(argv=None):
             errs = [abs(i["values"][q] - g["phi_ext"]) / abs(g["phi_ext"]) for q, g in credible]
             e = sum(errs) / len(errs) if errs else float("nan")
             pts.append((i["wall_s"], e, lv))
-            w.writerow([lv, i["cells"], f"{i['h']:.5g}", i["iterations"], f"{i['wall_s']:.1f}", i["status"], f"{e:.5f}"])
+            w.writerow([lv, i["cells"], f"{i['h']:.5g}", i["iterations"], f"{i['wall_s']:.1f}", i["status"],
+                        f"{e:.5f}"])
             print(f"{lv:8s} {i['cells']:8d} {i['iterations']:10d} {i['wall_s']:8.1f} {i['status']:>14}  {100 * e:.2f}%")
     import matplotlib
     matplotlib.use("Agg")

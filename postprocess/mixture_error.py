@@ -69,7 +69,8 @@ def main(argv=None):
              f"- coarse mesh: {cost(runs['coarse'])} (cells_per_radius {runs['coarse']['cells_per_radius']}; its air "
              f"alone {runs['coarse_air']['steps']} steps, {runs['coarse_air']['solver_wall_s']:.0f} s)",
              f"- half max_co: {cost(runs['half_co'])}", "",
-             "Solver seconds are the fraction's run after the shared spin-up (the coarse mesh has its own spin-up).", "",
+             "Solver seconds are the fraction's run after the shared spin-up (the coarse mesh has its own "
+             "spin-up).", "",
              "| figure | reference | coarse mesh | error | half max_co | error |", "|---|---|---|---|---|---|"]
     for r in rows:
         if r.get("absolute"):

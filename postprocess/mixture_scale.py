@@ -79,9 +79,11 @@ def main(argv=None):
         if ref is None:
             print(f"mixture_scale: no 1x case at particle fraction {alpha:g}", file=sys.stderr)
             return 2
-        lines += [f"## α = {alpha:g}", "", "| scale | rpm | Re | cells | steps | solver s | verdict | y+ mean chamber / "
+        lines += [f"## α = {alpha:g}", "",
+                  "| scale | rpm | Re | cells | steps | solver s | verdict | y+ mean chamber / "
                   "rotor | blade, centre, pipe |U|/U_tip | " + " | ".join(f"{q} {cut}" for cut in CUTS
-                                                                         for q in QUANTITIES if alpha > 0 or q != "alpha")
+                                                                         for q in QUANTITIES
+                                                                         if alpha > 0 or q != "alpha")
                   + " |", "|" + "---|" * (9 + len(CUTS) * (len(QUANTITIES) - (alpha == 0))) + ""]
         for c in group:
             s = c["summary"]
@@ -99,7 +101,8 @@ def main(argv=None):
                          "solver_wall_s": s["solver_wall_s"], "status": s["status"], "y_plus": yp,
                          "speeds_over_tip": speeds, "departures": deps, "case": c["case"]})
             dep = " | ".join("—" if c is ref else f"{mx:+.3f} / {rms:.3f}" for mx, rms in deps.values())
-            lines.append(f"| {c['scale']:g} | {rows[-1]['rpm']:.6g} | {c['reynolds']:.3g} | {s['cells']} | {s['steps']} "
+            lines.append(f"| {c['scale']:g} | {rows[-1]['rpm']:.6g} | {c['reynolds']:.3g} | {s['cells']} "
+                         f"| {s['steps']} "
                          f"| {s['solver_wall_s']:.0f} | {s['status']} | "
                          f"{yp.get('chamber', {}).get('mean', float('nan')):.0f} / "
                          f"{yp.get('rotor', {}).get('mean', float('nan')):.0f} | "

@@ -214,7 +214,8 @@ def write_table(rows, out):
              "p range / ρ_m U_tip² | p outer wall (kPa) |",
              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
-        lines.append(f"| {r['alpha']:g} | {r['rho_m']:.1f} | {r['status']} | {r['speed_blade']:.2f} | {pc(r['d_blade'])} "
+        lines.append(f"| {r['alpha']:g} | {r['rho_m']:.1f} | {r['status']} | {r['speed_blade']:.2f} "
+                     f"| {pc(r['d_blade'])} "
                      f"| {r['speed_centre']:.2f} | {pc(r['d_centre'])} | {r['speed_pipe']:.2f} | {pc(r['d_pipe'])} "
                      f"| {r['p_min'] / 1e3:.3g} … {r['p_max'] / 1e3:.3g} | {r['p_range_norm']:.3f} "
                      f"| {r['p_outer_wall'] / 1e3:.3g} |")

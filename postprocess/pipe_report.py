@@ -35,10 +35,10 @@ import sys
 
 import numpy as np
 
-HERE = os.path.dirname(os.path.abspath(__file__))
 from drycoat.liggghts_dump import DumpError, read_dump
 from drycoat.particle_series import ParticleSeries
 from chamber_zones import contact_event_totals  # noqa: E402
+HERE = os.path.dirname(os.path.abspath(__file__))
 
 NBINS = 40
 
@@ -121,7 +121,8 @@ def analyse(run, skip=None, series=None):
         X = np.column_stack([fr["x"], fr["y"], fr["z"]])
         V = np.column_stack([fr["vx"], fr["vy"], fr["vz"]])
         if ps:
-            ps.add(step * rec["dt"], X, {"velocity": V, "speed": np.linalg.norm(V, axis=1), "id": fr["id"].astype(float),
+            ps.add(step * rec["dt"], X, {"velocity": V, "speed": np.linalg.norm(V, axis=1),
+                                         "id": fr["id"].astype(float),
                                          "radius": fr["radius"]})
         if straight:
             outside += int((np.hypot(X[:, 0], X[:, 1]) > field["radius_m"]).sum())
@@ -220,7 +221,8 @@ def write(results, alongs, out):
     lines += ["", "## Against the thesis", "", "| | statement | drycoat | holds |", "|---|---|---|---|"]
     lines += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in judge(results)]
     open(os.path.join(out, "pipes.md"), "w").write("\n".join(lines) + "\n")
-    json.dump({"runs": results, "along": alongs, "thesis": judge(results)}, open(os.path.join(out, "summary.json"), "w"),
+    json.dump({"runs": results, "along": alongs, "thesis": judge(results)},
+              open(os.path.join(out, "summary.json"), "w"),
               indent=1)
     import matplotlib
     matplotlib.use("Agg")
@@ -273,7 +275,8 @@ def main(argv=None):
         print(f"pipe_report: FAILED: particles lost in {', '.join(lost)}", file=sys.stderr)
         return 3
     for r in results:
-        print(f"pipe_report: {r['pipe']}: transit {fmt_num(r.get('transit_mean_s'))} s (air {r['air_transit_s']:.4g} s), "
+        print(f"pipe_report: {r['pipe']}: transit {fmt_num(r.get('transit_mean_s'))} s "
+              f"(air {r['air_transit_s']:.4g} s), "
               f"pw {fmt_num(r.get('pw_events_per_particle_per_s'))} /particle/s, pp "
               f"{fmt_num(r.get('pp_events_per_particle_per_s'))}, forces {fmt_num(r.get('mean_normal_force_N'))} / "
               f"{fmt_num(r.get('mean_tangential_force_N'))} N")

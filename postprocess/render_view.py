@@ -64,7 +64,7 @@ def main(argv=None):
         print(__doc__, file=sys.stderr)
         return 2
     rc, out = render(*argv)
-    sys.stdout.write("".join(l + "\n" for l in out.splitlines() if l.startswith("view:")))
+    sys.stdout.write("".join(ln + "\n" for ln in out.splitlines() if ln.startswith("view:")))
     if rc != 0 or not os.path.exists(argv[1]):
         print(f"render_view: pvbatch failed (exit {rc}):\n{out[-2000:]}", file=sys.stderr)
         return 3

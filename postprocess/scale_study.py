@@ -202,9 +202,11 @@ def main(argv=None):
         w = csv.writer(f)
         w.writerow(["scale", "case", "cut", "quantity", "largest_diff_vs_1x", "rms_diff_vs_1x", "relative"])
         for d in deps:
-            w.writerow([f"{d['scale']:.6g}", d["case"], d["cut"], d["quantity"], f"{d['max_diff']:.5g}", f"{d['rms_diff']:.5g}",
+            w.writerow([f"{d['scale']:.6g}", d["case"], d["cut"], d["quantity"], f"{d['max_diff']:.5g}",
+                        f"{d['rms_diff']:.5g}",
                         f"{d['relative']:.4g}" if "relative" in d else ""])
-    print(f"{'scale':>6} {'rpm':>7} {'U_tip':>7} {'Re':>9} {'cells':>7} {'it':>5} {'status':>13}  y+ mean (min-max) per wall")
+    print(f"{'scale':>6} {'rpm':>7} {'U_tip':>7} {'Re':>9} {'cells':>7} {'it':>5} {'status':>13}  "
+          "y+ mean (min-max) per wall")
     for c in cases:
         yp = "; ".join(f"{k} {v['mean']:.1f} ({v['min']:.1f}-{v['max']:.1f})" for k, v in sorted(c["y_plus"].items()))
         yp = yp or "not recorded (airflow.py --reanalyse records it)"

@@ -266,7 +266,8 @@ def analyse(run, out=None, skip_cycles=2, plots=True):
             return rows[i]
         sel = [r for r in rows if k <= r["cycle"] < k + 1]
         phis = [r["phi_rel"] for r in sel]
-        per.append({"cycle": k + 1, "swing": 0.5 * (max(phis) - min(phis)), "phi_rel_0": at(0.0)["phi_rel"], "phi_rel_q": at(0.25)["phi_rel"],
+        per.append({"cycle": k + 1, "swing": 0.5 * (max(phis) - min(phis)), "phi_rel_0": at(0.0)["phi_rel"],
+                    "phi_rel_q": at(0.25)["phi_rel"],
                     "phi_rel_h": at(0.5)["phi_rel"], "phi_rel_3q": at(0.75)["phi_rel"],
                     "asymmetry": 0.5 * (at(0.0)["phi_rel"] - at(0.5)["phi_rel"]),
                     "e_trans": float(np.mean([r["e_trans"] for r in sel])),
@@ -283,8 +284,10 @@ def analyse(run, out=None, skip_cycles=2, plots=True):
         skip_cycles = len(per) - 1
     used = [c["asymmetry"] for c in per[skip_cycles:]]
     swings = [c["swing"] for c in per[skip_cycles:]]
-    summary = {"f": f, "bed": p["bed"], "cycles": n_cycles, "judged_from_cycle": skip_cycles + 1, "asymmetry_deg": math.degrees(float(np.mean(used))),
-               "asymmetry_sem_deg": math.degrees(float(np.std(used) / math.sqrt(max(1, len(used) - 1)))) if used else None,
+    summary = {"f": f, "bed": p["bed"], "cycles": n_cycles, "judged_from_cycle": skip_cycles + 1,
+               "asymmetry_deg": math.degrees(float(np.mean(used))),
+               "asymmetry_sem_deg": (math.degrees(float(np.std(used) / math.sqrt(max(1, len(used) - 1))))
+                                     if used else None),
                "swing_deg": math.degrees(float(np.mean(swings))) if swings else None,
                "mean_e_trans": float(np.mean([c["e_trans"] for c in per])) if per else None,
                "mean_e_trans_rel": float(np.mean([c["e_trans_rel"] for c in per])) if per else None,
@@ -298,7 +301,8 @@ def analyse(run, out=None, skip_cycles=2, plots=True):
     summary["r_mass_centre_m"] = float(np.mean([math.hypot(r["xc"], r["yc"]) for r in used_rows]))
     summary["pendulum_length_m"] = float(np.mean([r["pendulum_length"] for r in used_rows]))
     summary["f_rigid_bed_hz"] = rigid_bed_frequency(th0, summary["pendulum_length_m"], p["g"]) if p["g"] > 0 else None
-    summary["f_rigid_bed_lower_bound_hz"] = rigid_bed_lower_bound(th0, R2, bed["psi_deg"], p["g"]) if p["g"] > 0 else None
+    summary["f_rigid_bed_lower_bound_hz"] = (rigid_bed_lower_bound(th0, R2, bed["psi_deg"], p["g"])
+                                             if p["g"] > 0 else None)
     if binary:
         c = [r["cycle"] for r in rows]
         first5 = [i for i, x in enumerate(c) if x <= 5]
@@ -374,7 +378,8 @@ def make_plots(rows, per, frames, rec, out, summary):
     ax[0, 1].set_ylabel("deg")
     ax[0, 1].legend(fontsize=7)
     ax[1, 0].semilogy(t * f, [max(r["e_trans"], 1e-12) for r in rows], lw=0.7, label="translational (J/kg)")
-    ax[1, 0].semilogy(t * f, [max(r["e_rot"], 1e-12) for r in rows], lw=0.7, label="rotational (1/s², per unit inertia)")
+    ax[1, 0].semilogy(t * f, [max(r["e_rot"], 1e-12) for r in rows], lw=0.7,
+                      label="rotational (1/s², per unit inertia)")
     ax[1, 0].set_xlabel("cycles")
     ax[1, 0].set_ylabel("fluctuation energy (thesis eq. 7.9)")
     ax[1, 0].legend(fontsize=7)

@@ -15,9 +15,9 @@ import math
 import os
 import sys
 
-HERE = os.path.dirname(os.path.abspath(__file__))
 import fcrit  # noqa: E402
 from drycoat.params import Param, ParamError, ParamSet
+HERE = os.path.dirname(os.path.abspath(__file__))
 
 sector = fcrit.sector
 PARAMS = ParamSet("frame-study", [
@@ -72,7 +72,8 @@ def main(argv=None):
         f, frame = float(targs[0][2:]), targs[1][6:]
         res.setdefault((f, frame), []).append(s)
     rows, ok_all = [], True
-    print(f"{'f (Hz)':>7} {'quantity':14s} {'lab mean +- sd':>24} {'container mean +- sd':>24} {'diff / 2 SE':>12}  verdict")
+    print(f"{'f (Hz)':>7} {'quantity':14s} {'lab mean +- sd':>24} {'container mean +- sd':>24} "
+          f"{'diff / 2 SE':>12}  verdict")
     for f in o["freqs"]:
         for qn in QUANTITIES:
             lab = stats([s.get(qn) for s in res[(f, "lab")]])
@@ -95,7 +96,8 @@ def main(argv=None):
         w = csv.DictWriter(fh, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
-    json.dump({"rows": rows, "throughput": rate, "all_agree": ok_all}, open(os.path.join(a.out, "frame_study.json"), "w"),
+    json.dump({"rows": rows, "throughput": rate, "all_agree": ok_all},
+              open(os.path.join(a.out, "frame_study.json"), "w"),
               indent=1)
     differ = [f"{r['quantity']} at {r['f_Hz']:g} Hz" for r in rows if not r["agree"]]
     print(f"frame-study: the frames agree on {len(rows) - len(differ)} of {len(rows)} quantities within twice the "

@@ -12,9 +12,9 @@ import json
 import os
 import sys
 
-HERE = os.path.dirname(os.path.abspath(__file__))
 import fcrit  # noqa: E402
 from drycoat.params import Param, ParamError, ParamSet
+HERE = os.path.dirname(os.path.abspath(__file__))
 
 PARAMS = ParamSet("dt-study", [
     Param("jobs", fcrit.sector.CORES, "-", "runs at once (one core each; at most the cores)", (1, fcrit.sector.CORES)),

@@ -29,7 +29,10 @@ import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 PY = "/usr/bin/python3"
-sys.path.insert(0, os.path.join(ROOT, "openfoam-cases"))
+sys.path.insert(0, os.path.join(ROOT, "coupling", "python"))
+# the stage scripts it runs import the drycoat package
+os.environ["PYTHONPATH"] = os.pathsep.join([os.path.join(ROOT, "coupling", "python")]
+                                           + [x for x in os.environ.get("PYTHONPATH", "").split(os.pathsep) if x])
 VARIANTS = {"before": ["algorithm=simple", "probe_stop=0"], "after": ["algorithm=simple", "probe_stop=0.005"],
             "simplec": ["algorithm=simplec", "probe_stop=0"]}
 
@@ -57,7 +60,8 @@ def replay(cases, tol=0.005):
         fast = max(fin)
         d_fast = max(abs(a - b) for a, b in zip(here, fin)) / fast
         d_own = max(abs(a - b) / b for a, b in zip(here, fin))
-        print(f"| {case} | {n} | {v['status']} | {stop} | {stop / n:.2f} | {100 * d_fast:.2f} % / {100 * d_own:.2f} % |")
+        print(f"| {case} | {n} | {v['status']} | {stop} | {stop / n:.2f} | "
+              f"{100 * d_fast:.2f} % / {100 * d_own:.2f} % |")
     return 0
 
 
@@ -124,7 +128,8 @@ def main(argv=None):
     for r in rows:
         print(f"| {r['level']} ({r['cells']}) | {r['rpm']:g} | {r['iterations'][0]} / {r['iterations'][1]} "
               f"({r['iteration_ratio']:.2f}) | {r['solver_wall_s'][0]:.0f} / {r['solver_wall_s'][1]:.0f} "
-              f"({r['wall_ratio']:.2f}) | {r['status'][0]} / {r['status'][1]} | {100 * r['probe_rel_diff_max']:.2f} % / "
+              f"({r['wall_ratio']:.2f}) | {r['status'][0]} / {r['status'][1]} | "
+              f"{100 * r['probe_rel_diff_max']:.2f} % / "
               f"{100 * r['probe_diff_over_fastest']:.2f} % |")
     return 0
 

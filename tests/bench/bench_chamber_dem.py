@@ -14,6 +14,9 @@ import sys
 import tempfile
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+# the stage scripts it runs import the drycoat package
+os.environ["PYTHONPATH"] = os.pathsep.join([os.path.join(ROOT, "coupling", "python")]
+                                           + [x for x in os.environ.get("PYTHONPATH", "").split(os.pathsep) if x])
 
 
 def run(args):

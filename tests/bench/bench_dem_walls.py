@@ -60,7 +60,8 @@ def main():
     for walls in ("cfd", "dem"):
         loop, sp, tri = min(res[walls], key=lambda x: x[0])
         best[walls] = loop
-        print(f"  walls={walls}: triangles {tri}; loop {loop:.2f} s ({', '.join(f'{t:.2f}' for t, _, _ in res[walls])});"
+        print(f"  walls={walls}: triangles {tri}; loop {loop:.2f} s "
+              f"({', '.join(f'{t:.2f}' for t, _, _ in res[walls])});"
               f" {n * steps / loop / 1e6:.3f} M particle-steps/s; % of the loop: "
               + ", ".join(f"{k} {v:.1f}" for k, v in sp.items() if v is not None))
     print(f"  ratio dem / cfd throughput: {best['cfd'] / best['dem']:.2f}x")

@@ -22,7 +22,7 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
-from common import ROOT, liggghts  # noqa: E402
+from common import liggghts  # noqa: E402
 
 
 def run(case, mesh, n, steps, drag, rho_g=None):

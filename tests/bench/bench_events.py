@@ -32,7 +32,7 @@ def run(tmp, events, exit_zone, layers, steps):
     t, n, atoms = float(loop.group(1)), int(loop.group(2)), int(loop.group(3))
     fix_t = {m.group(1): float(m.group(2)) for m in
              re.finditer(r"fix (contact/events|exit/zone) summary: .*?time in the fix ([0-9.eE+-]+) s", r.stdout)}
-    summary = [l for l in r.stdout.splitlines() if "summary" in l]
+    summary = [ln for ln in r.stdout.splitlines() if "summary" in ln]
     return t, n, atoms, fix_t, summary
 
 

@@ -22,7 +22,6 @@ import random
 import subprocess
 import sys
 import tempfile
-import time
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 sys.path.insert(0, os.path.join(ROOT, "tests", "python"))
@@ -48,19 +47,17 @@ def run(folder, var, frame):
            DRIVER, "-in", fs.INPUT, "-log", "none"]
     for k, v in dict(var, frame=frame, out=out).items():
         cmd += ["-var", k, str(v)]
-    t0 = time.time()
     r = subprocess.run(cmd, capture_output=True, text=True, errors="replace", cwd=folder)
-    wall = time.time() - t0
     if r.returncode != 0 or "ERROR" in r.stdout:
         sys.exit(f"bench_frame: LIGGGHTS failed (frame={frame}):\n{r.stdout[-3000:]}\n{r.stderr[-2000:]}")
-    loops = [float(l.split()[3]) for l in r.stdout.splitlines() if l.startswith("Loop time of")]
+    loops = [float(ln.split()[3]) for ln in r.stdout.splitlines() if ln.startswith("Loop time of")]
     # LIGGGHTS' breakdown of the last run: Pair, Neigh, Comm, Outpt, Other (= the fixes)
     parts = {}
-    for l in r.stdout.splitlines():
-        w = l.split()
+    for ln in r.stdout.splitlines():
+        w = ln.split()
         if len(w) > 4 and w[1] == "time" and w[2] == "(%)":
             parts[w[0]] = float(w[4])
-    builds = [int(l.split()[-1]) for l in r.stdout.splitlines() if l.startswith("Neighbor list builds")]
+    builds = [int(ln.split()[-1]) for ln in r.stdout.splitlines() if ln.startswith("Neighbor list builds")]
     return loops[-1], dict(parts, builds=builds[-1] if builds else 0), fs.last_snapshot(out)
 
 
@@ -103,10 +100,13 @@ def main():
     print(f"  container frame, frame/rotating:    loop {frm_s:7.2f} s  {ps_frm / 1e6:6.2f} M particle-steps/s")
     print(f"      {split(frm_wall)}")
     if p["static"]:
-        print(f"  still container, no frame/rotating: loop {sta_s:7.2f} s  {n * nsteps / sta_s / 1e6:6.2f} M particle-steps/s")
+        print(f"  still container, no frame/rotating: loop {sta_s:7.2f} s  "
+              f"{n * nsteps / sta_s / 1e6:6.2f} M particle-steps/s")
         print(f"      {split(sta_wall)}")
-        print(f"  frame/rotating's own cost: about {(frm_wall.get('Other', 0) - sta_wall.get('Other', 0)) / (n * nsteps) * 1e9:.0f} "
-              f"ns per particle-step (difference of the 'other' times; the bed moves differently in the still container)")
+        print(f"  frame/rotating's own cost: about "
+              f"{(frm_wall.get('Other', 0) - sta_wall.get('Other', 0)) / (n * nsteps) * 1e9:.0f} "
+              f"ns per particle-step (difference of the 'other' times; "
+              "the bed moves differently in the still container)")
     print(f"  ratio frame/rotating vs moving mesh: {ps_frm / ps_lab:.2f}x")
     print(f"  centre of mass at the end, container coordinates (mm): lab ({com(lab_c)[0]:.3f}, {com(lab_c)[1]:.3f}), "
           f"frame ({com(frm_xy)[0]:.3f}, {com(frm_xy)[1]:.3f})")

@@ -11,12 +11,11 @@ frame/rotating (gravity in it) and the lab velocities converted to the frame, `f
 with the container standing still (settling)."""
 import math
 import os
-import sys
 
-ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
-INPUT = os.path.join(ROOT, "tests", "liggghts", "in.frame_container")
-sys.path[:0] = [os.path.join(ROOT, "dem"), os.path.join(ROOT, "postprocess")]
+from common import ROOT
 from drycoat import sector
+
+INPUT = os.path.join(ROOT, "tests", "liggghts", "in.frame_container")
 
 # dem/sector.py's unary bed (thesis table 7.1)
 _U = sector.BEDS["unary"]
@@ -106,5 +105,5 @@ def last_snapshot(path):
     a list of (x, y, vx, vy, wz)."""
     with open(path) as f:
         lines = f.read().splitlines()
-    start = max(i for i, l in enumerate(lines) if l.startswith("ITEM: ATOMS")) + 1
-    return [tuple(map(float, l.split()[1:6])) for l in lines[start:] if l.strip()]
+    start = max(i for i, ln in enumerate(lines) if ln.startswith("ITEM: ATOMS")) + 1
+    return [tuple(map(float, ln.split()[1:6])) for ln in lines[start:] if ln.strip()]

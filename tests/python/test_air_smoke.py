@@ -98,7 +98,8 @@ class AirSmoke(unittest.TestCase):
         for label, case in (("as solved", self.case), ("reversed", reverse)):
             saved, self.case = self.case, case
             try:
-                _, _, out = self.dem(1, 2000, drag=0, n=5, dt=2e-7, extra="dump rot all mesh/stl 2000 rotor_*.stl rotor\n")
+                _, _, out = self.dem(1, 2000, drag=0, n=5, dt=2e-7,
+                                     extra="dump rot all mesh/stl 2000 rotor_*.stl rotor\n")
             finally:
                 self.case = saved
             # the rotor's angle from its n-fold pattern (independent of the vertex order):
@@ -125,7 +126,7 @@ class AirSmoke(unittest.TestCase):
         r = subprocess.run([os.path.join(BUILD, "tests", "wall_values_check"), self.case, self.mesh],
                            capture_output=True, text=True)
         self.assertEqual(r.returncode, 0, r.stderr)
-        vals = {l.split()[0]: [float(v) for v in l.split()[1:]] for l in r.stdout.splitlines()}
+        vals = {ln.split()[0]: [float(v) for v in ln.split()[1:]] for ln in r.stdout.splitlines()}
         print("\nwall nodes (matched, mean |U - U_wall|, mean |U_wall|):", vals)
         n, dev, ref = vals["rotor"]
         self.assertGreater(n, 1000)
@@ -144,7 +145,6 @@ class AirSmoke(unittest.TestCase):
             self.assertTrue(os.path.getsize(os.path.join(out, f)) > 0)
         lines = os.listdir(os.path.join(self.case, "postProcessing", "radialLines"))
         self.assertTrue(lines)
-
 
     def dem(self, nprocs, nsteps, drag=1, n=200, dt=9e-8, start="front_gap", extra=""):
         """The chamber scene's own input (dem/chamber.py) on this case; returns the last
@@ -232,7 +232,7 @@ class AirSmoke(unittest.TestCase):
         open(os.path.join(case, latest, "U"), "w").write(body)
         r = subprocess.run([os.path.join(BUILD, "tests", "sample_case_check"), case], capture_output=True, text=True)
         self.assertEqual(r.returncode, 0, r.stderr)
-        err = {l.split()[0]: (float(l.split()[1]), float(l.split()[2])) for l in r.stdout.splitlines()}
+        err = {ln.split()[0]: (float(ln.split()[1]), float(ln.split()[2])) for ln in r.stdout.splitlines()}
         print("\nsampling error on the real mesh (max, rms m/s):", err)
         # linear (barycentric on the reader's point values) beats cell and nearest node
         self.assertLess(err["linear"][1], 0.5 * err["cell"][1])

@@ -43,11 +43,11 @@ class Declarations(unittest.TestCase):
             with contextlib.redirect_stdout(out):
                 self.assertEqual(cli.main([name, "--help"]), 0, name)
             r = types.SimpleNamespace(stdout=out.getvalue())
-            line = [l for l in r.stdout.splitlines() if l.startswith("parameters:")][0]
+            line = [ln for ln in r.stdout.splitlines() if ln.startswith("parameters:")][0]
             keys = [k.strip() for k in line[len("parameters:"):].split(",")]
             self.assertEqual(len(keys), len(set(keys)), f"{name}: a key listed twice: {keys}")
             for k in keys:                       # every key has a table row: default, unit, range, stage
-                row = [l for l in r.stdout.splitlines() if l.startswith(f"  {k}=")]
+                row = [ln for ln in r.stdout.splitlines() if ln.startswith(f"  {k}=")]
                 self.assertEqual(len(row), 1, f"{name}: {k}")
                 self.assertRegex(row[0], r"(number in|integer in|one of|a word|list of)")
 
@@ -96,10 +96,12 @@ class BadInput(unittest.TestCase):
         ("air-scale", "scales=1,1", "each scale once"), ("air-scale", "rpm=5000", "no parameter 'rpm'"),
         ("air-scale", "scale=2", "no parameter 'scale'"), ("air-scale", "rpm_1x=50", "rpm_1x"),
         ("air-scale", "scales=1,1.0000001", "each scale once"), ("air-scale", "baseline=maybe", "baseline"),
-        ("air-mixture", "fractions=0.01,0.03", "one fraction must be 0"), ("air-mixture", "fractions=0,0.5", "fractions"),
+        ("air-mixture", "fractions=0.01,0.03", "one fraction must be 0"),
+        ("air-mixture", "fractions=0,0.5", "fractions"),
         ("air-mixture", "fractions=0,0.01,0.0100000001", "each fraction once"),
         ("air-mixture", "t_avg=0.03", "t_avg=0.03"), ("air-mixture", "write_dt=0.03", "write_dt=0.03"),
-        ("air-mixture", "cells_per_radius=5", "cells_per_radius"), ("air-mixture", "alpha=0.01", "no parameter 'alpha'"),
+        ("air-mixture", "cells_per_radius=5", "cells_per_radius"),
+        ("air-mixture", "alpha=0.01", "no parameter 'alpha'"),
         ("air-mixture", "d_p=1", "d_p"), ("air-mixture", "max_co=50", "max_co"),
     )
 
@@ -137,7 +139,8 @@ class AirCache(unittest.TestCase):
             os.makedirs(mesh_dir)
             os.makedirs(cfd_dir)
             open(os.path.join(mesh_dir, "hybridizer.msh"), "w").write("mesh")
-            mrec = m.write_record(run, m.Stage("mesh", "mesh", None, kind="mesh", identity={}), mesh_dir, ["m"], {}, 1.0)
+            mrec = m.write_record(run, m.Stage("mesh", "mesh", None, kind="mesh", identity={}),
+                                  mesh_dir, ["m"], {}, 1.0)
             for status, found in (("converged", 1), ("not-converged", 0)):
                 json.dump({"status": status}, open(os.path.join(cfd_dir, "convergence.json"), "w"))
                 m.write_record(run, m.Stage("cfd", "cfd", None, deps=["mesh"], kind="cfd", identity={"rpm": 1}),

@@ -7,7 +7,6 @@ import csv
 import json
 import math
 import os
-import random
 import tempfile
 import unittest
 
@@ -42,8 +41,8 @@ class Zones(unittest.TestCase):
         pts = rng.uniform(-1, 1, (400000, 3))
         pts = pts[(pts ** 2).sum(axis=1) <= 1] * rs
         for a in (-0.15e-3, -0.05e-3, 0.0, 0.07e-3, 0.18e-3):
-            l = rk + a
-            inside = np.mean(np.hypot(pts[:, 0] + l, pts[:, 1]) < rk)
+            r_c = rk + a
+            inside = np.mean(np.hypot(pts[:, 0] + r_c, pts[:, 1]) < rk)
             self.assertAlmostEqual(float(cz.cap_fraction(np.array([a]), rs)[0]), inside, delta=0.004, msg=f"a={a}")
         self.assertAlmostEqual(float(cz.cap_fraction(np.array([-rs]), rs)[0]), 1.0, places=12)
         self.assertAlmostEqual(float(cz.cap_fraction(np.array([rs]), rs)[0]), 0.0, places=12)
@@ -51,8 +50,8 @@ class Zones(unittest.TestCase):
     def test_a_straddling_particle_sums_to_one(self):
         radii = cz.zone_radii(0.015, 0.075, 7)
         rs = 0.2e-3
-        l = np.array([radii[3] - 0.1e-3, radii[3], radii[3] + 0.19e-3, 0.5 * (radii[1] + radii[2]), 0.015 + rs])
-        w = cz.zone_weights(l, np.full(len(l), rs), radii)
+        r_c = np.array([radii[3] - 0.1e-3, radii[3], radii[3] + 0.19e-3, 0.5 * (radii[1] + radii[2]), 0.015 + rs])
+        w = cz.zone_weights(r_c, np.full(len(r_c), rs), radii)
         for row in w:
             self.assertAlmostEqual(row.sum(), 1.0, places=12)
         self.assertAlmostEqual(w[1][2] + w[1][3], 1.0, places=12)      # on the boundary: half and half
@@ -67,10 +66,10 @@ class KineticPressure(unittest.TestCase):
         # particles swirling with a radial profile plus random agitation of known variance
         rng = np.random.default_rng(3)
         n, s = 20000, 0.7
-        l = np.sqrt(rng.uniform(0.030 ** 2, 0.036 ** 2, n))
+        r_c = np.sqrt(rng.uniform(0.030 ** 2, 0.036 ** 2, n))
         a = rng.uniform(0, 2 * np.pi, n)
-        x, y = l * np.cos(a), l * np.sin(a)
-        vr, vt, vz = rng.normal(0, s, n), 15 + 300 * l + rng.normal(0, s, n), rng.normal(0, s, n)
+        x, y = r_c * np.cos(a), r_c * np.sin(a)
+        vr, vt, vz = rng.normal(0, s, n), 15 + 300 * r_c + rng.normal(0, s, n), rng.normal(0, s, n)
         v = np.column_stack([vr * np.cos(a) - vt * np.sin(a), vr * np.sin(a) + vt * np.cos(a), vz])
         m = np.full(n, 1e-9)
         p_lab = cz.kinetic_pressure(x, y, v, m, 1e-6)
@@ -298,7 +297,8 @@ class ContactSampling(unittest.TestCase):
         self.assertEqual(stats["pp_sampling_steps"], 21)
         self.assertAlmostEqual(stats["mean_normal_force_pw_N"], 2 * m * g, delta=0.1 * m * g)
         # contact pressure of the one zone (volume 1 m^3): <F_n (d - delta)> / 3 over the samples
-        self.assertAlmostEqual(zones[0]["contact_pressure"] * 3 * stats["pp_sampling_steps"] / stats["pp_contact_samples"],
+        self.assertAlmostEqual(zones[0]["contact_pressure"] * 3 * stats["pp_sampling_steps"]
+                               / stats["pp_contact_samples"],
                                stats["mean_normal_force_pp_N"] * d, delta=1e-3 * m * g * d)
         # stored contact energy density of the zone: the pair's F (delta - delta_0) = kn delta^2 at
         # rest is (m g)^2 / kn per sample with the contact (the settling samples within 5 %)

@@ -63,8 +63,9 @@ def impacts(p, particle, wall, dt, words_lines=None, speeds=SPEEDS, mesh=False):
         lines = lines + [f"pair_style gran {model} {settings}", "pair_coeff * *"]
         wall_line = f"fix wall all wall/gran {model} {walls} {settings}"
         t_end = 3 * contacts.overlap_time(pair)
-    t0 = 5.5 * dt       # free flight before the touch, mid-step (a touch exactly on a step
-                        # would give the dashpot a whole step of v dt at zero overlap or none)
+    # free flight before the touch, mid-step (a touch exactly on a step would give the dashpot
+    # a whole step of v dt at zero overlap or none)
+    t0 = 5.5 * dt
     nsteps = int(math.ceil((t0 + 1.1 * t_end) / dt)) + 10
     spacing = 3 * d
     with tempfile.TemporaryDirectory() as tmp:
@@ -392,7 +393,7 @@ class Mapping(unittest.TestCase):
     def test_property_lines(self):
         p = contacts.DEFAULTS
         lines = contacts.property_lines(p, [PARTICLES["light"], PARTICLES["heavy"]])
-        byname = {l.split()[4]: l.split()[5:] for l in lines}
+        byname = {ln.split()[4]: ln.split()[5:] for ln in lines}
         self.assertEqual(byname["LoadingStiffness"], ["peratomtypepair", "3"] + ["2000"] * 9)
         self.assertEqual(byname["UnloadingStiffness"][2:], [f"{1 / 0.85 ** 2:.10g}"] * 9)
         self.assertEqual(byname["coefficientRestitution"][2:], ["1"] * 9)      # no damping
@@ -402,7 +403,7 @@ class Mapping(unittest.TestCase):
                                                              "0.8", "0.8", "0.8"])
         sd = contacts.property_lines({**p, "contact_model": "spring-dashpot"}, [PARTICLES["light"],
                                                                                   PARTICLES["heavy"]])
-        g = [float(x) for x in {l.split()[4]: l.split()[7:] for l in sd}["gamman_abs"]]
+        g = [float(x) for x in {ln.split()[4]: ln.split()[7:] for ln in sd}["gamman_abs"]]
         self.assertEqual(g[1], g[3])                                      # symmetric
         m1, m2 = (contacts.sphere_mass(*PARTICLES[k]) for k in ("light", "heavy"))
         self.assertAlmostEqual(g[1] / contacts.damping(2000, m1 * m2 / (m1 + m2), 0.85), 1, places=8)

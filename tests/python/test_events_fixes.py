@@ -58,7 +58,7 @@ def read_dump(path):
             n = int(lines[i + 1])
             i += 2
         elif lines[i].startswith("ITEM: ATOMS"):
-            frames.append(np.array([[float(v) for v in l.split()] for l in lines[i + 1:i + 1 + n]]))
+            frames.append(np.array([[float(v) for v in ln.split()] for ln in lines[i + 1:i + 1 + n]]))
             i += 1 + n
         else:
             i += 1
@@ -177,7 +177,8 @@ class WallEvents(unittest.TestCase):
             stl = os.path.join(tmp, "floor.stl")
             with open(stl, "w") as f:   # a 20 mm square in z = 0, two triangles, normal +z
                 f.write("solid floor\n")
-                for tri in (((-0.01, -0.01), (0.01, -0.01), (0.01, 0.01)), ((-0.01, -0.01), (0.01, 0.01), (-0.01, 0.01))):
+                for tri in (((-0.01, -0.01), (0.01, -0.01), (0.01, 0.01)),
+                            ((-0.01, -0.01), (0.01, 0.01), (-0.01, 0.01))):
                     f.write("facet normal 0 0 1\nouter loop\n")
                     for p in tri:
                         f.write(f"vertex {p[0]} {p[1]} 0\n")
@@ -351,7 +352,8 @@ class ExitZone(unittest.TestCase):
         pw = frames[-1][:, 10]
         log(f"\n  (b) exit arc 0..180 deg (lab, no frame): re-entered {sorted(first)} at steps "
             f"{sorted(set(first.values()))}, expected {sorted(expected)} at {sorted(set(expected.values()))}; "
-            f"cumulative {ex['cumulative']:.0f}, atoms {ex['atoms']:.0f}; min distance after re-entry {dmin / D:.3f} d, "
+            f"cumulative {ex['cumulative']:.0f}, atoms {ex['atoms']:.0f}; "
+            f"min distance after re-entry {dmin / D:.3f} d, "
             f"speed {v_after:.2g} m/s; casing events of the others {pw.tolist()}")
         self.assertEqual(first, expected)
         self.assertEqual(sorted(first), [1, 2, 3, 4])
@@ -524,7 +526,8 @@ class SpeedMax(unittest.TestCase):
                 self.check(whole, 1000)          # 15 m/s at step 0 kept; step 500 counted once
                 # the same fix ID with another limit: refused, the counts would mix
                 _, out = self.run_speed(tmp, 10, 0, 0, nprocs=nprocs, limit=7.0, check=False)
-                self.assertIn("was defined with limit 6.005, omega 0 and rmax -1 when the restart file was written", out)
+                self.assertIn("was defined with limit 6.005, omega 0 and rmax -1 when the restart file was written",
+                              out)
         with tempfile.TemporaryDirectory() as tmp:
             two, _ = self.run_speed(tmp, 1000, 1, 0, nprocs=2)
             self.check(two, 1000)
@@ -551,7 +554,8 @@ class BadArguments(unittest.TestCase):
             with open(path, "w") as f:
                 f.write(text)
             with open(data, "w") as f:
-                f.write("bad args\n\n1 atoms\n1 atom types\n\n-0.04 0.04 xlo xhi\n-0.04 0.04 ylo yhi\n-0.01 0.01 zlo zhi"
+                f.write("bad args\n\n1 atoms\n1 atom types\n\n-0.04 0.04 xlo xhi\n-0.04 0.04 ylo yhi\n"
+                        "-0.01 0.01 zlo zhi"
                         "\n\nAtoms\n\n1 1 0.001 2500 0.02 0 0\n")
             return liggghts(path, {"data": data, "omega": 0, "arc1": 0, "arc2": 180, "seed": 7, "skin": 0, "kn": KN,
                                    "dt": DT, "nsteps": 1, "out": os.path.join(tmp, "x")}, nprocs=nprocs, check=False)
@@ -587,7 +591,8 @@ class BadArguments(unittest.TestCase):
             (fix + good + " gap -1", "fix exit/zone: gap must be >= 0, got -1"),
             (fix + good + " attempts 0", "fix exit/zone: attempts must lie in [1, 1e8], got 0"),
             (fix + good + " frame_omega", "fix exit/zone: keyword frame_omega needs W (rad/s)"),
-            (fix + "outer 0.03 arc 0", "fix exit/zone: keyword arc needs PHI1_DEG PHI2_DEG (lab-frame angles, degrees)"),
+            (fix + "outer 0.03 arc 0",
+             "fix exit/zone: keyword arc needs PHI1_DEG PHI2_DEG (lab-frame angles, degrees)"),
             (fix + good + " omega 5", "fix exit/zone: unknown keyword 'omega'. Usage: fix ID group exit/zone"),
         ]
         for line, needle in cases:
@@ -600,16 +605,17 @@ class BadArguments(unittest.TestCase):
         cases = [
             ("fix ev all contact/events walls casing nothere", "fix contact/events: wall fix 'nothere' not found "
                                                                 "(define the wall fixes before contact/events)"),
-            ("fix ev all contact/events walls integr", "fix contact/events: fix integr is a nve/sphere, not a wall/gran "
-                                                       "fix"),
+            ("fix ev all contact/events walls integr",
+             "fix contact/events: fix integr is a nve/sphere, not a wall/gran fix"),
             (plain + "fix ev all contact/events walls casing plain",
              "fix contact/events: wall fix plain does not store its per-atom force: add 'store_force yes' to it"),
-            ("fix ev all contact/events walls", "fix contact/events: keyword walls needs at least one wall/gran fix ID"),
+            ("fix ev all contact/events walls",
+             "fix contact/events: keyword walls needs at least one wall/gran fix ID"),
             ("fix ev all contact/events walls hub hub", "fix contact/events: wall fix hub listed twice"),
             ("fix ev all contact/events walls hub walls casing",
              "fix contact/events: keyword walls given twice; list all wall fixes after one 'walls'"),
-            ("fix ev all contact/events initial maybe", "fix contact/events: initial 'maybe': accepted values are skip, "
-                                                        "count"),
+            ("fix ev all contact/events initial maybe",
+             "fix contact/events: initial 'maybe': accepted values are skip, count"),
             ("fix ev all contact/events initial", "fix contact/events: keyword initial needs skip or count"),
             ("fix ev all contact/events pairs no", "fix contact/events: unknown keyword 'pairs'. Usage: fix ID group "
                                                    "contact/events [walls WALL_ID ...] [initial skip|count]"),

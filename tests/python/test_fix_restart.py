@@ -51,7 +51,7 @@ def read_dump(path):
     for b in blocks:
         lines = b.splitlines()
         n = int(lines[2])
-        frames[int(lines[0])] = np.array([[float(v) for v in l.split()] for l in lines[8:8 + n]])
+        frames[int(lines[0])] = np.array([[float(v) for v in ln.split()] for ln in lines[8:8 + n]])
     return frames
 
 

@@ -240,7 +240,7 @@ class DemWalls(unittest.TestCase):
             path = os.path.join(tmp, "atoms.in")
             chamber.write_start_positions(path, 1000, d, 3, zone,
                                           lambda x: hybridizer.in_rotor(p, x, margin=1.01 * d))
-            pts = [tuple(map(float, l.split()[3:6])) for l in open(path)]
+            pts = [tuple(map(float, ln.split()[3:6])) for ln in open(path)]
         self.assertEqual(len(pts), 1000)
         rng = random.Random(1)
         for x in rng.sample(pts, 300):

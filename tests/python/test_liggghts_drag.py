@@ -34,7 +34,7 @@ class SingleParticle(unittest.TestCase):
             out = os.path.join(tmp, "v.txt")
             r = liggghts(SCRIPT, {"d": d, "rho": rho, "u": u, "dt": dt, "nsteps": nsteps,
                                   "integration": integration, "out": out, "every": every or max(1, nsteps // 10)})
-            rows = [tuple(map(float, l.split())) for l in open(out) if not l.startswith("#")]
+            rows = [tuple(map(float, ln.split())) for ln in open(out) if not ln.startswith("#")]
         return rows, r.stdout
 
     def check_regime(self, regime, d, rho, u, dt, nsteps, tol):
@@ -110,7 +110,6 @@ class InATurningFrame(unittest.TestCase):
     position, velocity and force gives the straight lab path)."""
 
     def test_stokes_particle_in_a_wind_seen_from_the_rotor_frame(self):
-        import numpy as np
         W, U, d, rho, dt, n = 500.0, 0.5, 20e-6, 2500.0, 1e-6, 10000
         tau = rho * d * d / (18 * MU_G)
         x0 = (0.01, 0.002, 0.0)

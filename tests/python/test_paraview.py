@@ -48,7 +48,8 @@ class SectorView(unittest.TestCase):
             rc, out = render_view.render(os.path.join(run, "view", "view.py"), png)
             self.assertEqual(rc, 0, out[-2000:])
             n = json.load(open(os.path.join(run, "dem", "sector.json")))["n_particles"]
-            lines = {l.split(":")[1].strip(): l for l in out.splitlines() if l.startswith("view:") and l.count(":") > 1}
+            lines = {ln.split(":")[1].strip(): ln for ln in out.splitlines()
+                     if ln.startswith("view:") and ln.count(":") > 1}
             self.assertIn(f"particles: {n} points", out)
             self.assertRegex(out, r"view: walls walls.pvd: [1-9][0-9]* points")
             differs, warm = image_stats(png)

@@ -17,7 +17,6 @@ import math
 import os
 import random
 import re
-import sys
 import tempfile
 import unittest
 
@@ -37,7 +36,8 @@ R = D / 2
 
 def write_data(path, pts, vel, box=(-0.02, 0.12, -0.02, 0.12, -0.02, 0.12)):
     with open(path, "w") as f:
-        f.write(f"pipe loop test\n\n{len(pts)} atoms\n1 atom types\n\n{box[0]} {box[1]} xlo xhi\n{box[2]} {box[3]} ylo yhi\n"
+        f.write(f"pipe loop test\n\n{len(pts)} atoms\n1 atom types\n\n"
+                f"{box[0]} {box[1]} xlo xhi\n{box[2]} {box[3]} ylo yhi\n"
                 f"{box[4]} {box[5]} zlo zhi\n\nAtoms\n\n")
         for i, p in enumerate(pts, 1):
             f.write(f"{i} 1 {D} 2500 {p[0]!r} {p[1]!r} {p[2]!r}\n")
@@ -225,6 +225,7 @@ class PipePath(unittest.TestCase):
             np.testing.assert_allclose(straight_pipe.bent_to_straight_velocity(U[None, :], frames)[0], J.T @ U,
                                        atol=1e-7)
             np.testing.assert_allclose(J.T @ J, np.eye(3), atol=1e-7)     # an isometry away from the elbows
+
 
 if __name__ == "__main__":
     unittest.main()

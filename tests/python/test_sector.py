@@ -70,7 +70,8 @@ class Parameters(unittest.TestCase):
         for i in range(2):
             for j in range(2):
                 ms = m[i] * m[j] / (m[i] + m[j])
-                self.assertAlmostEqual(contacts.dashpot_restitution(b["kn_pp"][i][j], b["eta_pp"][i][j], ms), 0.5, places=9)
+                self.assertAlmostEqual(contacts.dashpot_restitution(b["kn_pp"][i][j], b["eta_pp"][i][j], ms), 0.5,
+                                       places=9)
             self.assertAlmostEqual(contacts.dashpot_restitution(b["kn_pw"][i], b["eta_pw"][i], m[i]), 0.5, places=9)
         # the printed binary table: e from 0.055 (small-small) to 0.71 (large-large)
         b = sector.bed_setup(sector.parse_params(["bed=binary"]))
@@ -242,7 +243,6 @@ class HeapMeasures(unittest.TestCase):
                 s = self.make_run(tmp, shift)
             self.assertAlmostEqual(s["asymmetry_deg"], shift, delta=1e-3)   # dump phase rounding
             self.assertAlmostEqual(s["swing_deg"], abs(shift), delta=0.05)   # dump sampling of the extremes
-
 
     def test_rigid_bed_estimate_against_the_torque_of_a_rigid_bed(self):
         # the stagnant synthetic bed moves rigidly with the container. The torque the

@@ -35,6 +35,9 @@ ROOT = os.path.dirname(os.path.dirname(HERE))
 ALLRUN = os.path.join(ROOT, "Allrun")
 PY = "/usr/bin/python3"
 sys.path[:0] = [os.path.join(ROOT, "coupling", "python")]
+# the stage scripts it runs by hand import the drycoat package (./Allrun passes it itself)
+os.environ["PYTHONPATH"] = os.pathsep.join([os.path.join(ROOT, "coupling", "python")]
+                                           + [x for x in os.environ.get("PYTHONPATH", "").split(os.pathsep) if x])
 
 results = []
 # the first frame after a LIGGGHTS restart (100 steps on): largest position difference against
@@ -147,6 +150,11 @@ def kill_cfd(work):
     straight = os.path.join(work, "straight")
     r = subprocess.run([PY, os.path.join(ROOT, "openfoam-cases/airflow.py"), "--mesh", mesh, "--case", straight] + args,
                        capture_output=True, text=True)
+    # the uninterrupted reference must itself run its 60 iterations (it is stopped there unconverged, exit 3)
+    ref = os.path.join(straight, "convergence.json")
+    ref_its = json.load(open(ref)).get("iterations") if os.path.exists(ref) else None
+    case("kill   CFD uninterrupted reference runs its 60 iterations", ref_its == 60,
+         f"exit {r.returncode}, iterations {ref_its}: {r.stderr.strip()[-300:]}")
     killed = os.path.join(work, "killed")
     proc = subprocess.Popen([PY, os.path.join(ROOT, "openfoam-cases/airflow.py"), "--mesh", mesh, "--case", killed]
                             + args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
@@ -192,7 +200,7 @@ def kill_sector(work):
     dem = os.path.join(runs, "killed", "dem")
 
     def mid_oscillation(text):         # a restart file written and the run well past it
-        steps = [int(l.split()[0]) for l in text.splitlines() if l.strip() and l.split()[0].isdigit()]
+        steps = [int(ln.split()[0]) for ln in text.splitlines() if ln.strip() and ln.split()[0].isdigit()]
         restarts = [f for f in os.listdir(dem) if f.startswith("restart.oscillate.")]
         return restarts and steps and steps[-1] > 3 * every
     hit = kill_when(proc, log, mid_oscillation, 600)

@@ -97,4 +97,3 @@ def resolve_air(scene, p, given, runs_dir, run):
     q = dict(p)
     q.update(ident)
     return q, (other, mrec, rec)
-

@@ -160,7 +160,8 @@ def same_case(case, p, geo):
 def write_case_record(case, p, geo, mesh_dir):
     """What the case was made from: the geometry (its id and parameters) and the air
     parameters. The DEM stages compare it with the walls they are given."""
-    rec = {"geometry_id": geo["geometry_id"], "geometry": geo["params"], "air": p, "mesh_dir": os.path.abspath(mesh_dir),
+    rec = {"geometry_id": geo["geometry_id"], "geometry": geo["params"], "air": p,
+           "mesh_dir": os.path.abspath(mesh_dir),
            "omega_rad_per_s": omega(p["rpm"]), "tip_speed_m_per_s": tip_speed(p, geo["scaled"]),
            "regions": geo["regions"]}
     with open(os.path.join(case, CASE_RECORD), "w") as f:
@@ -319,7 +320,8 @@ def analyse(case, p, names, tip_speed):
     bad = [f for f, v in res.items() if any(not math.isfinite(x) for x in v)]
     fpe = "sigFpe::sigHandler" in text or "Floating point exception (core dumped)" in text
     if fpe or bad:
-        verdict.update(status="diverged", reason=f"non-finite residuals in {bad}" if bad else "floating point exception")
+        verdict.update(status="diverged",
+                       reason=f"non-finite residuals in {bad}" if bad else "floating point exception")
         return verdict
     if "FOAM FATAL" in text or n_it == 0:
         verdict.update(status="failed", reason="OpenFOAM fatal error, see log.simpleFoam")
@@ -348,7 +350,8 @@ def analyse(case, p, names, tip_speed):
         verdict.update(status="converged", reason="residual targets reached and probes steady")
     elif settled is not None:
         m = verdict["probes_settled_at"] = settled
-        verdict.update(status="converged", reason=f"probes settled at iteration {m} (range < {p['probe_stop']:g} of the "
+        verdict.update(status="converged", reason=f"probes settled at iteration {m} "
+                       f"(range < {p['probe_stop']:g} of the "
                        f"fastest over the last max({STOP_WINDOW_MIN}, {STOP_WINDOW_FRACTION:.0%}) iterations, "
                        f"residuals >= {STOP_DECADES:g} decades down) and moved < {p['probe_stop']:g} after it")
     elif drift < 0.2 * p["probe_tol"] and all(final[f] < 10 ** -2.5 * first[f] for f in final):
@@ -386,7 +389,8 @@ def main(argv=None):
         old = json.load(open(os.path.join(a.case, "convergence.json")))
         names = [nm for nm, _ in probe_points(geo)]
         v = analyse(os.path.abspath(a.case), p, names, omega(p["rpm"]) * geo["scaled"]["blade_tip_radius"])
-        for k in ("exit_code", "solver_wall_s", "cells", "nprocs", "rpm", "probe_names", "pipe_direction", "total_wall_s"):
+        for k in ("exit_code", "solver_wall_s", "cells", "nprocs", "rpm", "probe_names", "pipe_direction",
+                  "total_wall_s"):
             v[k] = old[k]
         v["y_plus"] = old.get("y_plus") or caserunner.y_plus(os.path.abspath(a.case), "simpleFoam")
         json.dump(v, open(os.path.join(a.case, "convergence.json"), "w"), indent=1)

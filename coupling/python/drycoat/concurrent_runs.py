@@ -54,7 +54,7 @@ def run_many(jobs, tasks, script, done=lambda out, args: False):
             last_report = time.time()
             state = []
             for out in running:
-                lines = [l for l in open(out + ".log", errors="replace") if l.startswith("progress:")]
+                lines = [ln for ln in open(out + ".log", errors="replace") if ln.startswith("progress:")]
                 state.append(f"{os.path.basename(out)}: " + (lines[-1][len("progress:"):].strip().split(",")[0]
                                                              if lines else "starting"))
             print(f"progress: {len(codes)} of {len(tasks)} runs done; " + "; ".join(state), flush=True)

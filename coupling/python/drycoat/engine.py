@@ -21,7 +21,7 @@ from drycoat.aircache import resolve_air
 from drycoat.fileio import read_json, write_json_atomic
 from drycoat.params import ParamError, format_value, split_pairs
 from drycoat.records import check_record, read_record, record_path, write_record
-from drycoat.runfolder import HELD_LOCKS, RunLock, UsageError, check_name, default_name, versions
+from drycoat.runfolder import HELD_LOCKS, RunLock, UsageError, check_name, default_name, lock_holder, versions
 
 
 class Stage:
@@ -135,17 +135,27 @@ def prepare(sc, pairs, force, runs_dir):
     """Everything a run decides before it writes anything: the typed parameters (checked), the
     run folder, the reused air field. Returns (p, run, external)."""
     p, given, name = parse_scene(sc, pairs)
-    run_checks(sc, p)
     run = os.path.join(os.path.abspath(runs_dir), name)
     external = None
-    if sc.reuses_air:
+    if sc.reuses_air and p["air"] not in ("auto", "new"):
+        # air=RUN: the field owns its rpm and geometry; a clash with them is the first thing to say
         p, external = resolve_air(sc, p, given, runs_dir, run)
-        run_checks(sc, p)              # again with the field's own parameters
+        run_checks(sc, p)
+    else:
+        run_checks(sc, p)
+        if sc.reuses_air:
+            p, external = resolve_air(sc, p, given, runs_dir, run)
+            run_checks(sc, p)          # again with the field's own parameters
     rec_path = os.path.join(run, "params")
     if os.path.exists(run):
+        holder = lock_holder(run)
+        if holder:                 # a run at work there (maybe started a moment ago: no record yet)
+            raise UsageError(f"run folder {run} is in use by {holder}; wait for it to finish, or choose name=...")
         try:
             old = read_json(rec_path) if os.path.exists(rec_path) else None
-        except ValueError:
+        except (OSError, ValueError):      # a folder, unreadable, garbled
+            old = None
+        if not isinstance(old, dict):
             old = None
         if old is not None and isinstance(old.get("params"), dict):
             # a parameter added to the scene after the folder was made counts as given its default there
@@ -165,7 +175,10 @@ def run_scene(sc, pairs, force, runs_dir, dry_run=False):
     p, run, external = prepare(sc, pairs, force, runs_dir)
     if dry_run:
         return plan(sc, p, run, external, force)
-    os.makedirs(run, exist_ok=True)
+    try:
+        os.makedirs(run, exist_ok=True)
+    except OSError as e:
+        raise UsageError(f"cannot make the run folder {run}: {e.strerror} (--runs or DRYCOAT_RUNS)")
     lock = RunLock(run)
     lock.acquire()
     try:
@@ -229,6 +242,11 @@ def execute(sc, p, run, external, force):
         print(f"drycoat: reusing the air field {external[2]['out']} (same geometry and air parameters; air=new "
               "computes one here)", flush=True)
     print(f"drycoat: scene {sc.name} -> {run}", flush=True)
+    if sc.reuses_air and not external and p.get("air") == "auto" and \
+            check_record(run, "cfd", paths.get("cfd", "")) is not None:
+        print("drycoat: no finished air field with this geometry and these air parameters under the runs folder: "
+              f"computing one here first (mesh={p.get('mesh')}: the coarse mesh takes about 3 min on 2 cores, "
+              "medium and fine longer; air=RUN names a run folder holding one)", flush=True)
     digests = {}
     warnings = []
     t_all = time.time()

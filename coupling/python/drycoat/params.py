@@ -8,6 +8,17 @@ stage only: `Scene` refuses a collision when it is declared) and prints them wit
 their parameters as typed values, so `cycles=1` and `cycles=1.0` are the same run.
 """
 import math
+import re
+
+# a number as the stage scripts and LIGGGHTS read it: ASCII digits only (Python's float() and
+# int() also take "5_000", Arabic-Indic and full-width digits, which nothing downstream does)
+NUMBER_RE = re.compile(r"[+-]?([0-9]+\.?[0-9]*|\.[0-9]+)([eE][+-]?[0-9]+)?|[+-]?(nan|inf|infinity)", re.IGNORECASE)
+
+
+def shown(text, limit=60):
+    """A value as an error message shows it: at most `limit` characters."""
+    text = str(text)
+    return text if len(text) <= limit else f"{text[:limit]}... ({len(text)} characters)"
 
 
 class ParamError(ValueError):
@@ -63,11 +74,13 @@ class Param:
             v = text
         elif self.kind is FLOATS:
             try:
-                v = [float(x) for x in text.split(",")]
+                v = [float(x) for x in text.split(",") if NUMBER_RE.fullmatch(x.strip()) or _bad(x)]
             except ValueError:
-                raise ParamError(f"{self.name}={text}: expected a comma-separated {self.accepted()}")
+                raise ParamError(f"{self.name}={shown(text)}: expected a comma-separated {self.accepted()}")
         else:
             try:
+                if not NUMBER_RE.fullmatch(text.strip()):
+                    raise ValueError(text)
                 v = self.kind(text)
             except ValueError:
                 if self.kind is int:
@@ -75,19 +88,19 @@ class Param:
                         f = float(text)
                     except ValueError:
                         f = None
-                    if f is not None and f.is_integer():
+                    if f is not None and NUMBER_RE.fullmatch(text.strip()) and math.isfinite(f) and f.is_integer():
                         v = int(f)
                     else:
-                        raise ParamError(f"{self.name}={text}: expected an {self.accepted()}")
+                        raise ParamError(f"{self.name}={shown(text)}: expected an {self.accepted()}")
                 else:
-                    raise ParamError(f"{self.name}={text}: expected a {self.accepted()}")
+                    raise ParamError(f"{self.name}={shown(text)}: expected a {self.accepted()}")
         self.check(v)
         return v
 
     def check(self, v):
         if self.choices:
             if v not in self.choices:
-                raise ParamError(f"{self.name}={v}: accepted values are {', '.join(self.choices)}")
+                raise ParamError(f"{self.name}={shown(v)}: accepted values are {', '.join(self.choices)}")
             return
         if self.kind is str:
             return
@@ -98,7 +111,7 @@ class Param:
         for x in vals:
             if not (isinstance(x, (int, float)) and math.isfinite(x) and lo <= x <= hi):
                 rng = f"[{lo}, {hi}]" if self.kind is int else f"[{lo:g}, {hi:g}]"
-                raise ParamError(f"{self.name}={format_value(v)}: accepted range is {rng}"
+                raise ParamError(f"{self.name}={shown(format_value(v))}: accepted range is {rng}"
                                  + (" (each value)" if self.kind is FLOATS else "")
                                  + (f" {self.unit}" if self.unit not in ("", "-") else ""))
 
@@ -147,6 +160,10 @@ class ParamSet:
     def args(self, p):
         """Typed dict -> ['key=value', ...] for this stage's script (only its own keys)."""
         return [f"{k}={format_value(p[k])}" for k in self.params if k in p]
+
+
+def _bad(x):
+    raise ValueError(x)
 
 
 def split_pairs(pairs):

@@ -91,4 +91,3 @@ def write_record(run, stage, out_dir, cmd, deps, wall):
     os.makedirs(os.path.join(run, "records"), exist_ok=True)
     write_json_atomic(record_path(run, stage.name), rec)
     return rec
-

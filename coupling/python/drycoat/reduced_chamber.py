@@ -367,7 +367,8 @@ def input_script(p, c, dt, nsteps, every, resume=None):
                   "fix             casing all mesh/surface file casing.stl type 2",
                   "fix             rotor all mesh/surface file rotor.stl type 2",
                   wall("w_mesh", "mesh n_meshes 2 meshes casing rotor"),
-                  f"fix             spin all move/mesh mesh rotor rotate origin 0 0 0 axis 0 0 1 period {2 * math.pi / W:.12g}"]
+                  "fix             spin all move/mesh mesh rotor rotate origin 0 0 0 axis 0 0 1 "
+                  f"period {2 * math.pi / W:.12g}"]
         lines += drag + ["fix             integr all nve/sphere"]
         walls += ["w_mesh"]
     lines += [f"fix             exit all exit/zone outer {p['outer_radius']:.12g} arc {p['exit_from_deg']:.9g} "
@@ -413,7 +414,8 @@ def contact_sampling_lines(every, mesh_walls, resume=None):
     if not every:
         return []
     out = []
-    for cid, style, path in (("cpp", "pair/gran/local", CONTACT_DUMPS[0]), ("cpw", "wall/gran/local", CONTACT_DUMPS[1])):
+    for cid, style, path in (("cpp", "pair/gran/local", CONTACT_DUMPS[0]),
+                             ("cpw", "wall/gran/local", CONTACT_DUMPS[1])):
         if style == "wall/gran/local" and not mesh_walls:
             continue
         out += [f"compute         {cid} all {style} pos id force_normal force_tangential delta",
@@ -486,12 +488,14 @@ def main(argv=None):
         rec["radial_regions"] = regions
         rec["air"] = {"case": src["case"], "z_plane": src["z"], "rpm": src["air"]["rpm"],
                       "geometry_id": src["geo"]["geometry_id"], "field_stamp": field_stamp(src)}
-        m = [l for l in log.splitlines() if l.startswith("fix air/drag summary:")]
+        m = [ln for ln in log.splitlines() if ln.startswith("fix air/drag summary:")]
         rec["air"]["summary"] = m[-1] if m else None
     json.dump(rec, open(os.path.join(a.out, "chamber.json"), "w"), indent=1)
     if rc != 0 or "ERROR" in log:
-        print("reduced_chamber: " + liggghts_run.failure_message(rc, log, contacts.lost_particle_message(log, kn_reb, c["kn"]),
-                                                                 os.path.join(a.out, "log.liggghts.run")), file=sys.stderr)
+        print("reduced_chamber: " + liggghts_run.failure_message(rc, log,
+                                                                 contacts.lost_particle_message(log, kn_reb, c["kn"]),
+                                                                 os.path.join(a.out, "log.liggghts.run")),
+              file=sys.stderr)
         return 3
     if contacts.fastest_warning(fast):
         print("reduced_chamber: " + contacts.fastest_warning(fast), flush=True)

@@ -11,6 +11,7 @@ import sys
 import time
 
 from drycoat import ROOT
+from drycoat.params import shown
 
 
 class UsageError(Exception):
@@ -22,19 +23,26 @@ NAME_RE = re.compile(r"[A-Za-z0-9][A-Za-z0-9._,+-]{0,119}")
 
 def check_name(name, key="name"):
     if not NAME_RE.fullmatch(name or ""):
-        raise UsageError(f"{key}={name}: a run name is one folder name of letters, digits and . _ , + - "
+        raise UsageError(f"{key}={shown(name)}: a run name is one folder name of letters, digits and . _ , + - "
                          "(not starting with . , + or -, at most 120 characters)")
     return name
 
 
 def default_name(scene, given):
+    """The scene and the parameters given, as one folder name; a name longer than 120
+    characters keeps its first 107 and a digest of the whole (two runs that differ late in a
+    long name get two folders, not one)."""
     tag = "-".join(k + v for k, v in given.items())
     name = re.sub(r"[^A-Za-z0-9._,+-]", "_", scene + ("-" + tag if tag else ""))
-    return name[:120]
+    if len(name) <= 120:
+        return name
+    import hashlib
+    return name[:107] + "-" + hashlib.sha1(name.encode()).hexdigest()[:12]
 
 
-HELD_LOCKS = []     # run-folder lock fds; every stage inherits them, so that a stage left
-                    # running by a killed Allrun keeps its folder locked until it ends
+# run-folder lock fds; every stage inherits them, so that a stage left running by a killed
+# Allrun keeps its folder locked until it ends
+HELD_LOCKS = []
 
 
 class RunLock:
@@ -68,6 +76,17 @@ class RunLock:
             self.fd = None
 
 
+def lock_holder(run):
+    """Who holds the run folder's lock (the lock file's line), or None when nobody does."""
+    if not is_locked(run):
+        return None
+    try:
+        with open(os.path.join(run, ".lock"), errors="replace") as f:
+            return f.read().strip() or "another process"
+    except OSError:
+        return "another process"
+
+
 def is_locked(run):
     path = os.path.join(run, ".lock")
     if not os.path.exists(path):
@@ -94,4 +113,3 @@ def versions():
             "gmsh": out(["dpkg-query", "-W", "-f=${Version}", "gmsh"]),
             "vtk": out(["dpkg-query", "-W", "-f=${Version}", "libvtk9-dev"]),
             "paraview": out(["dpkg-query", "-W", "-f=${Version}", "paraview"])}
-

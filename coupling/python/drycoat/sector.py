@@ -46,7 +46,8 @@ from drycoat import liggghts_run
 
 
 DRIVER = liggghts_run.driver_path()
-RATE = {"lab": 4e6, "container": 5e6}     # particle-steps/s per core of an oscillating bed (tests/bench/history.md: 3.9 / 4.9 M)
+# particle-steps/s per core of an oscillating bed (tests/bench/history.md: 3.9 / 4.9 M)
+RATE = {"lab": 4e6, "container": 5e6}
 
 BEDS = {
     # thesis table 7.1 (as printed)
@@ -82,7 +83,8 @@ PARAMS = ParamSet("dem", [
     Param("v_init", 100.0, "d/s", "half range of the random start velocities, particle diameters per second",
           (0.0, 1e4)),
     Param("start", "thesis", "-", "thesis: random velocities given to the settled bed when the oscillation starts; "
-          "presettle: drawn before settling (the oscillation starts from a still bed)", choices=("thesis", "presettle")),
+          "presettle: drawn before settling (the oscillation starts from a still bed)",
+          choices=("thesis", "presettle")),
     Param("frame", "lab", "-", "lab: the walls turn (move/mesh riggle); container: the walls stand still and the "
           "particles feel the frame's forces (fix frame/rotating)", choices=("lab", "container")),
     Param("contacts", "printed", "-", "table 7.1's contact values as printed, or derived consistently the way "
@@ -212,7 +214,8 @@ def initial_particles(p, b, rng):
             r_c = r - d / 2 * gap if first else r - d * gap * math.sqrt(3) / 2
             first = False
             if r_c - d / 2 < R1:
-                raise ParamError(f"n_scale={p['n_scale']:g}: the {t['n']} {t['name']} discs (d = {t['d']:g} m) do not fit in the "
+                raise ParamError(f"n_scale={p['n_scale']:g}: the {t['n']} {t['name']} discs "
+                                 f"(d = {t['d']:g} m) do not fit in the "
                                  f"container of the {p['bed']} bed (R1 {R1:g} m, R2 {R2:g} m); lower n_scale")
             # angular room: keep the disc off the radial walls
             dphi = d * gap / r_c
@@ -314,7 +317,7 @@ pair_style      gran model hooke/stiffness tangential history absolute_damping o
 pair_coeff      * *
 fix             box all mesh/surface file walls.stl type {W}
 fix             walls all wall/gran model hooke/stiffness tangential history mesh n_meshes 1 meshes box absolute_damping on tangential_damping off
-"""
+"""  # noqa: E501  (a LIGGGHTS input line: wrapping it would change the input)
 
 
 HEADER = """atom_style      granular
@@ -358,7 +361,8 @@ def phase_input(p, b, dt, phase, nsteps, dump_every, theta0, restart_every, star
     body.append("thermo_modify   lost error norm no flush yes\n")
     append = " append yes" if resume_file else ""
     if phase == "settle":
-        body.append(f"dump            settled all custom {max(1, nsteps)} settled.dump id type radius mass x y vx vy omegaz\n"
+        body.append(f"dump            settled all custom {max(1, nsteps)} settled.dump "
+                    "id type radius mass x y vx vy omegaz\n"
                     f"dump_modify     settled sort id format \"{FMT}\"{append}\n")
     else:
         body.append(f"dump            traj all custom {dump_every} dump.sector id type radius mass x y vx vy omegaz\n"
@@ -407,13 +411,13 @@ def run_phase(out, p, b, dt, phase, nsteps, dump_every, theta0, start_file, n_pa
 def check_log(out, phase):
     """None, or why the phase's run failed (NaN/inf in the thermo output, an ERROR)."""
     log = open(os.path.join(out, f"log.liggghts.{phase}"), errors="replace").read()
-    bad = [l for l in log.splitlines() if l.strip() and l.split()[0].isdigit() and
-           any(w.lower() in ("nan", "-nan", "inf", "-inf") for w in l.split())]
+    bad = [ln for ln in log.splitlines() if ln.strip() and ln.split()[0].isdigit() and
+           any(w.lower() in ("nan", "-nan", "inf", "-inf") for w in ln.split())]
     if bad:
         return (f"the run diverged (NaN/inf in the thermo output, first at step {bad[0].split()[0]} of the {phase}); "
                 f"lower the time step (steps_per_contact up); see {out}/log.liggghts.{phase}")
     if "ERROR" in log:
-        err = [l for l in log.splitlines() if "ERROR" in l][:3]
+        err = [ln for ln in log.splitlines() if "ERROR" in ln][:3]
         return f"LIGGGHTS failed in the {phase}: {' '.join(err)}; see {out}/log.liggghts.{phase}"
     return None
 

@@ -33,7 +33,6 @@ DIR/pipe.json (length, radius, frames, bulk and largest speeds, unmapped cells) 
 """
 import argparse
 import json
-import math
 import os
 import re
 import shutil
