@@ -103,6 +103,11 @@ class BadInput(unittest.TestCase):
         ("air-mixture", "cells_per_radius=5", "cells_per_radius"),
         ("air-mixture", "alpha=0.01", "no parameter 'alpha'"),
         ("air-mixture", "d_p=1", "d_p"), ("air-mixture", "max_co=50", "max_co"),
+        # numbers as LIGGGHTS and OpenFOAM read them: ASCII only (Python's float() takes all three)
+        ("air", "rpm=5_000", "rpm=5_000: expected a number"),
+        ("air", "rpm=\u0665\u0660\u0660\u0660", "expected a number"),
+        ("air", "rpm=\uff15\uff10\uff10\uff10", "expected a number"), ("sector-fcrit", "freqs=2,\u0663", "freqs"),
+        ("air", "rpm=" + "7" * 3600, "(3600 characters)"), ("sector", "bed=" + "x" * 3600, "(3600 characters)"),
     )
 
     def test_refused_before_any_work_naming_the_parameter(self):
@@ -127,6 +132,46 @@ class BadInput(unittest.TestCase):
             self.assertEqual(r.returncode, 2)
             self.assertIn("exists", r.stderr)
             self.assertEqual(open(os.path.join(d, "mine", "precious.txt")).read(), "user data")
+
+
+class RunNames(unittest.TestCase):
+    def test_long_default_names_do_not_collide(self):
+        from drycoat.runfolder import NAME_RE, default_name
+        a = default_name("sector", {"freqs": "1," * 80 + "2"})
+        b = default_name("sector", {"freqs": "1," * 80 + "3"})
+        self.assertNotEqual(a, b)
+        self.assertLessEqual(max(len(a), len(b)), 120)
+        self.assertTrue(NAME_RE.fullmatch(a) and NAME_RE.fullmatch(b))
+        self.assertEqual(default_name("air", {"rpm": "8000"}), "air-rpm8000")      # short names unchanged
+
+    def test_a_folder_whose_run_is_starting_is_in_use_not_unrecorded(self):
+        """Two identical commands in the same second: the second finds the folder locked but
+        without its params record yet; it must say the folder is in use (it said "exists with
+        no drycoat parameter record ... pass --force")."""
+        from drycoat import PY
+        with tempfile.TemporaryDirectory() as d:
+            run = os.path.join(d, "busy")
+            os.makedirs(run)
+            holder = subprocess.Popen([PY, "-c", f"""
+import fcntl, os, time
+fd = os.open({os.path.join(run, '.lock')!r}, os.O_RDWR | os.O_CREAT)
+fcntl.flock(fd, fcntl.LOCK_EX)
+os.write(fd, b"pid 4343 on testhost: ./Allrun air")
+print("locked", flush=True)
+time.sleep(60)
+"""], stdout=subprocess.PIPE, text=True)
+            try:
+                self.assertEqual(holder.stdout.readline().strip(), "locked")
+                from drycoat import cli
+                err = io.StringIO()
+                with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+                    rc = cli.main(["air", "name=busy", "--runs", d])
+                self.assertEqual(rc, 2)
+                self.assertIn("in use by pid 4343 on testhost", err.getvalue())
+            finally:
+                holder.kill()
+                holder.wait()
+                holder.stdout.close()
 
 
 class AirCache(unittest.TestCase):

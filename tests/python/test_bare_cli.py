@@ -87,7 +87,7 @@ for name in {names!r}:
         self.assertFalse(os.path.exists(self.runs), "a dry run wrote its runs folder")
 
     def test_bad_input_is_one_line_without_numpy(self):
-        for args, needle in ((("air", "rpm=-5"), "accepted range is [100, 30000] rpm"),
+        for args, needle in ((("air", "rpm=-5"), "rpm=-5: accepted range is [100, 30000] rpm"),
                              (("sector", "cycels=3"), "did you mean cycles?"),
                              (("full-chamber", "d_p=75"), "75 um is 7.5e-05 m"),
                              (("nosuchscene",), "unknown scene")):

@@ -94,13 +94,16 @@ class Param:
                         raise ParamError(f"{self.name}={shown(text)}: expected an {self.accepted()}")
                 else:
                     raise ParamError(f"{self.name}={shown(text)}: expected a {self.accepted()}")
-        self.check(v)
+        self.check(v, text if isinstance(text, str) else None)
         return v
 
-    def check(self, v):
+    def check(self, v, text=None):
+        """v (typed) accepted, or ParamError; text: what the user wrote, for the message (a
+        3600-digit number reads as inf)."""
         if self.choices:
             if v not in self.choices:
-                raise ParamError(f"{self.name}={shown(v)}: accepted values are {', '.join(self.choices)}")
+                raise ParamError(f"{self.name}={shown(v if text is None else text)}: accepted values are "
+                                 f"{', '.join(self.choices)}")
             return
         if self.kind is str:
             return
@@ -111,7 +114,8 @@ class Param:
         for x in vals:
             if not (isinstance(x, (int, float)) and math.isfinite(x) and lo <= x <= hi):
                 rng = f"[{lo}, {hi}]" if self.kind is int else f"[{lo:g}, {hi:g}]"
-                raise ParamError(f"{self.name}={shown(format_value(v))}: accepted range is {rng}"
+                given = format_value(v) if text is None else text
+                raise ParamError(f"{self.name}={shown(given)}: accepted range is {rng}"
                                  + (" (each value)" if self.kind is FLOATS else "")
                                  + (f" {self.unit}" if self.unit not in ("", "-") else ""))
 
