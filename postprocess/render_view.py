@@ -11,6 +11,7 @@ Usage: render_view.py VIEW_PY OUT_PNG
 import os
 import subprocess
 import sys
+import time
 
 
 # ParaView's Python modules, unpacked by .ci/setup (python3-paraview conflicts with
@@ -44,18 +45,21 @@ def render_once(view_py, png, timeout):
 
 def render(view_py, png, timeout=600):
     """Returns (exit code, pvbatch output). pvbatch killed by a signal while creating its
-    window (seen once in a CI run on a loaded machine: SIGABRT in
+    window (seen in CI runs on a loaded machine, twice in a row once: SIGABRT in
     vtkXOpenGLRenderWindow::CreateAWindow; the same view rendered 3 of 3 times alone) is
-    tried once more under a new X server, and the output says so; a view that fails twice,
-    or fails with an exit code, is a failure."""
+    tried again under a new X server, up to three tries, and the output says so; a view that
+    fails three times, or fails with an exit code, is a failure."""
     view_py = os.path.abspath(view_py)
     rc, out = render_once(view_py, png, timeout)
-    if rc < 0:
-        first_rc, first = rc, out
+    notes = []
+    for attempt in range(2, 4):        # seen twice in a row on a loaded CI machine: up to three tries
+        if rc >= 0:
+            break
+        notes.append(f"render_view: pvbatch died by signal {-rc} on try {attempt - 1}; trying again under a new X "
+                     f"server (that try's output, its head: {out[:300]!r})")
+        time.sleep(2.0 * (attempt - 1))
         rc, out = render_once(view_py, png, timeout)
-        out = (f"render_view: pvbatch died by signal {-first_rc} on the first try; tried again under a new X "
-               f"server (first try's output, its head: {first[:600]!r})\n") + out
-    return rc, out
+    return rc, "".join(n + "\n" for n in notes) + out
 
 
 def main(argv=None):

@@ -4,14 +4,11 @@ walls), and the objects it loaded have the sizes of the run's outputs."""
 import json
 import os
 import subprocess
-import sys
 import tempfile
 import unittest
 
 from common import ROOT
-
-sys.path.insert(0, os.path.join(ROOT, "postprocess"))
-import render_view  # noqa: E402
+import render_view       # postprocess/ (common puts the stage folders on the path)
 
 TIER = "integration"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
 

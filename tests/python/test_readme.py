@@ -25,8 +25,6 @@ from common import ROOT
 
 TIER = "unit"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
 
-sys.path.insert(0, os.path.join(ROOT, "coupling", "python"))
-
 
 def readme_commands(path=os.path.join(ROOT, "README.md")):
     """[(line number, [words])] of every ./Allrun command in the README's code blocks."""
