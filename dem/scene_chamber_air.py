@@ -13,7 +13,7 @@ def build(p):
                 P["dem"]] + chamber.PARAMS.args(p) + contacts.PARAMS.args(p)
     report = Stage("dem-report", "dem-report",
                    lambda P: [PY, script("postprocess/chamber_dem.py"), P["dem"], P["mesh"], "--out",
-                              P["dem-report"]], deps=["dem", "mesh"])
+                              P["dem-report"], "--rotor-series", "rotor"], deps=["dem", "mesh"])
     view = view_stage(["cfd", "mesh", "dem-report"], f"{p['n']} particles, air field {p['rpm']:g} rpm", case="cfd",
                       mesh="mesh", particles=("dem-report", "particles.pvd"), rotor_series=("dem-report", "rotor.pvd"))
     return [mesh_stage(p), cfd_stage(p), Stage("dem", "dem", dem, deps=["mesh", "cfd"]), report, view]

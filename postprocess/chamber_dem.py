@@ -45,6 +45,8 @@ def main(argv=None):
     ap.add_argument("run")
     ap.add_argument("mesh")
     ap.add_argument("--out", required=True)
+    ap.add_argument("--rotor-series", default="rotor", help="name of the rotor's time series in --out (.pvd): the "
+                    "mesh's rotor turned with the particle time, for the ParaView view")
     a = ap.parse_args(argv)
     os.makedirs(a.out, exist_ok=True)
     try:
@@ -79,7 +81,7 @@ def main(argv=None):
                                                            "id": fr["id"].astype(float), "zone": zone.astype(float)})
     series.close()
     write_rotor_series(os.path.join(a.mesh, "rotor.stl"), rec["omega_rad_per_s"], [step * dt for step, _ in frames],
-                       os.path.join(a.out, "rotor"))
+                       os.path.join(a.out, a.rotor_series))
     with open(os.path.join(a.out, "regions.csv"), "w", newline="") as f:
         wr = csv.DictWriter(f, fieldnames=list(rows[0]))
         wr.writeheader()

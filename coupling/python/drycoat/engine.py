@@ -188,7 +188,10 @@ def run_scene(sc, pairs, force, runs_dir, dry_run=False):
 
 
 def stage_paths(sc, p, run, external):
-    stages = sc.build(p)
+    try:
+        stages = sc.build(p)
+    except ParamError as e:           # a build that looks at its inputs (air_field=) refuses in one line
+        raise UsageError(str(e))
     paths = {st.name: st.external[1]["out"] if st.external else os.path.join(run, st.out) for st in stages}
     if external:
         other, mrec, rec = external
@@ -233,11 +236,11 @@ def warning_line(line):
 
 
 def execute(sc, p, run, external, force):
+    stages, paths = stage_paths(sc, p, run, external)
     write_json_atomic(os.path.join(run, "params"),
                       {"scene": sc.name, "params": p, "command": " ".join(shlex.quote(a) for a in sys.argv),
                        "air_field": external[0] if external else None, "versions": versions(),
                        "date": time.strftime("%Y-%m-%d %H:%M:%S")})
-    stages, paths = stage_paths(sc, p, run, external)
     if external:
         print(f"drycoat: reusing the air field {external[2]['out']} (same geometry and air parameters; air=new "
               "computes one here)", flush=True)
@@ -253,7 +256,7 @@ def execute(sc, p, run, external, force):
     for st in stages:
         if st.external:
             other, erec = st.external
-            why = check_record(other, erec["stage"], erec["out"])
+            why = None if erec.get("input_only") else check_record(other, erec["stage"], erec["out"])
             if why:
                 print(f"drycoat: the reused air field in {other} is no longer valid: {why}", file=sys.stderr)
                 return 2

@@ -71,21 +71,27 @@ def view_stage(deps, title, case=None, mesh=None, walls=(), particles=None, wall
 
 def air_input_stages(names, key):
     """The air fields a DEM stage reads by run-folder name (the reduced chamber's air_field=,
-    the study's air_fields=), as declared inputs: one reused stage per field, whose record
-    digest the DEM stage depends on, so that a recomputed field redoes it (the same mechanism
-    as the full chamber's air=). names: the run folder names ("none": no air)."""
-    from drycoat.aircache import air_field_in
+    the study's air_fields=), as declared inputs: one reused stage per field, whose digest the
+    DEM stage depends on, so that a recomputed field redoes it (the full chamber's air= does
+    the same through the field's records). A field is found as the stage finds it
+    (reduced_chamber.air_source: a path, or a run folder name under the runs folder; its
+    cfd/ converged); its digest is that of its convergence record, which every solve
+    rewrites. names: comma-separated ("none": no air)."""
+    import hashlib
     from drycoat.params import ParamError
     runs = os.environ.get("DRYCOAT_RUNS") or os.path.join(os.path.expanduser("~"), "drycoat-runs")
     out = []
     for i, nm in enumerate(n for n in names.split(",") if n and n != "none"):
-        run = nm if os.path.isabs(nm) else os.path.join(runs, nm)
-        found = [(m, r) for m, r in air_field_in(run) if os.path.normpath(r["out"]) == os.path.join(run, "cfd")]
-        if not found:
-            raise ParamError(f"{key}={nm}: {run} holds no finished, converged air field in cfd/ (./Allrun air ... "
-                             f"name={nm} makes one)")
-        st = Stage(f"air-field-{i + 1}", "cfd", None, kind="cfd", identity=found[0][1].get("identity"))
-        st.external = (run, found[0][1])
+        run = os.path.abspath(nm) if os.path.isdir(nm) else os.path.join(runs, nm)
+        conv = os.path.join(run, "cfd", "convergence.json")
+        try:
+            with open(conv, "rb") as f:
+                digest = hashlib.sha1(f.read()).hexdigest()
+        except OSError:
+            raise ParamError(f"{key}={nm}: {run} holds no finished air field (no cfd/convergence.json; ./Allrun air "
+                             f"... name={nm} makes one)")
+        st = Stage(f"air-field-{i + 1}", "cfd", None, kind="cfd")
+        st.external = (run, {"stage": "cfd", "out": os.path.join(run, "cfd"), "digest": digest, "input_only": True})
         out.append(st)
     return out
 
