@@ -282,7 +282,7 @@ def corrupt(work):
     rec = os.path.join(runs, "c", "records", "diagnostics.json")
     open(rec, "w").write("{garbage")
     r = allrun(args + ["name=c"], runs, timeout=600)
-    ok = r.returncode == 0 and "diagnostics  running (not run yet)" in r.stdout
+    ok = r.returncode == 0 and "diagnostics  running (first run)" in r.stdout
     case("corrupt  garbled stage record -> the stage is redone", ok, r.stdout[-300:] + r.stderr[-300:])
 
 
