@@ -3,7 +3,6 @@
 #include <liggghts/atom.h>
 #include <liggghts/comm.h>
 #include <liggghts/error.h>
-#include <liggghts/memory.h>
 #include <liggghts/modify.h>
 #include <liggghts/update.h>
 
@@ -19,6 +18,7 @@
 #include "drycoat/openfoam_case.hpp"
 #include "fix_frame_rotating.h"
 #include "fix_args.h"
+#include "per_atom.h"
 #include "restart_blob.h"
 #include "restart_sync.h"
 
@@ -127,15 +127,15 @@ FixAirDrag::FixAirDrag(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) 
   global_freq = 1;
   extvector = 0;
   restart_global = 1;
-  restart_peratom = 1;
-  atom->add_callback(0);
-  atom->add_callback(1);
-  grow_arrays(atom->nmax);
 }
 
-FixAirDrag::~FixAirDrag() {
-  atom->delete_callback(id, 0);
-  atom->delete_callback(id, 1);
+FixAirDrag::~FixAirDrag() = default;
+
+// the per-particle sampling cache: empty for a new atom; after read_restart, the file's
+void FixAirDrag::post_create() { cache_ = drycoat_fix::add_per_atom(lmp, this, "cells", {"-1", "-1", "0"}); }
+
+void FixAirDrag::pre_delete(bool unfixflag) {
+  if (unfixflag) drycoat_fix::delete_per_atom(lmp, cache_);
 }
 
 int FixAirDrag::setmask() { return POST_FORCE; }
@@ -189,6 +189,7 @@ void FixAirDrag::post_force(int) {
   const drycoat::FrameState s_now = fr ? fr->state(tf) : drycoat::FrameState{};
   const drycoat::FrameState s_v = fr && !setup ? fr->state(tf - 0.5 * dt) : s_now;
   const double h = setup ? 0.0 : 0.5 * dt;
+  double **cache = cache_->array_atom;
   for (int i = 0; i < nlocal; ++i) {
     if (!(mask[i] & groupbit)) continue;
     drycoat::Vec3 xi{x[i][0], x[i][1], x[i][2]};
@@ -198,7 +199,11 @@ void FixAirDrag::post_force(int) {
       xi = fr->to_lab_position(s_now, xi);
     }
     if (has_z_plane_) xi[2] = z_plane_;
-    const drycoat::Sample s = sampler_->sample(xi, t, state_[i]);
+    drycoat::SampleState state{static_cast<int>(cache[i][0]), static_cast<int>(cache[i][1]), cache[i][2] != 0.0};
+    const drycoat::Sample s = sampler_->sample(xi, t, state);
+    cache[i][0] = state.lab_tet;
+    cache[i][1] = state.rotor_tet;
+    cache[i][2] = state.in_zone ? 1.0 : 0.0;
     n_sampled_ += 1;
     if (!s.inside) {
       n_outside_ += 1;   // no field here (inside a blade, outside the mesh): no drag, counted
@@ -271,35 +276,17 @@ double FixAirDrag::compute_vector(int n) {
   return (n >= 0 && n < 7) ? stats_[n] : 0.0;
 }
 
-void FixAirDrag::grow_arrays(int nmax) { state_.resize(nmax > 0 ? nmax : 1); }
-
-void FixAirDrag::copy_arrays(int i, int j, int) { state_[j] = state_[i]; }
-
-int FixAirDrag::pack_exchange(int i, double *buf) {
-  buf[0] = state_[i].lab_tet;
-  buf[1] = state_[i].rotor_tet;
-  buf[2] = state_[i].in_zone ? 1.0 : 0.0;
-  return 3;
-}
-
-int FixAirDrag::unpack_exchange(int nlocal, double *buf) {
-  if (static_cast<int>(state_.size()) <= nlocal) state_.resize(nlocal + 1);
-  state_[nlocal].lab_tet = static_cast<int>(buf[0]);
-  state_[nlocal].rotor_tet = static_cast<int>(buf[1]);
-  state_[nlocal].in_zone = buf[2] != 0.0;
-  return 3;
-}
-
 // ---------------------------------------------------------------------------------------------
 // Restart files. Global: the cumulative statistics (summed over the ranks, restored on rank
 // 0: the totals continue on any number of ranks; the largest Re), the clock (restart_sync.h:
 // LIGGGHTS does not save it; the field's rotor angle follows it). Per atom: the sampling
-// cache. It is only where the search for the particle's cell starts, but a point within the
-// locator's tolerance of a face is found in the cell the walk reaches first, and in the MRF
-// zone's boundary layer the frame tried first (in_zone) decides which field is taken: with
-// the cache the air velocities after read_restart are those of the uninterrupted run. The
-// cell numbers refer to the field the fix reads; a cache from another mesh is only slower
-// (the locator checks the hint and searches globally when it misses).
+// cache, written and restored by its fix property/atom (post_create). It is only where the
+// search for the particle's cell starts, but a point within the locator's tolerance of a face
+// is found in the cell the walk reaches first, and in the MRF zone's boundary layer the frame
+// tried first (in_zone) decides which field is taken: with the cache the air velocities after
+// read_restart are those of the uninterrupted run. The cell numbers refer to the field the fix
+// reads; a cache from another mesh is only slower (the locator checks the hint and searches
+// globally when it misses).
 
 void FixAirDrag::write_restart(FILE *fp) {
   double loc[4] = {cum_sampled_, cum_outside_, cum_implicit_, cum_re_}, glob[4];
@@ -327,27 +314,3 @@ void FixAirDrag::restart(char *buf) {
   setup_counted_ = true;   // the state of the restart step was counted by the run that wrote it
   drycoat_restart::restore_clock(lmp, v[5], v[6], id, style);   // the rotor angle of an MRF field turns with it
 }
-
-int FixAirDrag::pack_restart(int i, double *buf) {
-  buf[0] = 4;
-  buf[1] = state_[i].lab_tet;
-  buf[2] = state_[i].rotor_tet;
-  buf[3] = state_[i].in_zone ? 1.0 : 0.0;
-  return 4;
-}
-
-void FixAirDrag::unpack_restart(int nlocal, int nth) {
-  double **extra = atom->extra;
-  int m = 0;   // skip the data of the fixes before this one in the atom's extra values
-  for (int k = 0; k < nth; ++k) m += static_cast<int>(extra[nlocal][m]);
-  if (static_cast<int>(state_.size()) <= nlocal) state_.resize(nlocal + 1);
-  state_[nlocal].lab_tet = static_cast<int>(extra[nlocal][m + 1]);
-  state_[nlocal].rotor_tet = static_cast<int>(extra[nlocal][m + 2]);
-  state_[nlocal].in_zone = extra[nlocal][m + 3] != 0.0;
-}
-
-int FixAirDrag::size_restart(int) { return 4; }
-
-int FixAirDrag::maxsize_restart() { return 4; }
-
-double FixAirDrag::memory_usage() { return static_cast<double>(state_.size() * sizeof(drycoat::SampleState)); }

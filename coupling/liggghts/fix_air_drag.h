@@ -5,7 +5,6 @@
 
 #include <memory>
 #include <string>
-#include <vector>
 
 #include "drycoat/drag_integrator.hpp"
 #include "drycoat/sampler.hpp"
@@ -22,19 +21,13 @@ class FixAirDrag : public Fix {
   void post_force(int) override;
   void post_run() override;
   double compute_vector(int) override;
-  // per-particle sampling cache (last tets) travels with the particles
-  void grow_arrays(int) override;
-  void copy_arrays(int, int, int) override;
-  int pack_exchange(int, double *) override;
-  int unpack_exchange(int, double *) override;
-  // restart files: the cumulative statistics and the sampling cache
+  // the per-particle sampling cache (last tets): a fix property/atom (per_atom.h), which
+  // travels with the particles and is saved in restart files
+  void post_create() override;
+  void pre_delete(bool) override;
+  // restart files: the cumulative statistics (the sampling cache: its property's)
   void write_restart(FILE *) override;
   void restart(char *) override;
-  int pack_restart(int, double *) override;
-  void unpack_restart(int, int) override;
-  int size_restart(int) override;
-  int maxsize_restart() override;
-  double memory_usage() override;
 
  private:
   std::unique_ptr<drycoat::VelocitySampler> sampler_;
@@ -43,7 +36,9 @@ class FixAirDrag : public Fix {
   drycoat::DragIntegration integration_ = drycoat::DragIntegration::Auto;
   bool outside_is_error_ = false;
   double time_offset_ = 0;
-  std::vector<drycoat::SampleState> state_;
+  // per atom: drycoat::SampleState's lab_tet, rotor_tet (cell numbers in a double, exact),
+  // in_zone (0 or 1); -1 -1 0 (none) for a new atom
+  class FixPropertyAtom *cache_ = nullptr;
   // frame_fix ID: the scene runs in the frame of that fix frame/rotating; positions and
   // velocities are mapped to the lab to sample the (lab) field, the force back to the frame
   std::string frame_fix_id_;

@@ -4,7 +4,6 @@
 #include <liggghts/comm.h>
 #include <liggghts/domain.h>
 #include <liggghts/error.h>
-#include <liggghts/memory.h>
 #include <liggghts/modify.h>
 #include <liggghts/neighbor.h>
 #include <liggghts/update.h>
@@ -22,6 +21,7 @@
 #include <vector>
 
 #include "fix_args.h"
+#include "per_atom.h"
 #include "restart_blob.h"
 #include "restart_sync.h"
 
@@ -138,21 +138,26 @@ FixExitZone::FixExitZone(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg
   force_reneighbor = 1;   // a move is followed by a reneighbouring at the same step
   next_reneighbor = -1;
   time_depend = omega_ != 0;   // the arc follows the simulation clock: reset_timestep would move it
-  create_attribute = 1;
   restart_pbc = 1;
   restart_global = 1;
-  restart_peratom = 1;
-  atom->add_callback(0);
-  atom->add_callback(1);
-  grow_arrays(atom->nmax);
-  for (int i = 0; i < atom->nlocal; ++i) set_arrays(i);
 }
 
 FixExitZone::~FixExitZone() {
-  atom->delete_callback(id, 0);
-  atom->delete_callback(id, 1);
-  memory->destroy(count_);
+  if (count_) atom->delete_callback(id, 0);
 }
+
+// the per-atom re-entries: a new atom has none; after read_restart, those of the file
+void FixExitZone::post_create() {
+  count_ = drycoat_fix::add_per_atom(lmp, this, "reentries", {"0"});
+  vector_atom = count_->vector_atom;
+  drycoat_fix::add_grow_callback(lmp, this);
+}
+
+void FixExitZone::pre_delete(bool unfixflag) {
+  if (unfixflag) drycoat_fix::delete_per_atom(lmp, count_);
+}
+
+void FixExitZone::grow_arrays(int) { vector_atom = count_->vector_atom; }
 
 int FixExitZone::setmask() { return POST_INTEGRATE; }
 
@@ -288,7 +293,7 @@ void FixExitZone::place(int i) {
     v[i][2] = 0;
     omega[i][0] = omega[i][1] = 0;
     omega[i][2] = -omega_;
-    count_[i] += 1;
+    count_->vector_atom[i] += 1;
     max_attempts_used_ = std::max(max_attempts_used_, static_cast<double>(a));
     return;
   }
@@ -309,9 +314,10 @@ double FixExitZone::compute_vector(int n) {
 void FixExitZone::post_run() {
   if (comm->me != 0) return;
   double distinct = 0, most = 0;
+  const double *count = count_->vector_atom;
   for (int i = 0; i < atom->nlocal; ++i) {
-    if (count_[i] > 0) distinct += 1;
-    most = std::max(most, count_[i]);
+    if (count[i] > 0) distinct += 1;
+    most = std::max(most, count[i]);
   }
   const double elapsed = MPI_Wtime() - run_start_;
   char buf[768];
@@ -325,35 +331,14 @@ void FixExitZone::post_run() {
   if (logfile) fputs(buf, logfile);
 }
 
-void FixExitZone::grow_arrays(int nmax) {
-  if (nmax <= nmax_) return;
-  memory->grow(count_, nmax, "exit/zone:count");
-  for (int i = nmax_; i < nmax; ++i) count_[i] = 0;
-  vector_atom = count_;
-  nmax_ = nmax;
-}
-
-void FixExitZone::copy_arrays(int i, int j, int) { count_[j] = count_[i]; }
-
-void FixExitZone::set_arrays(int i) { count_[i] = 0; }
-
-int FixExitZone::pack_exchange(int i, double *buf) {
-  buf[0] = count_[i];
-  return 1;
-}
-
-int FixExitZone::unpack_exchange(int nlocal, double *buf) {
-  count_[nlocal] = buf[0];
-  return 1;
-}
-
 // ---------------------------------------------------------------------------------------------
 // Restart files. Global: the counts, the clock (restart_sync.h), the seed and the generator's
 // whole state as the text std::mt19937_64's operator<< writes (its 312 words and position,
 // decimal: the standard specifies that text, so it reads back on any platform), so that the
 // re-entry points after read_restart are those of the uninterrupted run. (Re-seeding from (seed, step) at every
 // step with re-entries would need no restart data, but would change every re-entry point of
-// the runs made so far, and a sequence per step rather than one stream.) Per atom: its count.
+// the runs made so far, and a sequence per step rather than one stream.) Per atom: its count,
+// written and restored by its fix property/atom (post_create).
 
 void FixExitZone::write_restart(FILE *fp) {
   drycoat_restart::Writer w(kRestartMagic, kRestartVersion);
@@ -394,22 +379,3 @@ void FixExitZone::restart(char *buf) {
   }
   rng_ = g;
 }
-
-int FixExitZone::pack_restart(int i, double *buf) {
-  buf[0] = 2;
-  buf[1] = count_[i];
-  return 2;
-}
-
-void FixExitZone::unpack_restart(int nlocal, int nth) {
-  double **extra = atom->extra;
-  int m = 0;   // skip the data of the fixes before this one in the atom's extra values
-  for (int k = 0; k < nth; ++k) m += static_cast<int>(extra[nlocal][m]);
-  count_[nlocal] = extra[nlocal][m + 1];
-}
-
-int FixExitZone::size_restart(int) { return 2; }
-
-int FixExitZone::maxsize_restart() { return 2; }
-
-double FixExitZone::memory_usage() { return static_cast<double>(nmax_) * sizeof(double); }

@@ -32,19 +32,13 @@ class FixExitZone : public Fix {
   void post_integrate() override;
   void post_run() override;
   double compute_vector(int) override;
+  // the per-atom counts: a fix property/atom (per_atom.h)
+  void post_create() override;
+  void pre_delete(bool) override;
   void grow_arrays(int) override;
-  void copy_arrays(int, int, int) override;
-  void set_arrays(int) override;
-  int pack_exchange(int, double *) override;
-  int unpack_exchange(int, double *) override;
-  // restart files: the counts (global, per atom) and the random generator's state
+  // restart files: the counts and the random generator's state (the per-atom counts: their property's)
   void write_restart(FILE *) override;
   void restart(char *) override;
-  int pack_restart(int, double *) override;
-  void unpack_restart(int, int) override;
-  int size_restart(int) override;
-  int maxsize_restart() override;
-  double memory_usage() override;
 
  private:
   double r_out_ = 0, r_in_ = 0, phi1_deg_ = 0, phi2_deg_ = 0, z0_ = 0, z1_ = 0;
@@ -53,8 +47,8 @@ class FixExitZone : public Fix {
   int attempts_ = 1000;
   bool two_d_ = false;
   std::mt19937_64 rng_;
-  double *count_ = nullptr;   // per atom: re-entries (vector_atom)
-  int nmax_ = 0;
+  // per atom: re-entries (its vector_atom is this fix's); counts in a double, exact to 2^53
+  class FixPropertyAtom *count_ = nullptr;
   double n_step_ = 0, n_cum_ = 0, run_n0_ = 0;
   bigint run_first_step_ = 0;
   double fix_time_ = 0, run_start_ = 0, max_attempts_used_ = 0;

@@ -4,7 +4,6 @@
 #include <liggghts/comm.h>
 #include <liggghts/domain.h>
 #include <liggghts/error.h>
-#include <liggghts/memory.h>
 #include <liggghts/neighbor.h>
 #include <liggghts/update.h>
 
@@ -19,6 +18,7 @@
 #include <vector>
 
 #include "fix_args.h"
+#include "per_atom.h"
 #include "restart_blob.h"
 #include "restart_sync.h"
 
@@ -125,20 +125,26 @@ FixPipeLoop::FixPipeLoop(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg
   force_reneighbor = 1;
   next_reneighbor = -1;
   time_depend = 1;   // entry times are on the simulation clock: reset_timestep would break transits
-  create_attribute = 1;
   restart_global = 1;
-  restart_peratom = 1;
-  atom->add_callback(0);
-  atom->add_callback(1);
-  grow_arrays(atom->nmax);
-  for (int i = 0; i < atom->nlocal; ++i) set_arrays(i);
 }
 
 FixPipeLoop::~FixPipeLoop() {
-  atom->delete_callback(id, 0);
-  atom->delete_callback(id, 1);
-  memory->destroy(peratom_);
+  if (peratom_) atom->delete_callback(id, 0);
 }
+
+// the per-atom passes and entry times: a new atom has no pass and no entry; after
+// read_restart, those of the file
+void FixPipeLoop::post_create() {
+  peratom_ = drycoat_fix::add_per_atom(lmp, this, "passes", {"0", "-1"});
+  array_atom = peratom_->array_atom;
+  drycoat_fix::add_grow_callback(lmp, this);
+}
+
+void FixPipeLoop::pre_delete(bool unfixflag) {
+  if (unfixflag) drycoat_fix::delete_per_atom(lmp, peratom_);
+}
+
+void FixPipeLoop::grow_arrays(int) { array_atom = peratom_->array_atom; }
 
 int FixPipeLoop::setmask() { return POST_INTEGRATE; }
 
@@ -243,7 +249,7 @@ void FixPipeLoop::move(int i, double t, bool forward) {
   turn(omega[i], w);
   for (int c = 0; c < 3; ++c) omega[i][c] = w[c];
   if (moved_on) shifted_ += 1;
-  double *pa = peratom_[i];
+  double *pa = peratom_->array_atom[i];
   if (!forward) {   // back into the exit: a pass undone, no transit running
     pa[0] -= 1;
     n_cum_ -= 1;
@@ -290,32 +296,8 @@ void FixPipeLoop::post_run() {
   if (logfile) fputs(buf, logfile);
 }
 
-void FixPipeLoop::grow_arrays(int nmax) {
-  if (nmax <= nmax_) return;
-  memory->grow(peratom_, nmax, 2, "pipe/loop:peratom");
-  for (int i = nmax_; i < nmax; ++i) peratom_[i][0] = 0, peratom_[i][1] = -1;
-  array_atom = peratom_;
-  nmax_ = nmax;
-}
-
-void FixPipeLoop::copy_arrays(int i, int j, int) { peratom_[j][0] = peratom_[i][0], peratom_[j][1] = peratom_[i][1]; }
-
-void FixPipeLoop::set_arrays(int i) { peratom_[i][0] = 0, peratom_[i][1] = -1; }
-
-int FixPipeLoop::pack_exchange(int i, double *buf) {
-  buf[0] = peratom_[i][0];
-  buf[1] = peratom_[i][1];
-  return 2;
-}
-
-int FixPipeLoop::unpack_exchange(int nlocal, double *buf) {
-  peratom_[nlocal][0] = buf[0];
-  peratom_[nlocal][1] = buf[1];
-  return 2;
-}
-
-// Restart files: the counts and transit sums (global, with the clock: restart_sync.h), each
-// particle's passes and entry time.
+// Restart files: the counts and transit sums (global, with the clock: restart_sync.h); each
+// particle's passes and entry time are its fix property/atom's (post_create).
 void FixPipeLoop::write_restart(FILE *fp) {
   drycoat_restart::Writer w(kRestartMagic, kRestartVersion);
   for (double v : {n_step_, n_cum_, transits_, transit_sum_, transit_min_, transit_max_, shifted_, backward_})
@@ -333,24 +315,3 @@ void FixPipeLoop::restart(char *buf) {
   shifted_ = v[6], backward_ = v[7];
   drycoat_restart::restore_clock(lmp, v[8], v[9], id, style);   // entry times are on that clock
 }
-
-int FixPipeLoop::pack_restart(int i, double *buf) {
-  buf[0] = 3;
-  buf[1] = peratom_[i][0];
-  buf[2] = peratom_[i][1];
-  return 3;
-}
-
-void FixPipeLoop::unpack_restart(int nlocal, int nth) {
-  double **extra = atom->extra;
-  int m = 0;
-  for (int k = 0; k < nth; ++k) m += static_cast<int>(extra[nlocal][m]);
-  peratom_[nlocal][0] = extra[nlocal][m + 1];
-  peratom_[nlocal][1] = extra[nlocal][m + 2];
-}
-
-int FixPipeLoop::size_restart(int) { return 3; }
-
-int FixPipeLoop::maxsize_restart() { return 3; }
-
-double FixPipeLoop::memory_usage() { return 2.0 * nmax_ * sizeof(double); }

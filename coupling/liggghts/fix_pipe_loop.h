@@ -29,26 +29,21 @@ class FixPipeLoop : public Fix {
   void post_integrate() override;
   void post_run() override;
   double compute_vector(int) override;
+  // the per-atom passes and entry times: a fix property/atom (per_atom.h)
+  void post_create() override;
+  void pre_delete(bool) override;
   void grow_arrays(int) override;
-  void copy_arrays(int, int, int) override;
-  void set_arrays(int) override;
-  int pack_exchange(int, double *) override;
-  int unpack_exchange(int, double *) override;
   void write_restart(FILE *) override;
   void restart(char *) override;
-  int pack_restart(int, double *) override;
-  void unpack_restart(int, int) override;
-  int size_restart(int) override;
-  int maxsize_restart() override;
-  double memory_usage() override;
 
  private:
   std::array<double, 3> p_out_{}, n_out_{}, p_in_{}, n_in_{};
   std::array<std::array<double, 3>, 3> rot_{};
   double radius_ = 0, gap_ = -1;   // gap < 0: 1 % of each particle's radius
   int attempts_ = 100;
-  double **peratom_ = nullptr;     // per atom: passes, time of the last entry at the inlet (-1: none)
-  int nmax_ = 0;
+  // per atom: passes (a count in a double, exact to 2^53), time of the last entry at the inlet
+  // (-1: none); its array_atom is this fix's
+  class FixPropertyAtom *peratom_ = nullptr;
   double n_step_ = 0, n_cum_ = 0, run_n0_ = 0, transits_ = 0, transit_sum_ = 0, transit_min_ = 0,
          transit_max_ = 0, shifted_ = 0, backward_ = 0;
   bigint run_first_step_ = 0;

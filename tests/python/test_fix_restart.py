@@ -117,8 +117,11 @@ class BedRestart(unittest.TestCase):
             f"contacts counted again) against {ga[0][2] - at_s[2]:.0f}/{ga[0][3] - at_s[3]:.0f}, re-entries "
             f"{gl[1][1]:.0f}, positions off by up to {dx / 1e-3:.2g} d")
         for fix, style in (("ev", "contact/events"), ("exit", "exit/zone")):
-            for what in ("global", "per-atom"):
-                self.assertIn(f"Resetting {what} state of Fix {fix} Style {style} from restart file info", c)
+            self.assertIn(f"Resetting global state of Fix {fix} Style {style} from restart file info", c)
+        self.assertIn("Resetting per-atom state of Fix ev Style contact/events from restart file info", c)
+        # exit/zone's per-atom state is kept in fix property/atom <ID>_<name> (coupling/liggghts/per_atom.h)
+        for prop in ("exit_reentries",):
+            self.assertIn(f"Resetting per-atom state of Fix {prop} Style property/atom from restart file info", c)
         # the continuation starts from the state of step S (its setup counts nothing)
         self.assertIn(f"now {at_s[4]:.0f} pp and {at_s[5]:.0f} pw contacts", c)
         self.assertIn(f"{at_s[6]:.0f} re-entries so far", c)
@@ -160,6 +163,7 @@ class BedRestart(unittest.TestCase):
             f"and {gc[1][1]:.0f}; air/drag: {sampled[0].group(1)} and {sampled[1].group(1)} particle-steps "
             f"sampled, mean Re {re_mean[0]:.6g} and {re_mean[1]:.6g}")
         self.assertIn("Resetting global state of Fix drag Style air/drag from restart file info", c)
+        self.assertIn("Resetting per-atom state of Fix drag_cells Style property/atom from restart file info", c)
         self.assertLess(dx, 1e-7)
         self.assertGreater(dx, 0)           # not bitwise: LIGGGHTS' setup, see the module's text
         self.assertEqual(ga, gc)
