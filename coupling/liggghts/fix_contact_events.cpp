@@ -4,7 +4,6 @@
 #include <liggghts/comm.h>
 #include <liggghts/error.h>
 #include <liggghts/force.h>
-#include <liggghts/memory.h>
 #include <liggghts/modify.h>
 #include <liggghts/neigh_list.h>
 #include <liggghts/pair.h>
@@ -17,7 +16,9 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <vector>
 
+#include "per_atom.h"
 #include "restart_blob.h"
 #include "restart_sync.h"
 
@@ -30,9 +31,6 @@ constexpr int kMaxWalls = 32;   // one bit per wall in the per-atom state
 constexpr std::uint32_t kRestartMagic = drycoat_restart::magic("dcCE");
 constexpr std::uint32_t kRestartVersion = 2;
 constexpr int kRestartValues = 11;   // the 9 output values, the most partners, primed
-// per atom: [size, pp events, pw events, contact area, wall bits, partners n, n partner tags,
-// n partner areas]
-constexpr int kRestartAtomFixed = 6;
 }  // namespace
 
 FixContactEvents::FixContactEvents(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) {
@@ -74,19 +72,38 @@ FixContactEvents::FixContactEvents(LAMMPS *lmp, int narg, char **arg) : Fix(lmp,
   size_peratom_cols = 3;   // pp events, pw events, contact area of its ended pp contacts (its share)
   peratom_freq = 1;
   nevery = 1;
-  create_attribute = 1;   // a new atom starts with no partners and zero counts
   restart_global = 1;
-  restart_peratom = 1;
-  atom->add_callback(0);
-  atom->add_callback(1);
-  grow_arrays(atom->nmax);
-  for (int i = 0; i < atom->nlocal; ++i) set_arrays(i);
 }
 
 FixContactEvents::~FixContactEvents() {
-  atom->delete_callback(id, 0);
-  atom->delete_callback(id, 1);
-  memory->destroy(counts_);
+  if (state_) atom->delete_callback(id, 0);
+}
+
+// The per-atom state: a new atom has no partners and zero counts; after read_restart, the
+// file's, with as many partner blocks as its max_partners_ (restart() has run) needed
+void FixContactEvents::post_create() {
+  state_ = drycoat_fix::add_per_atom(lmp, this, "events", std::vector<const char *>(kStateValues, "0"));
+  array_atom = state_->array_atom;
+  do add_block();
+  while (static_cast<int>(partners_.size()) * kSlots < max_partners_);
+  drycoat_fix::add_grow_callback(lmp, this);
+}
+
+void FixContactEvents::pre_delete(bool unfixflag) {
+  if (!unfixflag) return;
+  drycoat_fix::delete_per_atom(lmp, state_);
+  for (FixPropertyAtom *p : partners_) drycoat_fix::delete_per_atom(lmp, p);
+}
+
+void FixContactEvents::grow_arrays(int) { array_atom = state_->array_atom; }
+
+void FixContactEvents::add_block() {
+  FixPropertyAtom *p = drycoat_fix::add_per_atom(lmp, this, "partners" + std::to_string(partners_.size() + 1),
+                                                 std::vector<const char *>(2 * kSlots, "0"));
+  // a block added during a run holds its atoms' state already: the next run's setup must not
+  // set it to the defaults as it does for a fix created since the last run (Modify::setup)
+  p->just_created = 0;
+  partners_.push_back(p);
 }
 
 int FixContactEvents::setmask() { return END_OF_STEP; }
@@ -163,21 +180,18 @@ void FixContactEvents::end_of_step() {
   fix_time_ += MPI_Wtime() - t0;
 }
 
+// this step's partners of the local atoms, kcap slots each
 void FixContactEvents::widen(int kcap) {
-  std::vector<int> p(static_cast<size_t>(nmax_) * kcap, 0), c(static_cast<size_t>(nmax_) * kcap, 0);
-  std::vector<double> pa(static_cast<size_t>(nmax_) * kcap, 0.0), ca(static_cast<size_t>(nmax_) * kcap, 0.0);
-  for (int i = 0; i < nmax_; ++i)
-    for (int k = 0; k < kcap_; ++k) {
-      const size_t from = static_cast<size_t>(i) * kcap_ + k, to = static_cast<size_t>(i) * kcap + k;
-      p[to] = prev_tag_[from];
-      c[to] = cur_tag_[from];
-      pa[to] = prev_area_[from];
-      ca[to] = cur_area_[from];
+  const size_t rows = cur_n_.size();
+  std::vector<int> t(rows * kcap, 0);
+  std::vector<double> a(rows * kcap, 0.0);
+  for (int i = 0; i < atom->nlocal; ++i)
+    for (int k = 0; k < cur_n_[i]; ++k) {
+      t[static_cast<size_t>(i) * kcap + k] = cur_tag_[static_cast<size_t>(i) * kcap_ + k];
+      a[static_cast<size_t>(i) * kcap + k] = cur_area_[static_cast<size_t>(i) * kcap_ + k];
     }
-  prev_tag_.swap(p);
-  cur_tag_.swap(c);
-  prev_area_.swap(pa);
-  cur_area_.swap(ca);
+  cur_tag_.swap(t);
+  cur_area_.swap(a);
   kcap_ = kcap;
 }
 
@@ -186,23 +200,25 @@ void FixContactEvents::widen(int kcap) {
 void FixContactEvents::add_partner(int a, int other_tag, bool other_in_group, double area, double &now,
                                    double &fresh) {
   if (cur_n_[a] == kcap_) widen(2 * kcap_);
-  const int *p = &prev_tag_[static_cast<size_t>(a) * kcap_];
-  const int np = prev_n_[a];
+  double *st = state_->array_atom[a];
+  const int np = static_cast<int>(st[kPartners]);
   const double w = other_in_group ? 0.5 : 1.0;
   bool seen = false;
   double largest = w * area;
-  for (int k = 0; k < np; ++k)
-    if (p[k] == other_tag) {
+  for (int k = 0; k < np; ++k) {
+    const double *b = partners_[k / kSlots]->array_atom[a];
+    if (b[k % kSlots] == other_tag) {
       seen = true;
-      largest = std::max(largest, prev_area_[static_cast<size_t>(a) * kcap_ + k]);
+      largest = std::max(largest, b[kSlots + k % kSlots]);
       break;
     }
+  }
   cur_area_[static_cast<size_t>(a) * kcap_ + cur_n_[a]] = largest;
   cur_tag_[static_cast<size_t>(a) * kcap_ + cur_n_[a]++] = other_tag;
   now += w;
   if (!seen && counting_) {
     fresh += w;
-    counts_[a][0] += 1;
+    st[kPpEvents] += 1;
   }
 }
 
@@ -211,6 +227,13 @@ void FixContactEvents::count(bool is_step) {
   const int *mask = atom->mask, *tag = atom->tag;
   double **x = atom->x;
   const double *radius = atom->radius;
+  double **st = state_->array_atom;
+  if (cur_n_.size() < static_cast<size_t>(nlocal)) {
+    cur_n_.resize(nlocal);
+    wall_on_.resize(nlocal);
+    cur_tag_.resize(static_cast<size_t>(nlocal) * kcap_);
+    cur_area_.resize(static_cast<size_t>(nlocal) * kcap_);
+  }
   std::fill(cur_n_.begin(), cur_n_.begin() + nlocal, 0);
   double pp_now = 0, pp_new = 0, pw_now = 0, pw_new = 0;
   counting_ = is_step || initial_count_;   // the first setup's contacts are events only with initial count
@@ -269,26 +292,28 @@ void FixContactEvents::count(bool is_step) {
   if (list && counting_) {
     for (int i = 0; i < nlocal; ++i) {
       if (!(mask[i] & groupbit)) continue;
-      const int *pt = &prev_tag_[static_cast<size_t>(i) * kcap_], *ct = &cur_tag_[static_cast<size_t>(i) * kcap_];
-      for (int k = 0; k < prev_n_[i]; ++k) {
-        if (std::find(ct, ct + cur_n_[i], pt[k]) != ct + cur_n_[i]) continue;
-        const double a = prev_area_[static_cast<size_t>(i) * kcap_ + k];
+      const int *ct = &cur_tag_[static_cast<size_t>(i) * kcap_];
+      const int np = static_cast<int>(st[i][kPartners]);
+      for (int k = 0; k < np; ++k) {
+        const double *b = partners_[k / kSlots]->array_atom[i];
+        if (std::find(ct, ct + cur_n_[i], static_cast<int>(b[k % kSlots])) != ct + cur_n_[i]) continue;
+        const double a = b[kSlots + k % kSlots];
         ended_area += a;
-        counts_[i][2] += a;
+        st[i][kArea] += a;
       }
     }
   }
   int most = max_partners_;
   for (int i = 0; i < nlocal; ++i) {
     if (!(mask[i] & groupbit)) {
-      prev_wall_[i] = 0;
+      st[i][kWalls] = 0;
       continue;
     }
     most = std::max(most, cur_n_[i]);
     if (nwalls == 0) continue;
     const std::uint32_t on = wall_on_[i];
-    const std::uint32_t fresh = counting_ ? on & ~prev_wall_[i] : 0u;
-    prev_wall_[i] = on;
+    const std::uint32_t fresh = counting_ ? on & ~static_cast<std::uint32_t>(st[i][kWalls]) : 0u;
+    st[i][kWalls] = on;
     if (!on) continue;
     int n_on = 0, n_new = 0;
     for (int k = 0; k < nwalls; ++k) {
@@ -297,12 +322,10 @@ void FixContactEvents::count(bool is_step) {
     }
     pw_now += n_on;
     pw_new += n_new;
-    counts_[i][1] += n_new;
+    st[i][kPwEvents] += n_new;
   }
   max_partners_ = most;
-  prev_tag_.swap(cur_tag_);
-  prev_n_.swap(cur_n_);
-  prev_area_.swap(cur_area_);
+  keep_partners();
   local_[8] += ended_area;
   local_[0] = pp_new;
   local_[1] = pw_new;
@@ -315,6 +338,25 @@ void FixContactEvents::count(bool is_step) {
   local_[6] = pp_now;
   local_[7] = pw_now;
   reduced_ = false;
+}
+
+// This step's partners become the previous step's: into the properties, with blocks added (on
+// every rank: the fix list is the same on all) until they hold the most partners of a particle.
+void FixContactEvents::keep_partners() {
+  const int nlocal = atom->nlocal;
+  int need = 0, all = 0;
+  for (int i = 0; i < nlocal; ++i) need = std::max(need, cur_n_[i]);
+  MPI_Allreduce(&need, &all, 1, MPI_INT, MPI_MAX, world);
+  while (static_cast<int>(partners_.size()) * kSlots < all) add_block();
+  double **st = state_->array_atom;
+  for (int i = 0; i < nlocal; ++i) {
+    st[i][kPartners] = cur_n_[i];
+    for (int k = 0; k < cur_n_[i]; ++k) {
+      double *b = partners_[k / kSlots]->array_atom[i];
+      b[k % kSlots] = cur_tag_[static_cast<size_t>(i) * kcap_ + k];
+      b[kSlots + k % kSlots] = cur_area_[static_cast<size_t>(i) * kcap_ + k];
+    }
+  }
 }
 
 // Each rank counts the contacts of the atoms it owns (a contact with an atom of another rank
@@ -359,72 +401,15 @@ void FixContactEvents::post_run() {
   if (logfile) fputs(buf, logfile);
 }
 
-void FixContactEvents::grow_arrays(int nmax) {
-  if (nmax <= nmax_) return;
-  memory->grow(counts_, nmax, 3, "contact/events:counts");
-  for (int i = nmax_; i < nmax; ++i) counts_[i][0] = counts_[i][1] = counts_[i][2] = 0;
-  array_atom = counts_;
-  prev_tag_.resize(static_cast<size_t>(nmax) * kcap_, 0);
-  cur_tag_.resize(static_cast<size_t>(nmax) * kcap_, 0);
-  prev_area_.resize(static_cast<size_t>(nmax) * kcap_, 0.0);
-  cur_area_.resize(static_cast<size_t>(nmax) * kcap_, 0.0);
-  prev_n_.resize(nmax, 0);
-  cur_n_.resize(nmax, 0);
-  prev_wall_.resize(nmax, 0);
-  wall_on_.resize(nmax, 0);
-  nmax_ = nmax;
-}
-
-void FixContactEvents::copy_arrays(int i, int j, int) {
-  counts_[j][0] = counts_[i][0];
-  counts_[j][1] = counts_[i][1];
-  counts_[j][2] = counts_[i][2];
-  prev_n_[j] = prev_n_[i];
-  prev_wall_[j] = prev_wall_[i];
-  std::copy_n(&prev_tag_[static_cast<size_t>(i) * kcap_], prev_n_[i], &prev_tag_[static_cast<size_t>(j) * kcap_]);
-  std::copy_n(&prev_area_[static_cast<size_t>(i) * kcap_], prev_n_[i], &prev_area_[static_cast<size_t>(j) * kcap_]);
-}
-
-void FixContactEvents::set_arrays(int i) {
-  counts_[i][0] = counts_[i][1] = counts_[i][2] = 0;
-  prev_n_[i] = 0;
-  prev_wall_[i] = 0;
-}
-
-int FixContactEvents::pack_exchange(int i, double *buf) {
-  int m = 0;
-  buf[m++] = counts_[i][0];
-  buf[m++] = counts_[i][1];
-  buf[m++] = counts_[i][2];
-  buf[m++] = prev_wall_[i];
-  buf[m++] = prev_n_[i];
-  for (int k = 0; k < prev_n_[i]; ++k) buf[m++] = prev_tag_[static_cast<size_t>(i) * kcap_ + k];
-  for (int k = 0; k < prev_n_[i]; ++k) buf[m++] = prev_area_[static_cast<size_t>(i) * kcap_ + k];
-  return m;
-}
-
-int FixContactEvents::unpack_exchange(int nlocal, double *buf) {
-  int m = 0;
-  counts_[nlocal][0] = buf[m++];
-  counts_[nlocal][1] = buf[m++];
-  counts_[nlocal][2] = buf[m++];
-  prev_wall_[nlocal] = static_cast<std::uint32_t>(buf[m++]);
-  const int n = static_cast<int>(buf[m++]);
-  if (n > kcap_) widen(std::max(n, 2 * kcap_));
-  prev_n_[nlocal] = n;
-  for (int k = 0; k < n; ++k) prev_tag_[static_cast<size_t>(nlocal) * kcap_ + k] = static_cast<int>(buf[m++]);
-  for (int k = 0; k < n; ++k) prev_area_[static_cast<size_t>(nlocal) * kcap_ + k] = buf[m++];
-  return m;
-}
-
 // ---------------------------------------------------------------------------------------------
 // Restart files. Global: the 8 output values summed over the ranks, the most partners of one
 // atom, whether the previous-step state exists, and the wall list (the per-atom wall bits
 // are positions in it). Restored on rank 0 (the others start from 0): the totals are sums
-// over the ranks, so they continue on any number of ranks. Per atom: its counts, its wall
-// bits and its partners' tags of the step the file was written at; with them the first step
-// after read_restart tells a contact that goes on from one that begins, as the uninterrupted
-// run does, and the setup does not take the contacts found then as the previous step's.
+// over the ranks, so they continue on any number of ranks. Per atom, written and restored by
+// its fix property/atom (post_create): its counts, its wall bits and its partners' tags of the
+// step the file was written at; with them the first step after read_restart tells a contact
+// that goes on from one that begins, as the uninterrupted run does, and the setup does not
+// take the contacts found then as the previous step's.
 
 std::string FixContactEvents::wall_list() const {
   std::string w;
@@ -461,50 +446,4 @@ void FixContactEvents::restart(char *buf) {
   reduced_ = true;
   max_partners_ = static_cast<int>(v[kValues]);
   primed_ = v[kValues + 1] != 0;
-}
-
-int FixContactEvents::pack_restart(int i, double *buf) {
-  int m = 1;
-  buf[m++] = counts_[i][0];
-  buf[m++] = counts_[i][1];
-  buf[m++] = counts_[i][2];
-  buf[m++] = prev_wall_[i];
-  buf[m++] = prev_n_[i];
-  for (int k = 0; k < prev_n_[i]; ++k) buf[m++] = prev_tag_[static_cast<size_t>(i) * kcap_ + k];
-  for (int k = 0; k < prev_n_[i]; ++k) buf[m++] = prev_area_[static_cast<size_t>(i) * kcap_ + k];
-  buf[0] = m;
-  return m;
-}
-
-void FixContactEvents::unpack_restart(int nlocal, int nth) {
-  double **extra = atom->extra;
-  int m = 0;   // skip the data of the fixes before this one in the atom's extra values
-  for (int k = 0; k < nth; ++k) m += static_cast<int>(extra[nlocal][m]);
-  const double *b = &extra[nlocal][m];
-  counts_[nlocal][0] = b[1];
-  counts_[nlocal][1] = b[2];
-  counts_[nlocal][2] = b[3];
-  prev_wall_[nlocal] = static_cast<std::uint32_t>(b[4]);
-  const int n = static_cast<int>(b[5]);
-  if (n > kcap_) widen(std::max(n, 2 * kcap_));
-  prev_n_[nlocal] = n;
-  for (int k = 0; k < n; ++k) prev_tag_[static_cast<size_t>(nlocal) * kcap_ + k] = static_cast<int>(b[6 + k]);
-  for (int k = 0; k < n; ++k) prev_area_[static_cast<size_t>(nlocal) * kcap_ + k] = b[6 + n + k];
-}
-
-int FixContactEvents::size_restart(int i) { return kRestartAtomFixed + 2 * prev_n_[i]; }
-
-// the width of every atom's slot in atom->extra when the file is read: the largest over all
-// ranks (Modify::write_restart stores rank 0's answer)
-int FixContactEvents::maxsize_restart() {
-  int most = 0;
-  for (int i = 0; i < atom->nlocal; ++i) most = std::max(most, prev_n_[i]);
-  int all = 0;
-  MPI_Allreduce(&most, &all, 1, MPI_INT, MPI_MAX, world);
-  return kRestartAtomFixed + 2 * all;
-}
-
-double FixContactEvents::memory_usage() {
-  return static_cast<double>(nmax_) * (3 * sizeof(double) + (2 * kcap_ + 2) * sizeof(int) +
-                                       2 * kcap_ * sizeof(double) + sizeof(std::uint32_t));
 }

@@ -28,20 +28,14 @@ class FixContactEvents : public Fix {
   void end_of_step() override;
   void post_run() override;
   double compute_vector(int) override;
+  // the per-atom counts and previous step's contacts: fix property/atom (per_atom.h)
+  void post_create() override;
+  void pre_delete(bool) override;
   void grow_arrays(int) override;
-  void copy_arrays(int, int, int) override;
-  void set_arrays(int) override;
-  int pack_exchange(int, double *) override;
-  int unpack_exchange(int, double *) override;
-  // restart files: the counters and the previous step's contacts (global and per atom), so
-  // that a run continued with read_restart counts as the uninterrupted one
+  // restart files: the counters (global; the per-atom state: its properties'), so that a run
+  // continued with read_restart counts as the uninterrupted one
   void write_restart(FILE *) override;
   void restart(char *) override;
-  int pack_restart(int, double *) override;
-  void unpack_restart(int, int) override;
-  int size_restart(int) override;
-  int maxsize_restart() override;
-  double memory_usage() override;
 
  private:
   std::vector<std::string> wall_ids_;
@@ -51,16 +45,25 @@ class FixContactEvents : public Fix {
   bool have_pairs_ = false;           // a pair style gran is defined: particle-particle contacts counted
   bool counting_ = true;              // this pass counts new contacts as events
 
-  // per atom: the partners (tags) in contact at the previous step, kcap_ slots per atom, and
-  // the bit set of walls in contact then; cur_* is this step's scratch, swapped in at the end
+  // Per atom, in fix property/atom (per_atom.h; integers in doubles, exact to 2^53):
+  // state_ (<ID>_events): pp events, pw events, the contact area of its ended pp contacts (the
+  // first 3 columns: this fix's array_atom), the bit set of walls in contact at the previous
+  // step and the number of partners (particles in contact) then;
+  // partners_ (<ID>_partners1, 2, ...): kSlots of those partners each, k in block k / kSlots:
+  // their tags, then the largest contact area of each contact so far (count()) times its
+  // weight (1/2 for two group atoms: each side holds half). A block is added, on every rank,
+  // when a particle has more partners than the blocks hold: there are as many as
+  // max_partners_ needs, which the restart data keeps.
+  static constexpr int kSlots = 10;   // 20 values: fix property/atom warns above 20
+  enum { kPpEvents, kPwEvents, kArea, kWalls, kPartners, kStateValues };
+  class FixPropertyAtom *state_ = nullptr;
+  std::vector<class FixPropertyAtom *> partners_;
+  // this step's partners (kcap_ slots per local atom) and walls in contact: count()'s scratch,
+  // the partners copied into the properties at its end
   int kcap_ = 16;
-  int nmax_ = 0;
-  std::vector<int> prev_tag_, prev_n_, cur_tag_, cur_n_;
-  // per partner slot: the largest pi delta R* (delta the overlap, R* = r_i r_j / (r_i + r_j)) of
-  // that contact so far, times its weight (1/2 for two group atoms: each side holds half)
-  std::vector<double> prev_area_, cur_area_;
-  std::vector<std::uint32_t> prev_wall_, wall_on_;
-  double **counts_ = nullptr;   // per atom: pp events, pw events (array_atom)
+  std::vector<int> cur_tag_, cur_n_;
+  std::vector<double> cur_area_;
+  std::vector<std::uint32_t> wall_on_;
 
   // the output vector's values on this rank (pp/pw events this step, cumulative events,
   // cumulative contact-steps, contacts now, the contact area of the pp contacts that ended)
@@ -82,6 +85,8 @@ class FixContactEvents : public Fix {
   void count(bool is_step);
   void add_partner(int a, int other_tag, bool other_in_group, double area, double &now, double &fresh);
   void widen(int kcap);
+  void add_block();
+  void keep_partners();
 };
 
 }  // namespace LAMMPS_NS

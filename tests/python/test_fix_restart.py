@@ -118,9 +118,8 @@ class BedRestart(unittest.TestCase):
             f"{gl[1][1]:.0f}, positions off by up to {dx / 1e-3:.2g} d")
         for fix, style in (("ev", "contact/events"), ("exit", "exit/zone")):
             self.assertIn(f"Resetting global state of Fix {fix} Style {style} from restart file info", c)
-        self.assertIn("Resetting per-atom state of Fix ev Style contact/events from restart file info", c)
-        # exit/zone's per-atom state is kept in fix property/atom <ID>_<name> (coupling/liggghts/per_atom.h)
-        for prop in ("exit_reentries",):
+        # their per-atom state is kept in fix property/atom <ID>_<name> (coupling/liggghts/per_atom.h)
+        for prop in ("ev_events", "ev_partners1", "exit_reentries"):
             self.assertIn(f"Resetting per-atom state of Fix {prop} Style property/atom from restart file info", c)
         # the continuation starts from the state of step S (its setup counts nothing)
         self.assertIn(f"now {at_s[4]:.0f} pp and {at_s[5]:.0f} pw contacts", c)
