@@ -2,9 +2,8 @@
 //
 //   mpirun -np N drycoat-liggghts -in in.script [-var name value] [-log file] ...
 //
-// It is LIGGGHTS' own main() plus one step: adding "air/drag", "frame/rotating", "exit/zone", "pipe/loop",
-// "contact/events" and "speed/max" to the fix registry
-// (Modify::fix_map). That registry is private; a pointer to it is obtained through an
+// It is LIGGGHTS' own main() plus one step: adding every fix style listed in fix_styles.h
+// to the fix registry (Modify::fix_map). That registry is private; a pointer to it is obtained through an
 // explicit template instantiation, where C++ ([temp.explicit]/12) allows naming
 // private members. No LIGGGHTS source is changed or rebuilt.
 #include <liggghts/input.h>
@@ -15,12 +14,7 @@
 #include <map>
 #include <string>
 
-#include "fix_air_drag.h"
-#include "fix_contact_events.h"
-#include "fix_exit_zone.h"
-#include "fix_frame_rotating.h"
-#include "fix_pipe_loop.h"
-#include "fix_speed_max.h"
+#include "fix_style_headers.h"   // the header of every style in fix_styles.h (CMakeLists.txt writes it)
 
 namespace {
 using FixFactory = LAMMPS_NS::Fix *(*)(LAMMPS_NS::LAMMPS *, int, char **);
@@ -45,12 +39,9 @@ int main(int argc, char **argv) {
   MPI_Init(&argc, &argv);
   auto *lmp = new LAMMPS_NS::LAMMPS(argc, argv, MPI_COMM_WORLD);
   auto &fix_map = *(lmp->modify->*fix_map_member(FixMapTag{}));
-  fix_map["air/drag"] = &make_fix<LAMMPS_NS::FixAirDrag>;
-  fix_map["frame/rotating"] = &make_fix<LAMMPS_NS::FixFrameRotating>;
-  fix_map["exit/zone"] = &make_fix<LAMMPS_NS::FixExitZone>;
-  fix_map["pipe/loop"] = &make_fix<LAMMPS_NS::FixPipeLoop>;
-  fix_map["contact/events"] = &make_fix<LAMMPS_NS::FixContactEvents>;
-  fix_map["speed/max"] = &make_fix<LAMMPS_NS::FixSpeedMax>;
+#define DRYCOAT_FIX_STYLE(style, Class, stem) fix_map[style] = &make_fix<LAMMPS_NS::Class>;
+#include "fix_styles.h"
+#undef DRYCOAT_FIX_STYLE
   lmp->input->file();
   delete lmp;
   MPI_Finalize();
