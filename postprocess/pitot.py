@@ -113,15 +113,28 @@ def pipe_bulk_velocity(internal, centre, direction, radius):
     return float(np.dot(vol[sel], U[sel] @ d) / vol[sel].sum()), int(sel.sum())
 
 
+def last_data_line(case, name, filename):
+    """The last data line of postProcessing/<name>/<start>/<filename> of the latest start time
+    that has one: a resumed solver writes a new <start> folder (the time it restarted from),
+    and the report must read the end of the run, not the killed run's end in 0/."""
+    base = os.path.join(case, "postProcessing", name)
+    starts = sorted((d for d in os.listdir(base) if os.path.exists(os.path.join(base, d, filename))),
+                    key=lambda d: float(d), reverse=True) if os.path.isdir(base) else []
+    for start in starts:
+        last = None
+        with open(os.path.join(base, start, filename)) as f:
+            for line in f:
+                if line.strip() and not line.startswith("#"):
+                    last = line
+        if last is not None:
+            return last
+    raise ValueError(f"{base}: no {filename} with data in any start-time folder")
+
+
 def read_max_speed(case):
-    """Max |U| and its location from fieldMinMax (last line). Line layout:
+    """Max |U| and its location from fieldMinMax (last line of the run). Line layout:
     time field min (x y z) [proc] max (x y z) [proc]"""
-    path = os.path.join(case, "postProcessing", "speedRange", "0", "fieldMinMax.dat")
-    last = None
-    for line in open(path):
-        if line.strip() and not line.startswith("#"):
-            last = line
-    return parse_minmax_line(last)
+    return parse_minmax_line(last_data_line(case, "speedRange", "fieldMinMax.dat"))
 
 
 def parse_minmax_line(line):
@@ -133,11 +146,8 @@ def parse_minmax_line(line):
 
 
 def read_probe_vectors(case):
-    path = os.path.join(case, "postProcessing", "probes", "0", "U")
-    last = None
-    for line in open(path):
-        if line.strip() and not line.startswith("#"):
-            last = line
+    """The probes' last U (the end of the run, over restarts)."""
+    last = last_data_line(case, "probes", "U")
     nums = [float(x) for x in last.replace("(", " ").replace(")", " ").split()]
     row = nums[1:]
     return [row[i:i + 3] for i in range(0, len(row), 3)]

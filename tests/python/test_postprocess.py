@@ -2,6 +2,7 @@
 rpm fit, reference reading, OpenFOAM output parsing, and convergence analysis."""
 import math
 import os
+import tempfile
 import unittest
 
 import common  # noqa: F401  (sets the import path)
@@ -107,6 +108,29 @@ class Pitot(unittest.TestCase):
         v, where = pitot.parse_minmax_line(line)
         self.assertAlmostEqual(v, 75.3685210)
         self.assertAlmostEqual(where[2], 0.0366233797)
+
+
+class ResumedReport(unittest.TestCase):
+    def test_the_report_reads_the_end_of_a_resumed_run(self):
+        """A solver resumed from iteration 300 writes postProcessing/<name>/300/; the report must
+        read its end, not the killed run's end in 0/ (issue 20: the report was iteration 309's,
+        3.2 % off the uninterrupted run)."""
+        import pitot
+        with tempfile.TemporaryDirectory() as case:
+            for start, it, u in (("0", 309, 13.61), ("300", 611, 14.07)):
+                for name, fn, line in (("probes", "U", f"{it} ({u} 0 0) (1 2 3)\n"),
+                                       ("speedRange", "fieldMinMax.dat",
+                                        f"{it} mag(U) 0 (0 0 0) {4 * u} (0.1 0.2 0.3)\n")):
+                    d = os.path.join(case, "postProcessing", name, start)
+                    os.makedirs(d, exist_ok=True)
+                    with open(os.path.join(d, fn), "w") as f:
+                        f.write("# Time  ...\n" + line)
+            self.assertEqual(pitot.read_probe_vectors(case), [[14.07, 0.0, 0.0], [1.0, 2.0, 3.0]])
+            self.assertAlmostEqual(pitot.read_max_speed(case)[0], 4 * 14.07)
+            os.makedirs(os.path.join(case, "postProcessing", "probes", "600"))     # a restart that wrote nothing
+            with open(os.path.join(case, "postProcessing", "probes", "600", "U"), "w") as f:
+                f.write("# Time\n")
+            self.assertEqual(pitot.read_probe_vectors(case)[0], [14.07, 0.0, 0.0])
 
 
 class Convergence(unittest.TestCase):
