@@ -55,12 +55,21 @@ def run_many(jobs, tasks):
                                                                                sector.parse_params(args)))
 
 
+def freq_tag(f):
+    """A frequency as its run is given it and its folder is named (6 digits): two frequencies
+    with one tag are one run (issue 20: 2.00001 and 2.00004 Hz went to one folder f2.0000 at
+    once and both rows reported one run's numbers)."""
+    return f"{f:.6g}"
+
+
 def asymmetry_at(out_root, freqs, jobs, sector_args, skip):
+    """{frequency: diagnostics} of one run per distinct frequency (to freq_tag's digits)."""
     import sector_diagnostics  # numpy: imported where used, so that the scene loads before setup
+    freqs = sorted({float(freq_tag(f)) for f in freqs})
     tasks = []
     for f in freqs:
-        out = os.path.join(out_root, f"f{f:.4f}")
-        tasks.append((out, [f"f={f:.6g}"] + sector_args))
+        out = os.path.join(out_root, f"f{freq_tag(f)}")
+        tasks.append((out, [f"f={freq_tag(f)}"] + sector_args))
     codes = run_many(jobs, tasks)
     res = {}
     for f, (out, _) in zip(freqs, tasks):
@@ -114,8 +123,13 @@ def main(argv=None):
             if br is None or br[0] == br[1]:
                 break
             lo, hi = br
-            new = [lo + (hi - lo) * (k + 1) / (o["jobs"] + 1) for k in range(o["jobs"])]
-            points.update(asymmetry_at(a.out, new, o["jobs"], sector_args, o["skip_cycles"]))
+            new = {float(freq_tag(lo + (hi - lo) * (k + 1) / (o["jobs"] + 1))) for k in range(o["jobs"])}
+            new -= set(points)
+            if not new:
+                print(f"fcrit: the bracket [{lo:g}, {hi:g}] Hz is at the frequency resolution (6 digits): refinement "
+                      "stops", flush=True)
+                break
+            points.update(asymmetry_at(a.out, sorted(new), o["jobs"], sector_args, o["skip_cycles"]))
             br = bracket(points)
     except RuntimeError as e:   # a failed run, or sector_diagnostics.SectorRunError (a subclass)
         print(f"fcrit: {e}", file=sys.stderr)

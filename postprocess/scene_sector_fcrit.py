@@ -14,6 +14,10 @@ def check(p):
     if p["skip_cycles"] >= math.floor(p["cycles"]):          # the analysis counts whole cycles
         raise ParamError(f"skip_cycles={p['skip_cycles']} leaves no cycle of cycles={p['cycles']:g} to judge the "
                          "asymmetry on (whole cycles are judged): give skip_cycles < floor(cycles)")
+    tags = [fcrit.freq_tag(f) for f in p["freqs"]]
+    if len(set(tags)) != len(tags):
+        raise ParamError(f"freqs={','.join(f'{f:g}' for f in p['freqs'])}: each frequency once (to 6 digits: "
+                         f"{', '.join(tags)}); two equal frequencies would be one run")
     for f in p["freqs"]:
         sector.check(dict(p, f=f))
 
