@@ -107,7 +107,8 @@ class BadInput(unittest.TestCase):
         ("air", "rpm=5_000", "rpm=5_000: expected a number"),
         ("air", "rpm=\u0665\u0660\u0660\u0660", "expected a number"),
         ("air", "rpm=\uff15\uff10\uff10\uff10", "expected a number"), ("sector-fcrit", "freqs=2,\u0663", "freqs"),
-        ("sector-fcrit", "freqs=2,2", "each frequency once"), ("sector-fcrit", "freqs=2.000001,2.000004", "each frequency once"),
+        ("sector-fcrit", "freqs=2,2", "each frequency once"),
+        ("sector-fcrit", "freqs=2.000001,2.000004", "each frequency once"),
         ("air", "rpm=" + "7" * 3600, "(3600 characters)"), ("sector", "bed=" + "x" * 3600, "(3600 characters)"),
     )
 
