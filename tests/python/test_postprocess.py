@@ -133,6 +133,35 @@ class ResumedReport(unittest.TestCase):
             self.assertEqual(pitot.read_probe_vectors(case)[0], [14.07, 0.0, 0.0])
 
 
+class RestartTime(unittest.TestCase):
+    FOOTER = "\n\n// ************************************************************************* //\n"
+
+    def field(self, path, complete=True):
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+        text = "FoamFile\n{\n    class volScalarField;\n}\ninternalField uniform 1;\n" + "x" * 500
+        with open(path, "w") as f:
+            f.write(text + (self.FOOTER if complete else ""))
+
+    def test_a_cut_short_field_falls_back_to_the_last_complete_time(self):
+        """A kill or a full disk while OpenFOAM writes time 100 leaves epsilon cut short: the
+        rerun must continue from 50 (it restarted from 100 and failed for ever, issue 20 #4),
+        and the time 100 is set aside, not deleted."""
+        from drycoat import caserunner
+        with tempfile.TemporaryDirectory() as case:
+            for proc in ("processor0", "processor1"):
+                for t in ("50", "100"):
+                    for f in ("U", "p", "epsilon"):
+                        self.field(os.path.join(case, proc, t, f), complete=not (t == "100" and f == "epsilon"
+                                                                                  and proc == "processor1"))
+            self.assertFalse(caserunner.complete_time(case, "100", ("U", "p", "epsilon")))
+            self.assertTrue(caserunner.complete_time(case, "50", ("U", "p", "epsilon")))
+            self.assertEqual(caserunner.latest_restart_time(case, ("U", "p", "epsilon")), "50")
+            self.assertEqual(caserunner.set_aside_after(case, "50"), ["100"])
+            for proc in ("processor0", "processor1"):
+                self.assertEqual(sorted(os.listdir(os.path.join(case, proc))), ["100.incomplete", "50"])
+            self.assertEqual(caserunner.written_times(case), ["50"])
+
+
 class Convergence(unittest.TestCase):
     LOG = """Time = 1
 

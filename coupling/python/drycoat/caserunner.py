@@ -132,12 +132,48 @@ def written_times(case):
     return _times(proc0) if os.path.isdir(proc0) else _times(case)
 
 
+def field_complete(path):
+    """True if the OpenFOAM field file at path was written to its end: its FoamFile header
+    at the start and the closing divider line OpenFOAM writes last (`// *** ... *** //`), in
+    ascii and in binary format alike. A kill or a full disk while writing leaves it short."""
+    try:
+        with open(path, "rb") as f:
+            head = f.read(4096)
+            f.seek(max(0, os.path.getsize(path) - 256))
+            tail = f.read()
+    except OSError:
+        return False
+    return b"FoamFile" in head and re.search(rb"// \*{20,} //\s*$", tail) is not None
+
+
 def complete_time(case, t, fields):
-    """True if every field of `fields` is in time folder t of every processor (a kill
-    while writing leaves a time folder without some fields)."""
+    """True if every field of `fields` is in time folder t of every processor, each written to
+    its end (field_complete: a kill while writing leaves a time folder without some fields, a
+    kill or a full disk a field cut short)."""
     dirs = sorted(d for d in os.listdir(case) if re.fullmatch(r"processor[0-9]+", d)) or ["."]
-    return all(os.path.getsize(os.path.join(case, d, t, f)) > 0 if os.path.exists(os.path.join(case, d, t, f))
-               else False for d in dirs for f in fields)
+    return all(field_complete(os.path.join(case, d, t, f)) for d in dirs for f in fields)
+
+
+def set_aside_after(case, start, label="caserunner"):
+    """Time folders written after `start` (the latest complete time, None: all) are renamed
+    <time>.incomplete (in the case and each processor folder), so that startFrom latestTime
+    cannot pick them and nothing written is deleted. Returns the times set aside."""
+    gone = []
+    dirs = [case] + [os.path.join(case, d) for d in sorted(os.listdir(case)) if re.fullmatch(r"processor[0-9]+", d)]
+    for d in dirs:
+        for t in _times(d):
+            if float(t) > 0 and (start is None or float(t) > float(start) * (1 + 1e-12)):
+                dst = os.path.join(d, f"{t}.incomplete")
+                n = 1
+                while os.path.exists(dst):
+                    dst, n = os.path.join(d, f"{t}.incomplete{n}"), n + 1
+                os.rename(os.path.join(d, t), dst)
+                if t not in gone:
+                    gone.append(t)
+    if gone:
+        log(f"{label}: time folder(s) {', '.join(gone)} not complete (a field missing or cut short): set aside as "
+            f"<time>.incomplete; continuing from {start if start is not None else 'the start'}")
+    return gone
 
 
 def latest_restart_time(case, fields, initial_time=0.0):
@@ -199,6 +235,8 @@ def run_solver(case, app, nprocs, restart_fields, monitor=None, initial_time=0.0
     # can outlive its mpirun): stopped before the case is resumed or cleared
     liggghts_run.stop_orphans(case, exes=(app, "orterun", "mpirun"), label="cfd")
     start = latest_restart_time(case, restart_fields, initial_time)
+    if start is not None:
+        set_aside_after(case, start, app)   # a newer, cut-short time would be startFrom latestTime's pick
     set_start(case, start)
     clear_stop(case)          # a run stopped by request_stop continues to its end time when rerun
     logs = solver_logs(case, app)
