@@ -337,23 +337,35 @@ def stage_env(fresh):
 def run_logged(cmd, cwd, log, label, fresh=False):
     """Run a stage's command with its output in `log`; the lines it marks "progress:"
     (every ~10 s from the long stages: iteration and residuals, simulated time and rate,
-    time left) and its warnings also go to the terminal. Returns (exit code, the log's last
-    line, the warnings)."""
+    time left) and its warnings also go to the terminal. The stage writes into the log file
+    itself (not into a pipe to this process), so a stage whose ./Allrun is killed runs on to
+    its end, keeping the run folder locked (the lock's fd is inherited), instead of dying on
+    its next line. Returns (exit code, the log's last line, the warnings)."""
     warned = []
     last = ""
     with open(log, "w") as logf:
         logf.write("# " + " ".join(shlex.quote(c) for c in cmd) + "\n")
         logf.flush()
-        proc = subprocess.Popen(cmd, cwd=cwd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, env=stage_env(fresh),
-                                text=True, errors="replace", bufsize=1, pass_fds=tuple(HELD_LOCKS))
-        for line in proc.stdout:
-            logf.write(line)
-            logf.flush()
-            if line.strip():
-                last = line.strip()
-            if line.startswith("progress:"):
-                print(f"  {label:12s} {line[len('progress:'):].strip()}", flush=True)
-            elif warning_line(line) and line.strip() not in warned and len(warned) < 50:
-                warned.append(line.strip())
-                print(f"  {label:12s} {line.strip()}", flush=True)
-        return proc.wait(), last, warned
+        proc = subprocess.Popen(cmd, cwd=cwd, stdout=logf, stderr=subprocess.STDOUT, env=stage_env(fresh),
+                                pass_fds=tuple(HELD_LOCKS))
+    with open(log, errors="replace") as follow:
+        pending = ""
+        while True:
+            rc = proc.poll()
+            chunk = follow.read()
+            pending += chunk
+            *lines, pending = pending.split("\n")
+            for line in lines:
+                if line.strip() and not line.startswith("# "):
+                    last = line.strip()
+                if line.startswith("progress:"):
+                    print(f"  {label:12s} {line[len('progress:'):].strip()}", flush=True)
+                elif warning_line(line) and line.strip() not in warned and len(warned) < 50:
+                    warned.append(line.strip())
+                    print(f"  {label:12s} {line.strip()}", flush=True)
+            if rc is not None and not chunk:
+                if pending.strip():
+                    last = pending.strip()
+                return rc, last, warned
+            if not chunk:
+                time.sleep(0.2)
