@@ -25,6 +25,22 @@ def allrun(*args, runs, timeout=600):
     return subprocess.run([ALLRUN, *args, "--runs", runs], capture_output=True, text=True, timeout=timeout)
 
 
+def hold_lock(run, holder_text):
+    """Another process holding the run folder's lock (as a running ./Allrun does), its line
+    in the lock file; the caller kills it."""
+    from drycoat import PY
+    proc = subprocess.Popen([PY, "-c", f"""
+import fcntl, os, time
+fd = os.open({os.path.join(run, '.lock')!r}, os.O_RDWR | os.O_CREAT)
+fcntl.flock(fd, fcntl.LOCK_EX)
+os.write(fd, {holder_text.encode()!r})
+print("locked", flush=True)
+time.sleep(60)
+"""], stdout=subprocess.PIPE, text=True)
+    assert proc.stdout.readline().strip() == "locked"
+    return proc
+
+
 def load_allrun():
     """The engine's pieces the tests use, from the package (Allrun is only its entry point)."""
     import types
@@ -150,20 +166,11 @@ class RunNames(unittest.TestCase):
         """Two identical commands in the same second: the second finds the folder locked but
         without its params record yet; it must say the folder is in use (it said "exists with
         no drycoat parameter record ... pass --force")."""
-        from drycoat import PY
         with tempfile.TemporaryDirectory() as d:
             run = os.path.join(d, "busy")
             os.makedirs(run)
-            holder = subprocess.Popen([PY, "-c", f"""
-import fcntl, os, time
-fd = os.open({os.path.join(run, '.lock')!r}, os.O_RDWR | os.O_CREAT)
-fcntl.flock(fd, fcntl.LOCK_EX)
-os.write(fd, b"pid 4343 on testhost: ./Allrun air")
-print("locked", flush=True)
-time.sleep(60)
-"""], stdout=subprocess.PIPE, text=True)
+            holder = hold_lock(run, "pid 4343 on testhost: ./Allrun air")
             try:
-                self.assertEqual(holder.stdout.readline().strip(), "locked")
                 from drycoat import cli
                 err = io.StringIO()
                 with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
@@ -268,20 +275,11 @@ class Resume(unittest.TestCase):
             self.assertRegex(r.stdout, r"diagnostics  running \(its input from dem changed\)")
 
     def test_a_folder_in_use_is_refused_naming_the_holder(self):
-        mod = load_allrun()
         with tempfile.TemporaryDirectory() as d:
             run = os.path.join(d, "busy")
             os.makedirs(run)
-            holder = subprocess.Popen([mod.PY, "-c", f"""
-import fcntl, os, time
-fd = os.open({os.path.join(run, '.lock')!r}, os.O_RDWR | os.O_CREAT)
-fcntl.flock(fd, fcntl.LOCK_EX)
-os.write(fd, b"pid 4242 on testhost: ./Allrun sector")
-print("locked", flush=True)
-time.sleep(60)
-"""], stdout=subprocess.PIPE, text=True)
+            holder = hold_lock(run, "pid 4242 on testhost: ./Allrun sector")
             try:
-                self.assertEqual(holder.stdout.readline().strip(), "locked")
                 json.dump({"scene": "sector", "params": {}}, open(os.path.join(run, "params"), "w"))
                 r = allrun(*TINY_SECTOR, "name=busy", "--force", runs=d)
                 self.assertEqual(r.returncode, 2)
