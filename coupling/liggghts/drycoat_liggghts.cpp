@@ -33,7 +33,7 @@ template <class T>
 LAMMPS_NS::Fix *make_fix(LAMMPS_NS::LAMMPS *lmp, int narg, char **arg) {
   return new T(lmp, narg, arg);
 }
-}  // namespace
+}   // namespace
 
 int main(int argc, char **argv) {
   MPI_Init(&argc, &argv);

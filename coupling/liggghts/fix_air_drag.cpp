@@ -16,8 +16,8 @@
 #include <string>
 
 #include "drycoat/openfoam_case.hpp"
-#include "fix_frame_rotating.h"
 #include "fix_args.h"
+#include "fix_frame_rotating.h"
 #include "per_atom.h"
 #include "restart_blob.h"
 #include "restart_sync.h"
@@ -34,7 +34,7 @@ constexpr int kRestartValues = 7;
 double number(Error *error, const std::string &key, const char *text) {
   return drycoat_fix::number(error, "air/drag", key, text);
 }
-}  // namespace
+}   // namespace
 
 FixAirDrag::FixAirDrag(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) {
   const char *usage =
@@ -88,8 +88,7 @@ FixAirDrag::FixAirDrag(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) 
     }
     drycoat::validate(law_);
     gas_note = rho_given || mu_given ? "given" : "air at 20 C, defaults";
-    if (frame.n_sectors < 1 || frame.n_sectors > 360)
-      throw std::invalid_argument("sectors must lie in [1, 360]");
+    if (frame.n_sectors < 1 || frame.n_sectors > 360) throw std::invalid_argument("sectors must lie in [1, 360]");
     if (source == "uniform") {
       sampler_ = std::make_unique<drycoat::UniformFlow>(uni);
     } else if (source == "rotation") {
@@ -99,12 +98,14 @@ FixAirDrag::FixAirDrag(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) 
       // the air stage owns rho and mu: taken from the case unless given here (a given
       // value overrides and says so; a case without them is refused unless both are given)
       if (!f.has_gas && !(rho_given && mu_given))
-        throw std::runtime_error("field " + source + ": constant/transportProperties has no rho (and nu); "
+        throw std::runtime_error("field " + source +
+                                 ": constant/transportProperties has no rho (and nu); "
                                  "give rho_g and mu_g, or use an air field written by drycoat's air stage");
       if (f.has_gas) {
         gas_note = "from the case";
-        if (rho_given || mu_given) gas_note = "given, overriding the case's rho " + std::to_string(f.gas.rho) +
-                                              ", mu " + std::to_string(f.gas.mu);
+        if (rho_given || mu_given)
+          gas_note =
+              "given, overriding the case's rho " + std::to_string(f.gas.rho) + ", mu " + std::to_string(f.gas.mu);
         if (!rho_given) gas_.rho = f.gas.rho;
         if (!mu_given) gas_.mu = f.gas.mu;
       }
@@ -145,18 +146,22 @@ void FixAirDrag::init() {
   if (frame_fix_id_.empty()) return;
   const int i = modify->find_fix(frame_fix_id_.c_str());
   if (i < 0)
-    error->all(FLERR, ("fix air/drag: frame_fix " + frame_fix_id_ + " not found (define fix frame/rotating with "
-                       "that ID)").c_str());
+    error->all(FLERR, ("fix air/drag: frame_fix " + frame_fix_id_ +
+                       " not found (define fix frame/rotating with "
+                       "that ID)")
+                          .c_str());
   frame_fix_ = dynamic_cast<FixFrameRotating *>(modify->fix[i]);
   if (!frame_fix_ || std::strcmp(modify->fix[i]->style, "frame/rotating") != 0)
     error->all(FLERR, ("fix air/drag: frame_fix " + frame_fix_id_ + " is a " + modify->fix[i]->style +
-                       ", not a frame/rotating fix").c_str());
+                       ", not a frame/rotating fix")
+                          .c_str());
   // one clock: the field's rotor angle (MRF) and the frame's angle follow the same time
   const double frame_offset = frame_fix_->frame_time() - update->get_cur_time();
   if (std::fabs(frame_offset - time_offset_) > 1e-12 * (1.0 + std::fabs(time_offset_)))
     error->all(FLERR, ("fix air/drag: time_offset " + std::to_string(time_offset_) + " differs from frame_fix " +
                        frame_fix_id_ + "'s time_offset " + std::to_string(frame_offset) +
-                       ": give both the same (the field's rotor and the frame must turn on one clock)").c_str());
+                       ": give both the same (the field's rotor and the frame must turn on one clock)")
+                          .c_str());
 }
 
 void FixAirDrag::setup(int vflag) {
@@ -219,7 +224,7 @@ void FixAirDrag::post_force(int) {
     if (st.implicit) n_implicit_ += 1;
   }
   if (!update->setupflag || count_setup_) {   // each state once: a run continued from a restart
-    cum_outside_ += n_outside_;                // file then sums as the uninterrupted one
+    cum_outside_ += n_outside_;               // file then sums as the uninterrupted one
     cum_sampled_ += n_sampled_;
     cum_implicit_ += n_implicit_;
     cum_re_ += sum_re_;
@@ -261,13 +266,13 @@ void FixAirDrag::reduce_stats() {
   MPI_Allreduce(locmax, globmax, 2, MPI_DOUBLE, MPI_MAX, world);
   const double mx = globmax[0];
   const double inside = glob[0] - glob[1];
-  stats_[0] = glob[1];                                   // particles outside the field, this step
-  stats_[1] = inside > 0 ? glob[3] / inside : 0;         // mean Re
-  stats_[2] = mx;                                        // max Re
-  stats_[3] = inside > 0 ? glob[2] / inside : 0;         // fraction integrated implicitly
-  stats_[4] = glob[4];                                   // particle-steps outside, cumulative
-  stats_[5] = glob[0];                                   // particles sampled this step
-  stats_[6] = globmax[1];                               // seconds spent in the fix this run (slowest rank)
+  stats_[0] = glob[1];                             // particles outside the field, this step
+  stats_[1] = inside > 0 ? glob[3] / inside : 0;   // mean Re
+  stats_[2] = mx;                                  // max Re
+  stats_[3] = inside > 0 ? glob[2] / inside : 0;   // fraction integrated implicitly
+  stats_[4] = glob[4];                             // particle-steps outside, cumulative
+  stats_[5] = glob[0];                             // particles sampled this step
+  stats_[6] = globmax[1];                          // seconds spent in the fix this run (slowest rank)
   stats_step_ = update->ntimestep;
 }
 

@@ -59,4 +59,4 @@ class FixAirDrag : public Fix {
   void reduce_stats();
 };
 
-}  // namespace LAMMPS_NS
+}   // namespace LAMMPS_NS

@@ -32,4 +32,4 @@ inline std::string fmt(double v) {
   return b;
 }
 
-}  // namespace drycoat_fix
+}   // namespace drycoat_fix

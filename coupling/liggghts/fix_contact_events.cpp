@@ -31,7 +31,7 @@ constexpr int kMaxWalls = 32;   // one bit per wall in the per-atom state
 constexpr std::uint32_t kRestartMagic = drycoat_restart::magic("dcCE");
 constexpr std::uint32_t kRestartVersion = 2;
 constexpr int kRestartValues = 11;   // the 9 output values, the most partners, primed
-}  // namespace
+}   // namespace
 
 FixContactEvents::FixContactEvents(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) {
   auto fail = [&](const std::string &m) { error->all(FLERR, ("fix contact/events: " + m).c_str()); };
@@ -120,8 +120,7 @@ void FixContactEvents::find_walls(bool constructor) {
                          (constructor ? " (define the wall fixes before contact/events)" : ""))
                             .c_str());
     if (std::strncmp(modify->fix[iw]->style, "wall/gran", 9) != 0)
-      error->all(FLERR, ("fix contact/events: fix " + w + " is a " + modify->fix[iw]->style +
-                         ", not a wall/gran fix")
+      error->all(FLERR, ("fix contact/events: fix " + w + " is a " + modify->fix[iw]->style + ", not a wall/gran fix")
                             .c_str());
     const std::string prop = "force_" + w;
     const int ip = modify->find_fix(prop.c_str());
@@ -143,8 +142,9 @@ void FixContactEvents::init() {
                        force->pair_style + ")")
                           .c_str());
   if (have_pairs_ && force->newton_pair)
-    error->all(FLERR, "fix contact/events: needs newton_pair off (as pair gran with tangential history does): "
-                      "with newton on a pair with a ghost atom is listed once, on one side only");
+    error->all(FLERR,
+               "fix contact/events: needs newton_pair off (as pair gran with tangential history does): "
+               "with newton on a pair with a ghost atom is listed once, on one side only");
 }
 
 void FixContactEvents::setup(int) {

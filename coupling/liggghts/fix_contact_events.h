@@ -89,4 +89,4 @@ class FixContactEvents : public Fix {
   void keep_partners();
 };
 
-}  // namespace LAMMPS_NS
+}   // namespace LAMMPS_NS

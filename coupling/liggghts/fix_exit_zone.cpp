@@ -47,15 +47,14 @@ constexpr std::uint32_t kRestartVersion = 1;
 // re-entries this step and cumulative, most attempts, step and LIGGGHTS' time; text: seed, state
 constexpr int kRestartValues = 5;
 
-}  // namespace
+}   // namespace
 
 FixExitZone::FixExitZone(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) {
   auto fail = [&](const std::string &m) { error->all(FLERR, ("fix exit/zone: " + m).c_str()); };
   if (comm->nprocs > 1)
     fail("runs on one MPI rank only (this run has " + std::to_string(comm->nprocs) +
          "): a re-entry point is checked against the particles of one rank");
-  if (!atom->radius_flag || !atom->omega_flag)
-    fail("needs per-particle radius and spin (atom_style granular/sphere)");
+  if (!atom->radius_flag || !atom->omega_flag) fail("needs per-particle radius and spin (atom_style granular/sphere)");
   two_d_ = domain->dimension == 2;
   bool have_outer = false, have_arc = false, have_inner = false, have_z = false;
   int iarg = 3;
@@ -123,7 +122,8 @@ FixExitZone::FixExitZone(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg
   if (!(r_in_ > 0)) fail("inner R_IN must be > 0, got " + fmt(r_in_));
   if (!(r_out_ > r_in_)) fail("outer R_OUT (" + fmt(r_out_) + ") must be larger than inner R_IN (" + fmt(r_in_) + ")");
   if (!(phi2_deg_ > phi1_deg_) || phi2_deg_ - phi1_deg_ > 360)
-    fail("arc " + fmt(phi1_deg_) + " " + fmt(phi2_deg_) + ": needs PHI1 < PHI2 <= PHI1 + 360 (degrees, counter-"
+    fail("arc " + fmt(phi1_deg_) + " " + fmt(phi2_deg_) +
+         ": needs PHI1 < PHI2 <= PHI1 + 360 (degrees, counter-"
          "clockwise from PHI1 to PHI2)");
   if (!two_d_ && !(z1_ > z0_)) fail("zrange " + fmt(z0_) + " " + fmt(z1_) + ": needs Z0 < Z1");
   rng_.seed(static_cast<std::uint64_t>(seed_));

@@ -58,4 +58,4 @@ class FixExitZone : public Fix {
   void place(int i);
 };
 
-}  // namespace LAMMPS_NS
+}   // namespace LAMMPS_NS

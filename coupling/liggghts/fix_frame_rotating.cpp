@@ -42,14 +42,16 @@ std::string vec_text(const drycoat::Vec3 &a) {
   std::snprintf(buf, sizeof buf, "(%g, %g, %g)", a[0], a[1], a[2]);
   return buf;
 }
-}  // namespace
+}   // namespace
 
 FixFrameRotating::FixFrameRotating(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) {
   auto fail = [&](const std::string &m) { error->all(FLERR, ("fix frame/rotating: " + m).c_str()); };
   if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
     fail("needs per-particle radius, mass, spin and torque (atom_style granular/sphere)");
-  if (narg < 5 || std::strcmp(arg[3], "omega") != 0) fail(std::string("expects 'omega constant W' or 'omega "
-                                                                        "oscillating THETA0_DEG F_HZ'. Usage: ") + kUsage);
+  if (narg < 5 || std::strcmp(arg[3], "omega") != 0)
+    fail(std::string("expects 'omega constant W' or 'omega "
+                     "oscillating THETA0_DEG F_HZ'. Usage: ") +
+         kUsage);
   drycoat::FrameParams p;
   int iarg = 4;
   try {
@@ -81,7 +83,8 @@ FixFrameRotating::FixFrameRotating(LAMMPS *lmp, int narg, char **arg) : Fix(lmp,
       drycoat::Vec3 a;
       for (int d = 0; d < 3; ++d) a[d] = number(error, "axis", arg[iarg + 1 + d]);
       if (!(a[0] == 0 && a[1] == 0 && (a[2] == 1 || a[2] == -1)))
-        fail("axis " + vec_text(a) + ": accepted values are 0 0 1 or 0 0 -1 (only rotation about +z or -z is "
+        fail("axis " + vec_text(a) +
+             ": accepted values are 0 0 1 or 0 0 -1 (only rotation about +z or -z is "
              "supported)");
       p.axis = a;
       iarg += 4;
@@ -90,7 +93,8 @@ FixFrameRotating::FixFrameRotating(LAMMPS *lmp, int narg, char **arg) : Fix(lmp,
       const double g = number(error, "gravity g", arg[iarg + 1]);
       drycoat::Vec3 dir;
       for (int d = 0; d < 3; ++d) dir[d] = number(error, "gravity direction", arg[iarg + 2 + d]);
-      if (g < 0) fail("gravity g must be >= 0 (m/s2; the direction gives the sign), got " + std::string(arg[iarg + 1]));
+      if (g < 0)
+        fail("gravity g must be >= 0 (m/s2; the direction gives the sign), got " + std::string(arg[iarg + 1]));
       const double n = drycoat::norm(dir);
       if (!(n > 0)) fail("gravity direction " + vec_text(dir) + " must be a non-zero vector");
       if (two_d && dir[2] != 0)
@@ -199,7 +203,8 @@ void FixFrameRotating::setup(int) {
                 "fix frame/rotating: %s; t = %.9g s (time_offset %g): theta %.6g rad, Omega %.6g rad/s, "
                 "Omega_dot %.6g rad/s2; Coriolis/gyroscopic terms at the %s velocity; I = %.1f m r^2 (%dD)%s\n",
                 frame_->describe().c_str(), frame_time(), time_offset_, s.theta, s.omega, s.omega_dot,
-                velocity_terms_ == drycoat::VelocityTerms::Implicit ? "end-of-step (implicit)" : "half-step (explicit)",
+                velocity_terms_ == drycoat::VelocityTerms::Implicit ? "end-of-step (implicit)"
+                                                                    : "half-step (explicit)",
                 inertia_factor_, domain->dimension, conversion.c_str());
   const std::string msg = buf;
   if (screen) fputs(msg.c_str(), screen);

@@ -54,8 +54,8 @@ class FixFrameRotating : public Fix {
   bool converted_ = false;
   double n_converted_ = 0;
   drycoat::VelocityTerms velocity_terms_ = drycoat::VelocityTerms::Implicit;
-  double inertia_factor_ = 0.4;     // I = inertia_factor_ m r^2, as fix nve/sphere
+  double inertia_factor_ = 0.4;   // I = inertia_factor_ m r^2, as fix nve/sphere
   void add_fictitious(bool half_step_velocities);
 };
 
-}  // namespace LAMMPS_NS
+}   // namespace LAMMPS_NS

@@ -41,7 +41,7 @@ constexpr std::uint32_t kRestartMagic = drycoat_restart::magic("dcPL");
 constexpr std::uint32_t kRestartVersion = 1;
 // passes this step and cumulative, transits, their sum, min, max, shifted places, backward passes, step, time
 constexpr int kRestartValues = 10;
-}  // namespace
+}   // namespace
 
 FixPipeLoop::FixPipeLoop(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) {
   auto fail = [&](const std::string &m) { error->all(FLERR, ("fix pipe/loop: " + m).c_str()); };
@@ -85,7 +85,8 @@ FixPipeLoop::FixPipeLoop(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg
     } else if (k == "attempts") {
       need(1, "a positive integer");
       const double a = number(error, "attempts", arg[iarg + 1]);
-      if (a < 1 || a > 1e6 || a != std::floor(a)) fail("attempts must be an integer in [1, 1e6], got " + std::string(arg[iarg + 1]));
+      if (a < 1 || a > 1e6 || a != std::floor(a))
+        fail("attempts must be an integer in [1, 1e6], got " + std::string(arg[iarg + 1]));
       attempts_ = static_cast<int>(a);
       iarg += 2;
     } else {
@@ -107,7 +108,8 @@ FixPipeLoop::FixPipeLoop(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg
   for (int a = 0; a < 3; ++a)
     for (int b = 0; b < 3; ++b) worst = std::max(worst, std::fabs(dot(rot_[a].data(), rot_[b].data()) - (a == b)));
   const auto &R = rot_;
-  const double det = R[0][0] * (R[1][1] * R[2][2] - R[1][2] * R[2][1]) - R[0][1] * (R[1][0] * R[2][2] - R[1][2] * R[2][0]) +
+  const double det = R[0][0] * (R[1][1] * R[2][2] - R[1][2] * R[2][1]) -
+                     R[0][1] * (R[1][0] * R[2][2] - R[1][2] * R[2][0]) +
                      R[0][2] * (R[1][0] * R[2][1] - R[1][1] * R[2][0]);
   if (worst > 1e-9 || std::fabs(det - 1) > 1e-9)
     fail("rotation is not a proper rotation (rows orthonormal to " + fmt(worst) + ", determinant " + fmt(det) + ")");
@@ -164,8 +166,8 @@ void FixPipeLoop::setup(int) {
   std::snprintf(buf, sizeof buf,
                 "fix pipe/loop: exit past (%g %g %g) along (%g %g %g) within %g of its axis, to (%g %g %g) along "
                 "(%g %g %g); %.0f passes so far\n",
-                p_out_[0], p_out_[1], p_out_[2], n_out_[0], n_out_[1], n_out_[2], radius_, p_in_[0], p_in_[1], p_in_[2],
-                n_in_[0], n_in_[1], n_in_[2], n_cum_);
+                p_out_[0], p_out_[1], p_out_[2], n_out_[0], n_out_[1], n_out_[2], radius_, p_in_[0], p_in_[1],
+                p_in_[2], n_in_[0], n_in_[1], n_in_[2], n_cum_);
   if (screen) fputs(buf, screen);
   if (logfile) fputs(buf, logfile);
 }
@@ -189,10 +191,8 @@ void FixPipeLoop::post_integrate() {
   };
   for (int i = 0; i < nlocal; ++i) {
     if (!(mask[i] & groupbit)) continue;
-    if (past(x[i], p_out_, n_out_, 1.0))
-      movers.push_back({tag[i], i, 1});
-    else if (past(x[i], p_in_, n_in_, -1.0))
-      movers.push_back({tag[i], i, 0});
+    if (past(x[i], p_out_, n_out_, 1.0)) movers.push_back({tag[i], i, 1});
+    else if (past(x[i], p_in_, n_in_, -1.0)) movers.push_back({tag[i], i, 0});
   }
   if (!movers.empty()) {
     std::sort(movers.begin(), movers.end());

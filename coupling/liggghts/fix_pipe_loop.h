@@ -44,12 +44,12 @@ class FixPipeLoop : public Fix {
   // per atom: passes (a count in a double, exact to 2^53), time of the last entry at the inlet
   // (-1: none); its array_atom is this fix's
   class FixPropertyAtom *peratom_ = nullptr;
-  double n_step_ = 0, n_cum_ = 0, run_n0_ = 0, transits_ = 0, transit_sum_ = 0, transit_min_ = 0,
-         transit_max_ = 0, shifted_ = 0, backward_ = 0;
+  double n_step_ = 0, n_cum_ = 0, run_n0_ = 0, transits_ = 0, transit_sum_ = 0, transit_min_ = 0, transit_max_ = 0,
+         shifted_ = 0, backward_ = 0;
   bigint run_first_step_ = 0;
   double fix_time_ = 0, run_start_ = 0;
 
   void move(int i, double t, bool forward);
 };
 
-}  // namespace LAMMPS_NS
+}   // namespace LAMMPS_NS

@@ -23,8 +23,9 @@ namespace {
 const char *kUsage = "fix ID group speed/max [limit V] [omega W [rmax R]]";
 constexpr std::uint32_t kRestartMagic = drycoat_restart::magic("dcSM");
 constexpr std::uint32_t kRestartVersion = 1;
-constexpr int kRestartValues = 8;   // vmax, its id, its step, particle-steps above, the first step above, limit, omega, rmax
-}  // namespace
+constexpr int kRestartValues =
+    8;   // vmax, its id, its step, particle-steps above, the first step above, limit, omega, rmax
+}   // namespace
 
 FixSpeedMax::FixSpeedMax(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) {
   auto fail = [&](const std::string &m) { error->all(FLERR, ("fix speed/max: " + m + ". Usage: " + kUsage).c_str()); };
@@ -87,7 +88,8 @@ void FixSpeedMax::look() {
   }
   const double step = static_cast<double>(update->ntimestep);
   v_last_ = std::sqrt(worst2);
-  if (worst >= 0 && v_last_ > vmax_) vmax_ = v_last_, vmax_id_ = static_cast<double>(atom->tag[worst]), vmax_step_ = step;
+  if (worst >= 0 && v_last_ > vmax_)
+    vmax_ = v_last_, vmax_id_ = static_cast<double>(atom->tag[worst]), vmax_step_ = step;
   if (n_above) {
     above_ += n_above;
     if (first_above_ < 0) first_above_ = step;
@@ -96,7 +98,10 @@ void FixSpeedMax::look() {
 
 // the global values: the fastest particle (MAXLOC over the ranks), the sums, the first step
 void FixSpeedMax::reduce(double out[6]) {
-  struct { double v; int rank; } mine{vmax_, comm->me}, best{};
+  struct {
+    double v;
+    int rank;
+  } mine{vmax_, comm->me}, best{};
   MPI_Allreduce(&mine, &best, 1, MPI_DOUBLE_INT, MPI_MAXLOC, world);
   double idstep[2] = {vmax_id_, vmax_step_};
   MPI_Bcast(idstep, 2, MPI_DOUBLE, best.rank, world);

@@ -28,15 +28,15 @@ class FixSpeedMax : public Fix {
   void restart(char *) override;
 
  private:
-  double limit_ = -1;            // < 0: no limit
-  double omega_ = 0;             // rad/s about +z: walls turning at it
-  double rmax_ = -1;             // turning walls within this distance of the axis (< 0: anywhere)
+  double limit_ = -1;   // < 0: no limit
+  double omega_ = 0;    // rad/s about +z: walls turning at it
+  double rmax_ = -1;    // turning walls within this distance of the axis (< 0: anywhere)
   // this rank's: fastest since the start (its id and step), at the last step; counts above the limit
   double vmax_ = -1, vmax_id_ = -1, vmax_step_ = -1, v_last_ = 0;
   double above_ = 0, first_above_ = -1;
-  bigint looked_ = -1;           // the last step looked at (a run's setup repeats the step before it)
+  bigint looked_ = -1;   // the last step looked at (a run's setup repeats the step before it)
   void look();
   void reduce(double out[6]);
 };
 
-}  // namespace LAMMPS_NS
+}   // namespace LAMMPS_NS

@@ -29,10 +29,10 @@
 namespace drycoat_fix {
 
 inline LAMMPS_NS::FixPropertyAtom *add_per_atom(LAMMPS_NS::LAMMPS *lmp, LAMMPS_NS::Fix *owner, const std::string &name,
-                                                 const std::vector<const char *> &defaults) {
+                                                const std::vector<const char *> &defaults) {
   const std::string pid = std::string(owner->id) + "_" + name;
-  std::vector<const char *> arg = {pid.c_str(), "all", "property/atom", pid.c_str(),
-                                   defaults.size() == 1 ? "scalar" : "vector", "yes", "no", "no"};
+  std::vector<const char *> arg = {
+      pid.c_str(), "all", "property/atom", pid.c_str(), defaults.size() == 1 ? "scalar" : "vector", "yes", "no", "no"};
   arg.insert(arg.end(), defaults.begin(), defaults.end());
   LAMMPS_NS::FixPropertyAtom *p =
       lmp->modify->add_fix_property_atom(static_cast<int>(arg.size()), const_cast<char **>(arg.data()), owner->style);
@@ -68,4 +68,4 @@ inline void delete_per_atom(LAMMPS_NS::LAMMPS *lmp, LAMMPS_NS::Fix *property) {
   if (property && lmp->modify->find_fix(property->id) >= 0) lmp->modify->delete_fix(property->id);
 }
 
-}  // namespace drycoat_fix
+}   // namespace drycoat_fix

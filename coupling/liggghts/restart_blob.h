@@ -107,4 +107,4 @@ constexpr std::uint32_t magic(const char (&s)[5]) {
          static_cast<std::uint32_t>(static_cast<unsigned char>(s[3])) << 24;
 }
 
-}  // namespace drycoat_restart
+}   // namespace drycoat_restart

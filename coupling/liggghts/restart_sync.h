@@ -79,4 +79,4 @@ inline void restore_clock(LAMMPS_NS::LAMMPS *lmp, double saved_step, double save
   if (lmp->logfile) std::fputs(buf, lmp->logfile);
 }
 
-}  // namespace drycoat_restart
+}   // namespace drycoat_restart

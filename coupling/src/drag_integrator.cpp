@@ -32,4 +32,4 @@ DragStep drag_step(const Vec3& u, const Vec3& v, double mass, double d, double d
   return s;
 }
 
-}  // namespace drycoat
+}   // namespace drycoat

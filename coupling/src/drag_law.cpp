@@ -66,4 +66,4 @@ void validate(const Gas& g) {
   if (!(g.mu > 0 && g.mu < 1.0)) throw std::invalid_argument("mu_g must lie in (0, 1) Pa s");
 }
 
-}  // namespace drycoat
+}   // namespace drycoat

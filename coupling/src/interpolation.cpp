@@ -24,8 +24,7 @@ Vec3 interpolate(Interpolation scheme, const TetMesh& mesh, const MeshField& fie
                  const std::array<double, 4>& bary, const Vec3& x) {
   const auto& v = mesh.tets[tet];
   switch (scheme) {
-    case Interpolation::Cell:
-      return field.cell_U[mesh.tet_cell[tet]];
+    case Interpolation::Cell: return field.cell_U[mesh.tet_cell[tet]];
     case Interpolation::Nearest: {
       int best = 0;
       double d2 = 1e300;
@@ -45,4 +44,4 @@ Vec3 interpolate(Interpolation scheme, const TetMesh& mesh, const MeshField& fie
   }
 }
 
-}  // namespace drycoat
+}   // namespace drycoat

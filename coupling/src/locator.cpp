@@ -26,7 +26,7 @@ FaceKey key(int a, int b, int c) {
   if (a > b) std::swap(a, b);
   return {a, b, c};
 }
-}  // namespace
+}   // namespace
 
 TetLocator::TetLocator(const TetMesh& mesh, double tolerance) : mesh_(mesh), tol_(tolerance) {
   const size_t nt = mesh.tets.size();
@@ -34,7 +34,7 @@ TetLocator::TetLocator(const TetMesh& mesh, double tolerance) : mesh_(mesh), tol
   inv_.resize(nt);
   for (size_t t = 0; t < nt; ++t) {
     const auto& v = mesh.tets[t];
-    const Vec3 &p0 = mesh.points[v[0]];
+    const Vec3& p0 = mesh.points[v[0]];
     const Vec3 a = mesh.points[v[1]] - p0, b = mesh.points[v[2]] - p0, c = mesh.points[v[3]] - p0;
     // columns a, b, c; inverse = adj / det
     const double det = dot(a, cross(b, c));
@@ -81,7 +81,8 @@ TetLocator::TetLocator(const TetMesh& mesh, double tolerance) : mesh_(mesh), tol
     Vec3 tl{1e300, 1e300, 1e300}, th{-1e300, -1e300, -1e300};
     for (int j = 0; j < 4; ++j)
       for (int d = 0; d < 3; ++d)
-        tl[d] = std::min(tl[d], mesh.points[mesh.tets[t][j]][d]), th[d] = std::max(th[d], mesh.points[mesh.tets[t][j]][d]);
+        tl[d] = std::min(tl[d], mesh.points[mesh.tets[t][j]][d]),
+        th[d] = std::max(th[d], mesh.points[mesh.tets[t][j]][d]);
     for (int d = 0; d < 3; ++d) {
       a[d] = std::clamp(static_cast<int>((tl[d] - lo_[d]) * inv_cell_[d]), 0, n_[d] - 1);
       b[d] = std::clamp(static_cast<int>((th[d] - lo_[d]) * inv_cell_[d]), 0, n_[d] - 1);
@@ -95,10 +96,8 @@ TetLocator::TetLocator(const TetMesh& mesh, double tolerance) : mesh_(mesh), tol
         for (int j = a[1]; j <= b[1]; ++j)
           for (int i = a[0]; i <= b[0]; ++i) {
             const size_t bin = (static_cast<size_t>(k) * n_[1] + j) * n_[0] + i;
-            if (pass == 0)
-              ++count[bin + 1];
-            else
-              bin_items_[bin_start_[bin] + count[bin]++] = static_cast<int>(t);
+            if (pass == 0) ++count[bin + 1];
+            else bin_items_[bin_start_[bin] + count[bin]++] = static_cast<int>(t);
           }
     }
     if (pass == 0) {
@@ -167,4 +166,4 @@ int TetLocator::locate(const Vec3& x, int hint, std::array<double, 4>* bary) con
   return g;
 }
 
-}  // namespace drycoat
+}   // namespace drycoat

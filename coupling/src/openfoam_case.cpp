@@ -14,6 +14,7 @@
 #include <vtkSmartPointer.h>
 #include <vtkUnstructuredGrid.h>
 
+#include <sys/stat.h>
 #include <algorithm>
 #include <array>
 #include <cctype>
@@ -22,7 +23,6 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
-#include <sys/stat.h>
 
 namespace drycoat {
 
@@ -83,7 +83,7 @@ Vec3 parse_vec(const std::string& v, const std::string& what) {
   return r;
 }
 
-}  // namespace
+}   // namespace
 
 MrfZone parse_mrf_properties(const std::string& text, std::string* zone_name) {
   const std::string t = strip_comments(text);
@@ -120,7 +120,8 @@ static std::string continuous_phase(const std::string& t) {
     if (c == '(' || c == ')') c = ' ';
   std::istringstream in(v);
   std::string dispersed, continuous;
-  if (!(in >> dispersed >> continuous)) throw std::runtime_error("transportProperties: cannot read phases '" + v + "'");
+  if (!(in >> dispersed >> continuous))
+    throw std::runtime_error("transportProperties: cannot read phases '" + v + "'");
   size_t p = 0;
   while ((p = t.find(continuous, p)) != std::string::npos) {
     const bool left = p == 0 || std::isspace(static_cast<unsigned char>(t[p - 1]));
@@ -146,7 +147,7 @@ bool parse_transport_properties(const std::string& text, Gas* gas) {
   if (!entry(t, "rho", v_rho) || !entry(t, "nu", v_nu)) return false;
   // the value is the last word: "1.2" or "[1 -3 0 0 0 0 0] 1.2" (with dimensions)
   auto last_number = [](std::string v, const char* what) {
-    v.erase(v.find_last_not_of(" \t\r\n") + 1);       // "nu 1.5e-05 ;": blanks before the ';'
+    v.erase(v.find_last_not_of(" \t\r\n") + 1);   // "nu 1.5e-05 ;": blanks before the ';'
     std::istringstream in(v.substr(v.find_last_of(" ]\t") == std::string::npos ? 0 : v.find_last_of(" ]\t") + 1));
     double x;
     if (!(in >> x)) throw std::runtime_error(std::string("transportProperties: cannot read ") + what + " '" + v + "'");
@@ -180,7 +181,7 @@ std::vector<int> parse_cell_zone(const std::string& bytes, const std::string& na
   const long n = std::stol(bytes.substr(c, 32), &e);
   c += e;
   while (std::isspace(static_cast<unsigned char>(bytes[c]))) ++c;
-  if (bytes[c] == '{') {  // uniform list N{value}
+  if (bytes[c] == '{') {   // uniform list N{value}
     const long v = std::stol(bytes.substr(c + 1, 32));
     out.assign(n, static_cast<int>(v));
     return out;
@@ -226,7 +227,8 @@ OpenFoamField read_openfoam_case(const std::string& case_dir, double time) {
   r->DecomposePolyhedraOn();
   r->ReadZonesOff();
   vtkDoubleArray* times = r->GetTimeValues();
-  if (!times || times->GetNumberOfTuples() == 0) throw std::runtime_error("field " + case_dir + ": no time directories");
+  if (!times || times->GetNumberOfTuples() == 0)
+    throw std::runtime_error("field " + case_dir + ": no time directories");
   double t = times->GetValue(times->GetNumberOfTuples() - 1);
   if (time >= 0) {
     bool found = false;
@@ -297,7 +299,8 @@ OpenFoamField read_openfoam_case(const std::string& case_dir, double time) {
     out.zone = parse_mrf_properties(slurp(mrf), &out.zone_name);
     if (out.zone.present) {
       const std::string zf = case_dir + "/constant/polyMesh/cellZones";
-      if (!exists(zf)) throw std::runtime_error("field " + case_dir + ": MRF zone " + out.zone_name + " but no cellZones");
+      if (!exists(zf))
+        throw std::runtime_error("field " + case_dir + ": MRF zone " + out.zone_name + " but no cellZones");
       const auto cells = parse_cell_zone(slurp(zf), out.zone_name);
       f.cell_in_zone.assign(nc, 0);
       // polyhedra decomposed by VTK come after the original cells: map through CellId
@@ -315,4 +318,4 @@ OpenFoamField read_openfoam_case(const std::string& case_dir, double time) {
   return out;
 }
 
-}  // namespace drycoat
+}   // namespace drycoat

@@ -97,4 +97,4 @@ std::string RotatingFrame::describe() const {
   return motion;
 }
 
-}  // namespace drycoat
+}   // namespace drycoat

@@ -35,8 +35,7 @@ MeshFieldSampler::MeshFieldSampler(std::shared_ptr<const TetMesh> mesh, std::sha
     : mesh_(std::move(mesh)), field_(std::move(field)), zone_(zone), scheme_(scheme), frame_(frame), locator_(*mesh_) {
   if (field_->cell_U.size() != static_cast<size_t>(mesh_->n_cells) || field_->point_U.size() != mesh_->points.size())
     throw std::invalid_argument("MeshFieldSampler: field sizes do not match the mesh");
-  if (frame_.mode == FrameMode::Sector && frame_.n_sectors < 1)
-    throw std::invalid_argument("n_sectors must be >= 1");
+  if (frame_.mode == FrameMode::Sector && frame_.n_sectors < 1) throw std::invalid_argument("n_sectors must be >= 1");
   const double n = norm(zone_.axis);
   if (zone_.present && n == 0) throw std::invalid_argument("MRF axis must be non-zero");
   if (zone_.present) zone_.axis = (1.0 / n) * zone_.axis;
@@ -66,7 +65,7 @@ Sample MeshFieldSampler::sample(const Vec3& x, double t, SampleState& st) const 
   // may lie in a frozen blade while the particle is in air; the rotor frame decides.
   if (!st.in_zone) {
     Sample s = at(x, st.lab_tet);
-    if (s.inside && !s.in_zone) return s;      // in the stator: the field as solved
+    if (s.inside && !s.in_zone) return s;   // in the stator: the field as solved
   }
   // rotor-frame position: undo the rotor's rotation since the field was frozen; (c, sn)
   // are the cosine and sine of the angle that turns the sampled velocity back
@@ -124,9 +123,11 @@ std::string MeshFieldSampler::describe() const {
   std::ostringstream s;
   s << "OpenFOAM field, " << mesh_->n_cells << " cells / " << mesh_->tets.size() << " tets, interpolation "
     << to_string(scheme_) << ", frame "
-    << (frame_.mode == FrameMode::Mrf ? "mrf" : frame_.mode == FrameMode::Sector ? "sector" : "stationary");
+    << (frame_.mode == FrameMode::Mrf      ? "mrf"
+        : frame_.mode == FrameMode::Sector ? "sector"
+                                           : "stationary");
   if (zone_.present) s << ", omega " << zone_.omega << " rad/s";
   return s.str();
 }
 
-}  // namespace drycoat
+}   // namespace drycoat

@@ -11,8 +11,8 @@ TetMesh make_box_mesh(const Vec3& lo, const Vec3& hi, int nx, int ny, int nz) {
   for (int k = 0; k <= nz; ++k)
     for (int j = 0; j <= ny; ++j)
       for (int i = 0; i <= nx; ++i)
-        m.points.push_back({lo[0] + (hi[0] - lo[0]) * i / nx, lo[1] + (hi[1] - lo[1]) * j / ny,
-                            lo[2] + (hi[2] - lo[2]) * k / nz});
+        m.points.push_back(
+            {lo[0] + (hi[0] - lo[0]) * i / nx, lo[1] + (hi[1] - lo[1]) * j / ny, lo[2] + (hi[2] - lo[2]) * k / nz});
   // Kuhn triangulation: 6 tets sharing the main diagonal v0-v7 of every hex.
   static const int paths[6][3] = {{1, 3, 7}, {1, 5, 7}, {2, 3, 7}, {2, 6, 7}, {4, 5, 7}, {4, 6, 7}};
   int cell = 0;
@@ -30,4 +30,4 @@ TetMesh make_box_mesh(const Vec3& lo, const Vec3& hi, int nx, int ny, int nz) {
   return m;
 }
 
-}  // namespace drycoat
+}   // namespace drycoat

@@ -111,11 +111,13 @@ int main(int argc, char** argv) {
     std::printf("%-16s %-26s %12.3g %10ld\n", order, "TetLocator cached walk", N / t_walk, found);
     std::printf("%-16s %-26s %12.3g %10ld\n", order, "TetLocator global search", N / t_glob, found_g);
     std::printf("%-16s %-26s %12.3g %10ld\n", order, "vtkProbeFilter", N / t_probe, found_p);
-    std::printf("%-16s ratio walk / vtkProbeFilter: %.1f x (goal >= 50); %.2f walk steps per hit, %llu global "
-                "fallbacks per pass\n",
-                order, t_probe / t_walk,
-                static_cast<double>(loc.stats().walk_steps) / std::max<unsigned long long>(1, loc.stats().walk_hits),
-                static_cast<unsigned long long>((loc.stats().global_searches - static_cast<unsigned long long>(reps) * n * steps) / reps));
+    std::printf(
+        "%-16s ratio walk / vtkProbeFilter: %.1f x (goal >= 50); %.2f walk steps per hit, %llu global "
+        "fallbacks per pass\n",
+        order, t_probe / t_walk,
+        static_cast<double>(loc.stats().walk_steps) / std::max<unsigned long long>(1, loc.stats().walk_hits),
+        static_cast<unsigned long long>(
+            (loc.stats().global_searches - static_cast<unsigned long long>(reps) * n * steps) / reps));
   };
   measure("random");
   // LIGGGHTS keeps its atoms sorted in space (atom_modify sort, bins of half the neighbour
@@ -139,7 +141,9 @@ int main(int argc, char** argv) {
   measure("sorted (2 mm)");
   std::printf("\n");
   // error vs run time of the interpolation schemes on an analytic field
-  auto field = [](const Vec3& p) { return Vec3{std::sin(3 * p[0]) * std::cos(2 * p[1]), std::exp(p[2]) * p[0], p[1] * p[1]}; };
+  auto field = [](const Vec3& p) {
+    return Vec3{std::sin(3 * p[0]) * std::cos(2 * p[1]), std::exp(p[2]) * p[0], p[1] * p[1]};
+  };
   std::printf("%-8s %6s %12s %14s %12s\n", "scheme", "cells", "max error", "samples/s", "error*time");
   for (int res : {8, 16, 32}) {
     auto bm = std::make_shared<TetMesh>(make_box_mesh({0, 0, 0}, {1, 1, 1}, res, res, res));

@@ -31,7 +31,7 @@ double run(double w0, double t_end, double dt, const Particle& p, DragIntegratio
   }
   return u[0] - v[0];
 }
-}  // namespace
+}   // namespace
 
 TEST(DragIntegrator, StokesRegimeMatchesExponential) {
   Gas g;
@@ -55,9 +55,9 @@ TEST(DragIntegrator, IntermediateRegimeMatchesPowerLaw) {
   Gas g;
   DragLawParams law;
   Particle p{400e-6, 5000};
-  const double w0 = 10.0;    // Re from 267 down to ~60 over the run
-  const double c = 0.5 * law.c_intermediate * g.rho * M_PI * p.d * p.d / 4 *
-                   std::pow(g.mu / (g.rho * p.d), 0.6) / p.mass();
+  const double w0 = 10.0;   // Re from 267 down to ~60 over the run
+  const double c =
+      0.5 * law.c_intermediate * g.rho * M_PI * p.d * p.d / 4 * std::pow(g.mu / (g.rho * p.d), 0.6) / p.mass();
   const double t = 0.5;
   const double exact = std::pow(std::pow(w0, -0.4) + 0.4 * c * t, -2.5);
   ASSERT_GT(reynolds(exact, p.d, g), 2.0);
@@ -69,7 +69,7 @@ TEST(DragIntegrator, NewtonRegimeMatchesHyperbola) {
   Gas g;
   DragLawParams law;
   Particle p{1e-3, 5000};
-  const double w0 = 50.0;    // Re 3333 -> stays above 500 for the run
+  const double w0 = 50.0;   // Re 3333 -> stays above 500 for the run
   const double k = 0.5 * newton_cd(DragLawParams{}) * g.rho * M_PI * p.d * p.d / 4 / p.mass();
   const double t = 0.05;
   const double exact = w0 / (1 + k * w0 * t);
@@ -85,7 +85,7 @@ TEST_P(StiffDrag, AutoStaysBoundedAndMonotone) {
   const double ratio = GetParam();
   Gas g;
   DragLawParams law;
-  Particle p{10e-6, 2500};      // tau = 0.77 ms
+  Particle p{10e-6, 2500};   // tau = 0.77 ms
   const double w0 = 0.1;
   const double tau = relaxation_time(p.mass(), p.d, w0, g, law);
   const double dt = ratio * tau;

@@ -9,22 +9,29 @@ using namespace drycoat;
 
 TEST(DragLaw, PiecewiseTable) {
   DragLawParams p;
-  struct Row { double re, cd; };
-  const Row rows[] = {
-      {0.01, 2400.0}, {1.0, 24.0}, {1.999, 24.0 / 1.999},
-      {2.0, 18.5 / std::pow(2.0, 0.6)}, {10.0, 18.5 / std::pow(10.0, 0.6)}, {100.0, 18.5 / std::pow(100.0, 0.6)},
-      {499.0, 18.5 / std::pow(499.0, 0.6)}, {500.0, 18.5 / std::pow(500.0, 0.6)}, {1e5, 0.444416}};
+  struct Row {
+    double re, cd;
+  };
+  const Row rows[] = {{0.01, 2400.0},
+                      {1.0, 24.0},
+                      {1.999, 24.0 / 1.999},
+                      {2.0, 18.5 / std::pow(2.0, 0.6)},
+                      {10.0, 18.5 / std::pow(10.0, 0.6)},
+                      {100.0, 18.5 / std::pow(100.0, 0.6)},
+                      {499.0, 18.5 / std::pow(499.0, 0.6)},
+                      {500.0, 18.5 / std::pow(500.0, 0.6)},
+                      {1e5, 0.444416}};
   for (const auto& r : rows) EXPECT_NEAR(drag_coefficient(r.re, p), r.cd, 2e-6 * r.cd) << "Re=" << r.re;
 }
 
 TEST(DragLaw, DefaultNewtonConstantIsContinuousAt500) {
   DragLawParams p;
   const double below = drag_coefficient(500.0 * (1 - 1e-14), p), above = drag_coefficient(500.0, p);
-  EXPECT_NEAR(below, 0.444416, 1e-6);          // 18.5 / 500^0.6
+  EXPECT_NEAR(below, 0.444416, 1e-6);   // 18.5 / 500^0.6
   EXPECT_LT(std::abs(below - above) / above, 1e-12);
-  p.cd_newton = 0.44;                          // a rounded constant leaves a 1 % step
+  p.cd_newton = 0.44;   // a rounded constant leaves a 1 % step
   EXPECT_NEAR(std::abs(below - drag_coefficient(500.0, p)) / below, 0.0100, 2e-4);
-  p.cd_newton = 0.4;                           // the thesis's printed value: a 10 % jump
+  p.cd_newton = 0.4;   // the thesis's printed value: a 10 % jump
   EXPECT_GT(std::abs(below - drag_coefficient(500.0, p)) / 0.4, 0.1);
 }
 

@@ -37,7 +37,8 @@ State rk4(const RotatingFrame& f, State s, double t0, double t1, int n,
     const State k2 = rhs(f, axpy(s, h / 2, k1), t + h / 2);
     const State k3 = rhs(f, axpy(s, h / 2, k2), t + h / 2);
     const State k4 = rhs(f, axpy(s, h, k3), t + h);
-    s = {s.x + (h / 6) * (k1.x + 2.0 * k2.x + 2.0 * k3.x + k4.x), s.v + (h / 6) * (k1.v + 2.0 * k2.v + 2.0 * k3.v + k4.v),
+    s = {s.x + (h / 6) * (k1.x + 2.0 * k2.x + 2.0 * k3.x + k4.x),
+         s.v + (h / 6) * (k1.v + 2.0 * k2.v + 2.0 * k3.v + k4.v),
          s.w + (h / 6) * (k1.w + 2.0 * k2.w + 2.0 * k3.w + k4.w)};
     if (each) each(t + h, s);
   }
@@ -86,7 +87,7 @@ Deviation lab_deviation(const FrameParams& p, Vec3 x0, Vec3 v0, Vec3 w0, double 
   return d;
 }
 
-}  // namespace
+}   // namespace
 
 TEST(RotatingFrame, FreeParticleConstantFrameIsAStraightLineInTheLab) {
   // 500 rad/s (the hybridizer rotor at ~4800 rpm), 0.02 s = 1.6 turns; a spinning sphere
@@ -228,7 +229,7 @@ VerletError verlet_free_particle(const FrameParams& p, VelocityTerms mode, doubl
   }
   return e;
 }
-}  // namespace
+}   // namespace
 
 TEST(RotatingFrame, VerletWithImplicitVelocityTermsIsSecondOrder) {
   // the LIGGGHTS test's case: 500 rad/s, 20000 steps of 1e-6 s, and half / double the step
@@ -239,10 +240,11 @@ TEST(RotatingFrame, VerletWithImplicitVelocityTermsIsSecondOrder) {
     const auto h1 = verlet_free_particle(p, VelocityTerms::HalfStep, T, 10000);
     const auto h2 = verlet_free_particle(p, VelocityTerms::HalfStep, T, 20000);
     const double order_implicit = std::log2(e1.x / e2.x), order_half = std::log2(h1.x / h2.x);
-    std::printf("  %s: position error implicit %.3g -> %.3g (order %.2f), half-step %.3g -> %.3g (order %.2f); "
-                "spin error implicit %.3g, half-step %.3g\n",
-                p.motion == FrameMotion::Constant ? "constant 500 rad/s" : "oscillating 30 deg 3 Hz", e1.x, e2.x,
-                order_implicit, h1.x, h2.x, order_half, e2.w, h2.w);
+    std::printf(
+        "  %s: position error implicit %.3g -> %.3g (order %.2f), half-step %.3g -> %.3g (order %.2f); "
+        "spin error implicit %.3g, half-step %.3g\n",
+        p.motion == FrameMotion::Constant ? "constant 500 rad/s" : "oscillating 30 deg 3 Hz", e1.x, e2.x,
+        order_implicit, h1.x, h2.x, order_half, e2.w, h2.w);
     EXPECT_NEAR(order_implicit, 2.0, 0.15);
     EXPECT_NEAR(order_half, 1.0, 0.15);
     EXPECT_LT(e2.x, h2.x);

@@ -29,7 +29,9 @@ std::shared_ptr<MeshField> sample_field(const TetMesh& m, Fn f, bool all_in_zone
 }
 
 Vec3 linear_field(const Vec3& x) { return {1 + 2 * x[0] - x[1], 0.5 * x[2] - 3 * x[0], x[0] + x[1] + x[2]}; }
-Vec3 smooth_field(const Vec3& x) { return {std::sin(3 * x[0]) * std::cos(2 * x[1]), std::exp(x[2]) * x[0], x[1] * x[1]}; }
+Vec3 smooth_field(const Vec3& x) {
+  return {std::sin(3 * x[0]) * std::cos(2 * x[1]), std::exp(x[2]) * x[0], x[1] * x[1]};
+}
 // not axisymmetric, so a wrong frame transform shows
 Vec3 swirl_field(const Vec3& x) { return {-x[1] + 0.3 * x[0] * x[0], x[0] + 0.2 * x[1], 0.1 * x[0]}; }
 // six-fold symmetric in the rotor frame: u = R(theta) f(r) with f depending on cos(6 theta)
@@ -54,7 +56,7 @@ double max_error(Interpolation s, int n, Fn f) {
   }
   return e;
 }
-}  // namespace
+}   // namespace
 
 TEST(Interpolation, LinearReproducesLinearFieldExactly) {
   EXPECT_LT(max_error(Interpolation::Linear, 5, linear_field), 1e-12);
@@ -64,9 +66,12 @@ TEST(Interpolation, LinearReproducesLinearFieldExactly) {
 
 TEST(Interpolation, ObservedOrders) {
   // error ratio on halving h: 4 for second order, 2 for first order
-  const double l1 = max_error(Interpolation::Linear, 8, smooth_field), l2 = max_error(Interpolation::Linear, 16, smooth_field);
-  const double c1 = max_error(Interpolation::Cell, 8, smooth_field), c2 = max_error(Interpolation::Cell, 16, smooth_field);
-  const double n1 = max_error(Interpolation::Nearest, 8, smooth_field), n2 = max_error(Interpolation::Nearest, 16, smooth_field);
+  const double l1 = max_error(Interpolation::Linear, 8, smooth_field),
+               l2 = max_error(Interpolation::Linear, 16, smooth_field);
+  const double c1 = max_error(Interpolation::Cell, 8, smooth_field),
+               c2 = max_error(Interpolation::Cell, 16, smooth_field);
+  const double n1 = max_error(Interpolation::Nearest, 8, smooth_field),
+               n2 = max_error(Interpolation::Nearest, 16, smooth_field);
   EXPECT_GT(std::log2(l1 / l2), 1.7);
   EXPECT_NEAR(std::log2(c1 / c2), 1.0, 0.3);
   EXPECT_NEAR(std::log2(n1 / n2), 1.0, 0.3);
@@ -79,8 +84,7 @@ TEST(Frame, RotatingFieldSampledConsistentlyAtAllTimes) {
   MrfZone z;
   z.present = true;
   z.omega = 523.6;   // 5000 rpm
-  MeshFieldSampler smp(m, sample_field(*m, swirl_field, true), z,
-                       Interpolation::Linear, FrameOptions{});
+  MeshFieldSampler smp(m, sample_field(*m, swirl_field, true), z, Interpolation::Linear, FrameOptions{});
   SampleState st;
   const Vec3 x0{0.3, -0.2, 0.1};
   const Vec3 ez{0, 0, 1};
@@ -232,8 +236,8 @@ TEST(OpenFoamParsers, MrfProperties) {
   EXPECT_DOUBLE_EQ(z.origin[2], 0.01);
   EXPECT_DOUBLE_EQ(z.omega, 523.6);
   std::string n2;
-  EXPECT_NEAR(parse_mrf_properties("MRF1 { cellZone r; origin (0 0 0); axis (0 0 1); rpm 60; }", &n2).omega,
-              2 * M_PI, 1e-12);
+  EXPECT_NEAR(parse_mrf_properties("MRF1 { cellZone r; origin (0 0 0); axis (0 0 1); rpm 60; }", &n2).omega, 2 * M_PI,
+              1e-12);
 }
 
 TEST(OpenFoamParsers, CellZonesAsciiAndBinary) {
@@ -242,8 +246,9 @@ TEST(OpenFoamParsers, CellZonesAsciiAndBinary) {
       "3(0 1 2);\n}\nrotor_zone\n{\n    type cellZone;\ncellLabels      List<label> 4\n(\n5\n6\n7\n9\n)\n;\n}\n)\n";
   EXPECT_EQ(parse_cell_zone(ascii, "rotor_zone"), (std::vector<int>{5, 6, 7, 9}));
   EXPECT_EQ(parse_cell_zone(ascii, "stator_zone"), (std::vector<int>{0, 1, 2}));
-  std::string bin = "FoamFile\n{\n    format      binary;\n    arch \"LSB;label=32;scalar=64\";\n}\n1\n(\nrotor_zone\n{\n"
-                    "cellLabels      List<label> 3(";
+  std::string bin =
+      "FoamFile\n{\n    format      binary;\n    arch \"LSB;label=32;scalar=64\";\n}\n1\n(\nrotor_zone\n{\n"
+      "cellLabels      List<label> 3(";
   const int32_t v[3] = {4, 40, 400};
   bin.append(reinterpret_cast<const char*>(v), sizeof v);
   bin += ");\n}\n)\n";
@@ -253,8 +258,10 @@ TEST(OpenFoamParsers, CellZonesAsciiAndBinary) {
 
 TEST(OpenFoamParsers, TransportPropertiesGiveRhoAndMu) {
   Gas g;
-  ASSERT_TRUE(parse_transport_properties("FoamFile { object transportProperties; }\n// air\ntransportModel  Newtonian;\n"
-                                         "nu              1.5e-05;\nrho             1.2;\n", &g));
+  ASSERT_TRUE(
+      parse_transport_properties("FoamFile { object transportProperties; }\n// air\ntransportModel  Newtonian;\n"
+                                 "nu              1.5e-05;\nrho             1.2;\n",
+                                 &g));
   EXPECT_DOUBLE_EQ(g.rho, 1.2);
   EXPECT_NEAR(g.mu, 1.8e-5, 1e-18);
   ASSERT_TRUE(parse_transport_properties("nu [0 2 -1 0 0 0 0] 1e-6 ;\nrho [1 -3 0 0 0 0 0] 1000\t;\n", &g));
@@ -269,5 +276,6 @@ TEST(OpenFoamParsers, TransportPropertiesGiveRhoAndMu) {
   ASSERT_TRUE(parse_transport_properties(drift, &g));
   EXPECT_DOUBLE_EQ(g.rho, 1.2);
   EXPECT_NEAR(g.mu, 1.8e-5, 1e-18);
-  EXPECT_THROW(parse_transport_properties("phases (particles gas);\nparticles { rho 2330; }\n", &g), std::runtime_error);
+  EXPECT_THROW(parse_transport_properties("phases (particles gas);\nparticles { rho 2330; }\n", &g),
+               std::runtime_error);
 }

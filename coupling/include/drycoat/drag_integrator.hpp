@@ -18,12 +18,12 @@ namespace drycoat {
 
 enum class DragIntegration { Auto, Explicit, Implicit };
 
-DragIntegration parse_integration(const std::string& name);  // auto | explicit | implicit
+DragIntegration parse_integration(const std::string& name);   // auto | explicit | implicit
 
 struct DragStep {
   Vec3 force{0, 0, 0};
-  double re = 0;        // particle Reynolds number at the start of the step
-  double tau = 0;       // relaxation time (s)
+  double re = 0;    // particle Reynolds number at the start of the step
+  double tau = 0;   // relaxation time (s)
   bool implicit = false;
 };
 
@@ -32,4 +32,4 @@ struct DragStep {
 DragStep drag_step(const Vec3& u, const Vec3& v, double mass, double d, double dt, const Gas& g,
                    const DragLawParams& law, DragIntegration mode);
 
-}  // namespace drycoat
+}   // namespace drycoat

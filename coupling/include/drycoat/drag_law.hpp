@@ -25,8 +25,8 @@ enum class DragLawKind { Piecewise, SchillerNaumann };
 
 struct DragLawParams {
   DragLawKind kind = DragLawKind::Piecewise;
-  double re_stokes = 2.0;      // upper end of the Stokes regime
-  double re_newton = 500.0;    // start of the Newton regime
+  double re_stokes = 2.0;     // upper end of the Stokes regime
+  double re_newton = 500.0;   // start of the Newton regime
   double c_intermediate = 18.5;
   double exp_intermediate = 0.6;
   // NaN: continuous with the intermediate law, c_intermediate re_newton^-exp_intermediate
@@ -43,8 +43,8 @@ double drag_coefficient(double re, const DragLawParams& p);
 double cd_times_re(double re, const DragLawParams& p);
 
 struct Gas {
-  double rho = 1.2;      // kg/m^3, air at 20 C
-  double mu = 1.8e-5;    // Pa s (nu = 1.5e-5 m^2/s times rho)
+  double rho = 1.2;     // kg/m^3, air at 20 C
+  double mu = 1.8e-5;   // Pa s (nu = 1.5e-5 m^2/s times rho)
 };
 
 double reynolds(double slip_speed, double d, const Gas& g);
@@ -60,8 +60,8 @@ double drag_per_slip(double re, double d, const Gas& g, const DragLawParams& p);
 // the slip speed w: the drag is m (u - v) / tau. Stokes limit: rho_p d^2 / (18 mu).
 double relaxation_time(double mass, double d, double slip_speed, const Gas& g, const DragLawParams& p);
 
-DragLawKind parse_drag_law(const std::string& name);  // "piecewise" | "schiller-naumann"
-void validate(const DragLawParams& p);                  // throws std::invalid_argument
+DragLawKind parse_drag_law(const std::string& name);   // "piecewise" | "schiller-naumann"
+void validate(const DragLawParams& p);                 // throws std::invalid_argument
 void validate(const Gas& g);
 
-}  // namespace drycoat
+}   // namespace drycoat

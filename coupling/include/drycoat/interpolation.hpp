@@ -15,10 +15,10 @@ namespace drycoat {
 
 enum class Interpolation { Nearest, Cell, Linear };
 
-Interpolation parse_interpolation(const std::string& name);  // nearest | cell | linear
+Interpolation parse_interpolation(const std::string& name);   // nearest | cell | linear
 const char* to_string(Interpolation s);
 
 Vec3 interpolate(Interpolation scheme, const TetMesh& mesh, const MeshField& field, int tet,
                  const std::array<double, 4>& bary, const Vec3& x);
 
-}  // namespace drycoat
+}   // namespace drycoat

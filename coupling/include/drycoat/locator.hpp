@@ -41,11 +41,11 @@ class TetLocator {
   // per tet: inverse of [x1-x0, x2-x0, x3-x0] (9) and x0 (3), one cache line and a half,
   // so a walk step reads one record instead of chasing tet -> vertex -> point
   std::vector<std::array<double, 12>> inv_;
-  std::vector<std::array<int, 4>> neighbour_;     // across the face opposite vertex i, -1 at boundary
+  std::vector<std::array<int, 4>> neighbour_;   // across the face opposite vertex i, -1 at boundary
   Vec3 lo_{}, inv_cell_{};
   std::array<int, 3> n_{};
   std::vector<int> bin_start_, bin_items_;
   mutable LocateStats stats_;
 };
 
-}  // namespace drycoat
+}   // namespace drycoat

@@ -21,8 +21,8 @@ struct OpenFoamField {
   MrfZone zone;
   double time = 0;
   std::string zone_name;
-  Gas gas;               // rho and mu = rho nu of constant/transportProperties
-  bool has_gas = false;  // false if the case records no rho (not written by drycoat's air stage)
+  Gas gas;                // rho and mu = rho nu of constant/transportProperties
+  bool has_gas = false;   // false if the case records no rho (not written by drycoat's air stage)
 };
 
 // time < 0: latest time. Throws std::runtime_error with a clear message.
@@ -34,4 +34,4 @@ std::vector<int> parse_cell_zone(const std::string& file_bytes, const std::strin
 // rho and nu of a transportProperties text -> Gas{rho, rho nu}; false if either is missing.
 bool parse_transport_properties(const std::string& text, Gas* gas);
 
-}  // namespace drycoat
+}   // namespace drycoat

@@ -34,7 +34,7 @@ namespace drycoat {
 
 enum class FrameMotion { Constant, Oscillating };
 
-FrameMotion parse_frame_motion(const std::string& name);  // "constant" | "oscillating"
+FrameMotion parse_frame_motion(const std::string& name);   // "constant" | "oscillating"
 
 struct FrameParams {
   FrameMotion motion = FrameMotion::Constant;
@@ -48,10 +48,10 @@ struct FrameParams {
 
 // Everything about the frame at one time that the per-particle formulas need.
 struct FrameState {
-  double theta = 0, omega = 0, omega_dot = 0;  // rad, rad/s, rad/s^2 (about the axis)
+  double theta = 0, omega = 0, omega_dot = 0;   // rad, rad/s, rad/s^2 (about the axis)
   double cos_theta = 1, sin_theta = 0;
-  Vec3 Omega{0, 0, 0}, Omega_dot{0, 0, 0};    // omega k, omega_dot k
-  Vec3 gravity{0, 0, 0};                       // R(-theta) g: lab gravity in frame coordinates
+  Vec3 Omega{0, 0, 0}, Omega_dot{0, 0, 0};   // omega k, omega_dot k
+  Vec3 gravity{0, 0, 0};                     // R(-theta) g: lab gravity in frame coordinates
 };
 
 // How the velocity-dependent terms (Coriolis, gyroscopic) see the velocity inside a
@@ -61,14 +61,14 @@ enum class VelocityTerms { HalfStep, Implicit };
 
 class RotatingFrame {
  public:
-  explicit RotatingFrame(const FrameParams& p);  // throws std::invalid_argument
+  explicit RotatingFrame(const FrameParams& p);   // throws std::invalid_argument
   const FrameParams& params() const { return p_; }
   const Vec3& axis() const { return p_.axis; }
   const Vec3& origin() const { return p_.origin; }
 
-  double theta(double t) const;      // rad
-  double omega(double t) const;      // theta'(t), rad/s
-  double omega_dot(double t) const;  // theta''(t), rad/s^2
+  double theta(double t) const;       // rad
+  double omega(double t) const;       // theta'(t), rad/s
+  double omega_dot(double t) const;   // theta''(t), rad/s^2
   FrameState state(double t) const;
 
   // Acceleration of a particle at r = x - origin (frame coordinates) moving with v relative
@@ -85,14 +85,16 @@ class RotatingFrame {
 
   // Angular acceleration of a particle spinning with w relative to the frame.
   Vec3 spin_acceleration(const Vec3& w, double t) const { return spin_acceleration(state(t), w); }
-  static Vec3 spin_acceleration(const FrameState& s, const Vec3& w) { return -1.0 * (s.Omega_dot + cross(s.Omega, w)); }
+  static Vec3 spin_acceleration(const FrameState& s, const Vec3& w) {
+    return -1.0 * (s.Omega_dot + cross(s.Omega, w));
+  }
 
   // One velocity-Verlet step of size dt at the frame state s: what the per-particle
   // formulas below need, computed once per step (the implicit solves' coefficients).
   struct VerletStep {
     FrameState s;
     Vec3 axis;
-    bool along_z = false;        // axis (0, 0, 1) or (0, 0, -1): acceleration_z
+    bool along_z = false;   // axis (0, 0, 1) or (0, 0, -1): acceleration_z
     double dt = 0;
     VelocityTerms mode = VelocityTerms::Implicit;
     double c_v = 0, inv_v = 1;   // Coriolis solve: c = dt theta', 1 / (1 + c^2)
@@ -187,7 +189,8 @@ class RotatingFrame {
                            VelocityTerms mode) const {
     return verlet_step(t, dt, mode).acceleration(r, v, a_other);
   }
-  Vec3 verlet_spin_acceleration(double t, const Vec3& w, const Vec3& alpha_other, double dt, VelocityTerms mode) const {
+  Vec3 verlet_spin_acceleration(double t, const Vec3& w, const Vec3& alpha_other, double dt,
+                                VelocityTerms mode) const {
     return verlet_step(t, dt, mode).spin_acceleration(w, alpha_other);
   }
 
@@ -214,4 +217,4 @@ class RotatingFrame {
   FrameParams p_;
 };
 
-}  // namespace drycoat
+}   // namespace drycoat

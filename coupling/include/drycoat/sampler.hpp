@@ -18,9 +18,9 @@
 namespace drycoat {
 
 struct SampleState {
-  int lab_tet = -1;     // last tet found for the lab-frame position
-  int rotor_tet = -1;   // last tet found for the rotor-frame position
-  bool in_zone = false; // where the particle was last time: that frame is tried first
+  int lab_tet = -1;       // last tet found for the lab-frame position
+  int rotor_tet = -1;     // last tet found for the rotor-frame position
+  bool in_zone = false;   // where the particle was last time: that frame is tried first
 };
 
 struct Sample {
@@ -69,7 +69,7 @@ FrameMode parse_frame(const std::string& name);
 
 struct FrameOptions {
   FrameMode mode = FrameMode::Mrf;
-  double phase = 0;      // rad
+  double phase = 0;   // rad
   int n_sectors = 6;
 };
 
@@ -97,4 +97,4 @@ class MeshFieldSampler : public VelocitySampler {
   TetLocator locator_;
 };
 
-}  // namespace drycoat
+}   // namespace drycoat

@@ -13,7 +13,7 @@ namespace drycoat {
 struct TetMesh {
   std::vector<Vec3> points;
   std::vector<std::array<int, 4>> tets;
-  std::vector<int> tet_cell;     // parent cell of each tet
+  std::vector<int> tet_cell;   // parent cell of each tet
   int n_cells = 0;
 };
 
@@ -36,4 +36,4 @@ struct MrfZone {
 // triangulation, conforming). For tests and analytic fields.
 TetMesh make_box_mesh(const Vec3& lo, const Vec3& hi, int nx, int ny, int nz);
 
-}  // namespace drycoat
+}   // namespace drycoat

@@ -26,4 +26,4 @@ inline Vec3 rotate(const Vec3& v, const Vec3& k, double angle) {
   return rotate_cs(v, k, std::cos(angle), std::sin(angle));
 }
 
-}  // namespace drycoat
+}   // namespace drycoat
