@@ -166,6 +166,8 @@ class Contacts(unittest.TestCase):
 
 
 class Mixing(unittest.TestCase):
+    tier = "unit"      # no tool runs (tests/list_tests.py; traced)
+
     R1, R2, PSI = 0.015, 0.060, math.radians(60)
 
     def arrangement(self, segregated, n=4000, seed=2):
@@ -324,6 +326,8 @@ class HeapMeasures(unittest.TestCase):
 
 
 class CriticalFrequencySearch(unittest.TestCase):
+    tier = "unit"      # no tool runs (tests/list_tests.py; traced)
+
     def test_bracket_and_zero(self):
         import fcrit
         pts = {f: {"asymmetry_deg": 2.0 - f} for f in (1.0, 1.5, 2.5, 3.0)}
