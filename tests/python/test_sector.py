@@ -36,8 +36,8 @@ class Parameters(unittest.TestCase):
     tier = "unit"      # no tool runs (tests/list_tests.py)
 
     def test_refused_with_range(self):
-        for pair, needle in (("f=0", "f=0.0"), ("bed=ternary", "unary, binary"), ("steps_per_contact=2", "[5, 1000]"),
-                             ("damping_scale=500", "damping_scale")):
+        for pair, needle in (("f=0", "f=0: accepted range"), ("bed=ternary", "unary, binary"),
+                             ("steps_per_contact=2", "[5, 1000]"), ("damping_scale=500", "damping_scale")):
             with self.assertRaises(sector.ParamError) as cm:
                 sector.parse_params([pair])
             self.assertIn(needle, str(cm.exception))
