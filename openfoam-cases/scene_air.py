@@ -11,4 +11,4 @@ def build(p):
 
 SCENE = Scene("air", "air field at one rpm: Gmsh mesh -> simpleFoam MRF k-epsilon -> pitot-tube regression",
               [hybridizer.PARAMS, airflow.PARAMS], build, [hybridizer.check, airflow.check],
-              runtime="3 min (coarse mesh, 2 cores)")
+              runtime="1-2 min (coarse mesh, 2 cores; 64 s measured)")

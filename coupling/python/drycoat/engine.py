@@ -248,7 +248,7 @@ def execute(sc, p, run, external, force):
     if sc.reuses_air and not external and p.get("air") == "auto" and \
             check_record(run, "cfd", paths.get("cfd", "")) is not None:
         print("drycoat: no finished air field with this geometry and these air parameters under the runs folder: "
-              f"computing one here first (mesh={p.get('mesh')}: the coarse mesh takes about 3 min on 2 cores, "
+              f"computing one here first (mesh={p.get('mesh')}: the coarse mesh takes 1-2 min on 2 cores, "
               "medium and fine longer; air=RUN names a run folder holding one)", flush=True)
     digests = {}
     warnings = []
