@@ -73,10 +73,10 @@ class Param:
         elif self.kind is str:
             v = text
         elif self.kind is FLOATS:
-            try:
-                v = [float(x) for x in text.split(",") if NUMBER_RE.fullmatch(x.strip()) or _bad(x)]
-            except ValueError:
+            parts = text.split(",")
+            if not all(NUMBER_RE.fullmatch(x.strip()) for x in parts):
                 raise ParamError(f"{self.name}={shown(text)}: expected a comma-separated {self.accepted()}")
+            v = [float(x) for x in parts]
         else:
             try:
                 if not NUMBER_RE.fullmatch(text.strip()):
@@ -164,10 +164,6 @@ class ParamSet:
     def args(self, p):
         """Typed dict -> ['key=value', ...] for this stage's script (only its own keys)."""
         return [f"{k}={format_value(p[k])}" for k in self.params if k in p]
-
-
-def _bad(x):
-    raise ValueError(x)
 
 
 def split_pairs(pairs):
