@@ -31,8 +31,8 @@ ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)
 PY = "/usr/bin/python3"
 sys.path.insert(0, os.path.join(ROOT, "coupling", "python"))
 # the stage scripts it runs import the drycoat package
-os.environ["PYTHONPATH"] = os.pathsep.join([os.path.join(ROOT, "coupling", "python")]
-                                           + [x for x in os.environ.get("PYTHONPATH", "").split(os.pathsep) if x])
+import drycoat  # noqa: E402
+os.environ["PYTHONPATH"] = drycoat.pythonpath()
 VARIANTS = {"before": ["algorithm=simple", "probe_stop=0"], "after": ["algorithm=simple", "probe_stop=0.005"],
             "simplec": ["algorithm=simplec", "probe_stop=0"]}
 

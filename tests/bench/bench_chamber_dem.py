@@ -15,8 +15,9 @@ import tempfile
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 # the stage scripts it runs import the drycoat package
-os.environ["PYTHONPATH"] = os.pathsep.join([os.path.join(ROOT, "coupling", "python")]
-                                           + [x for x in os.environ.get("PYTHONPATH", "").split(os.pathsep) if x])
+sys.path.insert(0, os.path.join(ROOT, "coupling", "python"))
+import drycoat  # noqa: E402
+os.environ["PYTHONPATH"] = drycoat.pythonpath()
 
 
 def run(args):

@@ -9,8 +9,8 @@ DRIVER = os.path.join(BUILD, "coupling", "liggghts", "drycoat-liggghts")
 # the package, and the stage folders (the tests import stage scripts to test their functions)
 sys.path.insert(0, os.path.join(ROOT, "coupling", "python"))
 sys.path += [os.path.join(ROOT, d) for d in ("meshes", "openfoam-cases", "postprocess", "dem")]
-os.environ["PYTHONPATH"] = os.pathsep.join([os.path.join(ROOT, "coupling", "python")]
-                                           + [x for x in os.environ.get("PYTHONPATH", "").split(os.pathsep) if x])
+import drycoat  # noqa: E402
+os.environ["PYTHONPATH"] = drycoat.pythonpath()
 
 
 def liggghts(script, variables, nprocs=1, cwd=None, check=True):

@@ -36,8 +36,8 @@ ALLRUN = os.path.join(ROOT, "Allrun")
 PY = "/usr/bin/python3"
 sys.path[:0] = [os.path.join(ROOT, "coupling", "python")]
 # the stage scripts it runs by hand import the drycoat package (./Allrun passes it itself)
-os.environ["PYTHONPATH"] = os.pathsep.join([os.path.join(ROOT, "coupling", "python")]
-                                           + [x for x in os.environ.get("PYTHONPATH", "").split(os.pathsep) if x])
+import drycoat  # noqa: E402
+os.environ["PYTHONPATH"] = drycoat.pythonpath()
 
 results = []
 # the first frame after a LIGGGHTS restart (100 steps on): largest position difference against

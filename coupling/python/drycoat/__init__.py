@@ -19,5 +19,14 @@ import os
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))))
 #: the folder holding this package (what PYTHONPATH needs for a stage script run by hand)
 PYTHON_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
+def pythonpath(current=None):
+    """A PYTHONPATH with this package's folder first (once), then `current` (default: this
+    process's): what every stage script needs, since it imports drycoat."""
+    current = os.environ.get("PYTHONPATH", "") if current is None else current
+    return os.pathsep.join([PYTHON_DIR] + [x for x in current.split(os.pathsep) if x and x != PYTHON_DIR])
+
+
 #: Debian's interpreter: it has gmsh, meshio, numpy and matplotlib (the first python3 on PATH may not)
 PY = "/usr/bin/python3"

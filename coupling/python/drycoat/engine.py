@@ -16,7 +16,7 @@ import subprocess
 import sys
 import time
 
-from drycoat import PYTHON_DIR
+from drycoat import pythonpath
 from drycoat.aircache import resolve_air
 from drycoat.fileio import read_json, write_json_atomic
 from drycoat.params import ParamError, format_value, split_pairs
@@ -325,8 +325,7 @@ def stage_env(fresh):
     """The environment of a stage: the package on PYTHONPATH (the stage scripts import it),
     DRYCOAT_FRESH=1 when it must not continue an interrupted run of itself."""
     env = dict(os.environ, PYTHONUNBUFFERED="1")
-    env["PYTHONPATH"] = os.pathsep.join([PYTHON_DIR] + [x for x in env.get("PYTHONPATH", "").split(os.pathsep)
-                                                         if x and x != PYTHON_DIR])
+    env["PYTHONPATH"] = pythonpath(env.get("PYTHONPATH", ""))
     if fresh:
         env["DRYCOAT_FRESH"] = "1"
     if env.get("DRYCOAT_BUILD"):            # the stage runs in its own folder
