@@ -12,6 +12,16 @@ from drycoat.records import check_record, read_record
 from drycoat.runfolder import UsageError, check_name, is_locked
 
 
+def air_run_folder(name):
+    """The run folder an air field is named by (air_field=, air_fields=): a path to a folder,
+    or a run folder name under the runs folder ($DRYCOAT_RUNS, which ./Allrun sets from --runs;
+    default ~/drycoat-runs)."""
+    if os.path.isdir(name):
+        return os.path.abspath(name)
+    runs = os.environ.get("DRYCOAT_RUNS") or os.path.join(os.path.expanduser("~"), "drycoat-runs")
+    return os.path.join(runs, name)
+
+
 def air_identity(p):
     """What an air field depends on: the geometry and the air parameters (not the number of
     ranks it was solved on). Two fields with one identity are the same field."""

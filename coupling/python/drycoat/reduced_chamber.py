@@ -107,8 +107,8 @@ def air_source(p):
     different rpm is refused, naming both), and the plane z the slab samples."""
     if p["air_field"] == "none":
         return None
-    runs = os.environ.get("DRYCOAT_RUNS") or os.path.expanduser("~/drycoat-runs")
-    run = p["air_field"] if os.path.isdir(p["air_field"]) else os.path.join(runs, p["air_field"])
+    from drycoat.aircache import air_run_folder
+    run = air_run_folder(p["air_field"])
     case, mesh = os.path.join(run, "cfd"), os.path.join(run, "mesh")
     conv = os.path.join(case, "convergence.json")
     if not (os.path.isdir(case) and os.path.exists(os.path.join(mesh, "geometry.json"))):

@@ -79,10 +79,10 @@ def air_input_stages(names, key):
     rewrites. names: comma-separated ("none": no air)."""
     import hashlib
     from drycoat.params import ParamError
-    runs = os.environ.get("DRYCOAT_RUNS") or os.path.join(os.path.expanduser("~"), "drycoat-runs")
+    from drycoat.aircache import air_run_folder
     out = []
     for i, nm in enumerate(n for n in names.split(",") if n and n != "none"):
-        run = os.path.abspath(nm) if os.path.isdir(nm) else os.path.join(runs, nm)
+        run = air_run_folder(nm)
         conv = os.path.join(run, "cfd", "convergence.json")
         try:
             with open(conv, "rb") as f:
