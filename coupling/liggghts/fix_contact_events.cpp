@@ -119,8 +119,10 @@ void FixContactEvents::find_walls(bool constructor) {
       error->all(FLERR, ("fix contact/events: wall fix '" + w + "' not found" +
                          (constructor ? " (define the wall fixes before contact/events)" : ""))
                             .c_str());
-    if (std::strncmp(modify->fix[iw]->style, "wall/gran", 9) != 0)
-      error->all(FLERR, ("fix contact/events: fix " + w + " is a " + modify->fix[iw]->style + ", not a wall/gran fix")
+    if (std::strncmp(modify->fix[iw]->style, "wall/gran", 9) != 0 &&
+        std::strcmp(modify->fix[iw]->style, "wall/analytic") != 0)
+      error->all(FLERR, ("fix contact/events: fix " + w + " is a " + modify->fix[iw]->style +
+                         ", not a wall/gran or wall/analytic fix")
                             .c_str());
     const std::string prop = "force_" + w;
     const int ip = modify->find_fix(prop.c_str());

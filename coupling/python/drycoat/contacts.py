@@ -385,6 +385,14 @@ def wall_fix(p, fix_id, walls, group="all"):
     return f"fix             {fix_id} {group} wall/gran {model} {walls} {settings}"
 
 
+def analytic_wall_fix(p, fix_id, walls, wall_type=2, group="all"):
+    """The exact walls of a scene in one drycoat fix wall/analytic (its .md): walls =
+    'zcylinder R CX CY inside|outside [omega W] ...' / 'plane PX PY PZ NX NY NZ ...', of the
+    wall type; the same law and the same property/global values as `wall_fix`."""
+    model = "walton-braun" if p["contact_model"] == "walton-braun" else "hooke"
+    return f"fix             {fix_id} {group} wall/analytic model {model} type {wall_type} {walls}"
+
+
 def _matrix(nt, value):
     """A peratomtypepair matrix, row by row, from value(i, j) (types 1..nt)."""
     return " ".join(f"{value(i, j):.10g}" for i in range(1, nt + 1) for j in range(1, nt + 1))

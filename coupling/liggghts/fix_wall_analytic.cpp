@@ -1,0 +1,362 @@
+#include "fix_wall_analytic.h"
+
+#include <liggghts/atom.h>
+#include <liggghts/comm.h>
+#include <liggghts/domain.h>
+#include <liggghts/error.h>
+#include <liggghts/fix_property_atom.h>
+#include <liggghts/fix_property_global.h>
+#include <liggghts/force.h>
+#include <liggghts/modify.h>
+#include <liggghts/update.h>
+
+#include <mpi.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+#include "fix_args.h"
+#include "per_atom.h"
+
+using namespace LAMMPS_NS;
+using namespace FixConst;
+
+namespace {
+const char *kUsage =
+    "fix ID group wall/analytic model walton-braun|hooke [type T] [omega W] [friction MU] [slots N] [cell H] "
+    "WALL ...; WALL: zcylinder R CX CY inside|outside [type T] [omega W] [friction MU] | plane PX PY PZ NX NY NZ "
+    "[type T] [omega W] [friction MU]";
+constexpr int kSlotValues = 5;   // wall index + 1 (0: free), delta_max, shear x y z
+}   // namespace
+
+FixWallAnalytic::FixWallAnalytic(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) {
+  auto fail = [&](const std::string &m) {
+    error->all(FLERR, ("fix wall/analytic: " + m + ". Usage: " + kUsage).c_str());
+  };
+  auto num = [&](const std::string &key, int i) {
+    if (i >= narg) fail("keyword " + key + " needs a value");
+    return drycoat_fix::number(error, "wall/analytic", key, arg[i]);
+  };
+  if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag || !atom->torque_flag)
+    fail("needs per-particle radius, mass, spin and torque (atom_style granular/sphere)");
+  if (narg < 5 || std::strcmp(arg[3], "model") != 0) fail("expects 'model walton-braun' or 'model hooke' first");
+  const std::string model = arg[4];
+  if (model != "walton-braun" && model != "hooke")
+    fail("model '" + model + "': accepted values are walton-braun, hooke");
+  walton_braun_ = model == "walton-braun";
+  // defaults of the walls that follow: type, omega, friction
+  int type_default = -1;
+  double omega_default = 0, friction_default = -1;
+  int iarg = 5;
+  while (iarg < narg) {
+    const std::string k = arg[iarg];
+    drycoat::AnalyticWall *w = walls_.empty() ? nullptr : &walls_.back();
+    if (k == "zcylinder") {
+      if (iarg + 4 >= narg) fail("zcylinder needs R CX CY inside|outside");
+      drycoat::AnalyticWall c;
+      c.R = num("zcylinder R", iarg + 1);
+      c.cx = num("zcylinder CX", iarg + 2);
+      c.cy = num("zcylinder CY", iarg + 3);
+      const std::string side = arg[iarg + 4];
+      if (side != "inside" && side != "outside")
+        fail("zcylinder side '" + side + "': accepted values are inside (particles within R), outside");
+      if (!(c.R > 0)) fail("zcylinder R must be > 0 (m), got " + std::string(arg[iarg + 1]));
+      c.shape = side == "inside" ? drycoat::WallShape::CylinderInside : drycoat::WallShape::CylinderOutside;
+      c.type = type_default;
+      c.omega = omega_default;
+      c.friction = friction_default;
+      walls_.push_back(c);
+      iarg += 5;
+    } else if (k == "plane") {
+      if (iarg + 6 >= narg) fail("plane needs PX PY PZ NX NY NZ");
+      drycoat::AnalyticWall pl;
+      for (int d = 0; d < 3; ++d) pl.p[d] = num("plane point", iarg + 1 + d);
+      double n2 = 0;
+      for (int d = 0; d < 3; ++d) {
+        pl.n[d] = num("plane normal", iarg + 4 + d);
+        n2 += pl.n[d] * pl.n[d];
+      }
+      if (!(n2 > 0)) fail("plane normal must be a non-zero vector");
+      for (int d = 0; d < 3; ++d) pl.n[d] /= std::sqrt(n2);
+      pl.type = type_default;
+      pl.omega = omega_default;
+      pl.friction = friction_default;
+      walls_.push_back(pl);
+      iarg += 7;
+    } else if (k == "type") {
+      const long long t = drycoat_fix::integer(error, "wall/analytic", "type", iarg + 1 < narg ? arg[iarg + 1] : "");
+      if (t < 1 || t > atom->ntypes)
+        fail("type must be an atom type 1.." + std::to_string(atom->ntypes) + ", got " + arg[iarg + 1]);
+      (w ? w->type : type_default) = static_cast<int>(t);
+      iarg += 2;
+    } else if (k == "omega") {
+      (w ? w->omega : omega_default) = num("omega", iarg + 1);
+      iarg += 2;
+    } else if (k == "friction") {
+      const double mu = num("friction", iarg + 1);
+      if (mu < 0) fail("friction must be >= 0, got " + std::string(arg[iarg + 1]));
+      (w ? w->friction : friction_default) = mu;
+      iarg += 2;
+    } else if (k == "slots" && !w) {
+      slots_ = static_cast<int>(
+          drycoat_fix::integer(error, "wall/analytic", "slots", iarg + 1 < narg ? arg[iarg + 1] : ""));
+      if (slots_ < 1 || slots_ > 8) fail("slots must be 1..8, got " + std::string(arg[iarg + 1]));
+      iarg += 2;
+    } else if (k == "cell" && !w) {
+      cell_ = num("cell", iarg + 1);
+      if (!(cell_ > 0)) fail("cell must be > 0 (m), got " + std::string(arg[iarg + 1]));
+      iarg += 2;
+    } else {
+      fail("unknown keyword '" + k + "'" +
+           (w && (k == "slots" || k == "cell") ? " (slots and cell come before the walls)" : ""));
+    }
+  }
+  if (walls_.empty()) fail("no wall given");
+  for (size_t k = 0; k < walls_.size(); ++k)
+    if (walls_[k].type < 1) fail("wall " + std::to_string(k + 1) + " has no type: give 'type T' before or after it");
+  vector_flag = 1;
+  size_vector = 3;
+  global_freq = 1;
+  extvector = 0;
+}
+
+FixWallAnalytic::~FixWallAnalytic() {}
+
+int FixWallAnalytic::setmask() { return POST_FORCE; }
+
+// The contact histories (restart yes: they travel with the atoms and into restart files) and the
+// wall force of the step under the ID fix contact/events reads (wall/gran's store_force name)
+void FixWallAnalytic::post_create() {
+  history_ = drycoat_fix::add_per_atom(lmp, this, "contacts",
+                                       std::vector<const char *>(static_cast<size_t>(slots_) * kSlotValues, "0"));
+  const std::string fid = std::string("force_") + id;
+  std::vector<const char *> a = {fid.c_str(), "all", "property/atom", fid.c_str(), "vector", "no", "no", "no", "0",
+                                 "0",         "0"};
+  force_ = modify->add_fix_property_atom(static_cast<int>(a.size()), const_cast<char **>(a.data()), style);
+  force_->set_internal();
+}
+
+void FixWallAnalytic::pre_delete(bool unfixflag) {
+  if (!unfixflag) return;
+  drycoat_fix::delete_per_atom(lmp, history_);
+  drycoat_fix::delete_per_atom(lmp, force_);
+}
+
+namespace {
+double pair_value(LAMMPS *lmp, const char *name, int i, int j, int ntypes, const char *style) {
+  Fix *f = lmp->modify->find_fix_property(name, "property/global", "peratomtypepair", ntypes, ntypes, style);
+  return static_cast<FixPropertyGlobal *>(f)->compute_array(i - 1, j - 1);
+}
+bool has_property(LAMMPS *lmp, const char *name) {
+  for (int i = 0; i < lmp->modify->nfix; ++i) {
+    Fix *f = lmp->modify->fix[i];
+    if (std::strcmp(f->style, "property/global") == 0 && f->id && std::strcmp(f->id, name) == 0) return true;
+  }
+  return false;
+}
+}   // namespace
+
+// The laws from the same fix property/global values the pair style and wall/gran read
+void FixWallAnalytic::read_laws() {
+  ntypes_ = atom->ntypes;
+  laws_.assign(walls_.size() * (ntypes_ + 1), drycoat::WallLaw());
+  const double nktv2p = force->nktv2p;
+  for (size_t k = 0; k < walls_.size(); ++k) {
+    const int jt = walls_[k].type;
+    for (int it = 1; it <= ntypes_; ++it) {
+      drycoat::WallLaw &L = laws_[k * (ntypes_ + 1) + it];
+      L.walton_braun = walton_braun_;
+      L.mu = walls_[k].friction >= 0 ? walls_[k].friction
+                                     : pair_value(lmp, "coefficientFriction", it, jt, ntypes_, style);
+      if (walton_braun_) {
+        L.k1 = pair_value(lmp, "LoadingStiffness", it, jt, ntypes_, style) / nktv2p;
+        L.k2 = L.k1 * pair_value(lmp, "UnloadingStiffness", it, jt, ntypes_, style);
+        L.kt = L.k1;
+        if (!(L.k2 > L.k1))
+          error->all(FLERR, "fix wall/analytic: model walton-braun needs UnloadingStiffness > 1 (k2 = k1/e^2 > k1)");
+        // what the mapping of contacts.py sets and this fix does not model
+        if (has_property(lmp, "coefficientAdhesionStiffness") &&
+            pair_value(lmp, "coefficientAdhesionStiffness", it, jt, ntypes_, style) != 0)
+          error->all(FLERR, "fix wall/analytic: model walton-braun has no adhesion (coefficientAdhesionStiffness 0)");
+        if (has_property(lmp, "coefficientRestitution") &&
+            pair_value(lmp, "coefficientRestitution", it, jt, ntypes_, style) != 1)
+          error->all(FLERR,
+                     "fix wall/analytic: model walton-braun has no viscous damping (coefficientRestitution 1; "
+                     "e = sqrt(k1/k2) lives in UnloadingStiffness)");
+      } else {
+        L.k1 = pair_value(lmp, "kn", it, jt, ntypes_, style) / nktv2p;
+        L.kt = pair_value(lmp, "kt", it, jt, ntypes_, style) / nktv2p;
+        L.gamma_n = pair_value(lmp, "gamman_abs", it, jt, ntypes_, style);
+      }
+    }
+  }
+}
+
+void FixWallAnalytic::init() { read_laws(); }
+
+// The grid: cells of the xy box listing the walls a particle of the largest radius can touch
+void FixWallAnalytic::build_grid() {
+  double rmax_local = 0, rmax = 0;
+  for (int i = 0; i < atom->nlocal; ++i) rmax_local = std::max(rmax_local, atom->radius[i]);
+  MPI_Allreduce(&rmax_local, &rmax, 1, MPI_DOUBLE, MPI_MAX, world);
+  const double *lo = domain->boxlo, *hi = domain->boxhi;
+  const double span = std::max(hi[0] - lo[0], hi[1] - lo[1]);
+  const double h = cell_ > 0 ? cell_ : std::max(4.0 * rmax, span / 256.0);
+  // a margin of one cell: a particle pushed a little past the box edge still finds its walls
+  grid_.build(walls_, lo[0] - h, lo[1] - h, hi[0] + h, hi[1] + h, rmax, h);
+}
+
+void FixWallAnalytic::setup(int) {
+  build_grid();
+  worst_run_ = 0;
+  fix_time_ = 0;
+  run_start_ = MPI_Wtime();
+  run_first_step_ = update->ntimestep;
+  compute(false);   // as wall/gran at a run's setup: forces, no shear increment
+  if (comm->me != 0) return;
+  int ncyl = 0, nplane = 0, nturn = 0;
+  for (const auto &w : walls_) {
+    (w.shape == drycoat::WallShape::Plane ? nplane : ncyl)++;
+    if (w.omega != 0) ++nturn;
+  }
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "fix wall/analytic: model %s, %d cylinders and %d planes (%d turning); grid of %d cells, %.3g walls "
+                "per cell on average, for radii up to %g m; %d contact slots per particle\n",
+                walton_braun_ ? "walton-braun" : "hooke", ncyl, nplane, nturn, grid_.cells(), grid_.mean_candidates(),
+                grid_.rmax(), slots_);
+  if (screen) fputs(buf, screen);
+  if (logfile) fputs(buf, logfile);
+}
+
+void FixWallAnalytic::post_force(int) {
+  const double t0 = MPI_Wtime();
+  compute(true);
+  fix_time_ += MPI_Wtime() - t0;
+}
+
+void FixWallAnalytic::compute(bool update_shear) {
+  double **x = atom->x, **v = atom->v, **f = atom->f, **omega = atom->omega, **torque = atom->torque;
+  const double *radius = atom->radius;
+  const int *mask = atom->mask, *type = atom->type;
+  const int nlocal = atom->nlocal;
+  double **hist = history_->array_atom;
+  double **fw = force_->array_atom;
+  const double dt = update->dt;
+  const int nt1 = ntypes_ + 1;
+  const double rgrid = grid_.rmax();
+  const int nwalls = static_cast<int>(walls_.size());
+  int contacts = 0;
+  double worst = 0;
+  for (int i = 0; i < nlocal; ++i) {
+    double *fwi = fw[i];
+    fwi[0] = fwi[1] = fwi[2] = 0;
+    double *h = hist[i];
+    if (!(mask[i] & groupbit)) continue;
+    const double r = radius[i];
+    const int *cand;
+    int nc = grid_.candidates(x[i][0], x[i][1], cand);
+    if (r > rgrid) {   // a particle larger than the grid was made for: every wall
+      nc = nwalls;
+      cand = nullptr;
+    }
+    unsigned used = 0;   // slots touched this step
+    for (int c = 0; c < nc; ++c) {
+      const int k = cand ? cand[c] : c;
+      drycoat::WallTouch t;
+      bool hit;
+      try {
+        hit = drycoat::touch(walls_[k], x[i], r, t);
+      } catch (const std::exception &e) {
+        error->one(FLERR, (std::string("fix wall/analytic: ") + e.what()).c_str());
+      }
+      if (!hit) continue;
+      // this wall's slot: the one holding it, else a free one
+      int s = -1, free_slot = -1;
+      for (int q = 0; q < slots_; ++q) {
+        const double tag = h[q * kSlotValues];
+        if (tag == k + 1) {
+          s = q;
+          break;
+        }
+        if (tag == 0 && free_slot < 0 && !(used & (1u << q))) free_slot = q;
+      }
+      if (s < 0) {
+        if (free_slot < 0)
+          error->one(FLERR, ("fix wall/analytic: a particle touches more than " + std::to_string(slots_) +
+                             " walls at once; raise 'slots' (up to 8)")
+                                .c_str());
+        s = free_slot;
+        double *sl = h + s * kSlotValues;
+        sl[0] = k + 1;
+        sl[1] = sl[2] = sl[3] = sl[4] = 0;
+      }
+      used |= 1u << s;
+      double *sl = h + s * kSlotValues;
+      drycoat::WallContactState st;
+      st.delta_max = sl[1];
+      st.shear[0] = sl[2];
+      st.shear[1] = sl[3];
+      st.shear[2] = sl[4];
+      const drycoat::AnalyticWall &w = walls_[k];
+      double vwall[3] = {0, 0, 0};
+      if (w.omega != 0) {   // the surface at the contact point c = x - (r - delta) en
+        const double lever = r - t.delta;
+        const double cx = x[i][0] - lever * t.en[0], cy = x[i][1] - lever * t.en[1];
+        vwall[0] = -w.omega * cy;
+        vwall[1] = w.omega * cx;
+      }
+      double F[3], T[3];
+      drycoat::wall_force(laws_[k * nt1 + type[i]], t, v[i], omega[i], vwall, r, dt, update_shear, st, F, T);
+      sl[1] = st.delta_max;
+      sl[2] = st.shear[0];
+      sl[3] = st.shear[1];
+      sl[4] = st.shear[2];
+      for (int d = 0; d < 3; ++d) {
+        f[i][d] += F[d];
+        torque[i][d] += T[d];
+        fwi[d] += F[d];
+      }
+      ++contacts;
+      worst = std::max(worst, t.delta / r);
+    }
+    // the walls no longer touched: their history ends (as wall/gran's, zeroed out of contact)
+    for (int q = 0; q < slots_; ++q)
+      if (!(used & (1u << q)) && h[q * kSlotValues] != 0)
+        for (int e = 0; e < kSlotValues; ++e) h[q * kSlotValues + e] = 0;
+  }
+  contacts_ = contacts;
+  worst_now_ = worst;
+  worst_run_ = std::max(worst_run_, worst);
+  reduced_step_ = -1;
+}
+
+double FixWallAnalytic::compute_vector(int n) {
+  if (reduced_step_ != update->ntimestep) {
+    const double in[1] = {contacts_};
+    MPI_Allreduce(in, reduced_, 1, MPI_DOUBLE, MPI_SUM, world);
+    const double mx[2] = {worst_now_, worst_run_};
+    MPI_Allreduce(mx, reduced_ + 1, 2, MPI_DOUBLE, MPI_MAX, world);
+    reduced_step_ = update->ntimestep;
+  }
+  return n >= 0 && n < 3 ? reduced_[n] : 0.0;
+}
+
+void FixWallAnalytic::post_run() {
+  double mx[2] = {fix_time_, worst_run_}, out[2];
+  MPI_Allreduce(mx, out, 2, MPI_DOUBLE, MPI_MAX, world);
+  if (comm->me != 0) return;
+  const double elapsed = MPI_Wtime() - run_start_;
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "fix wall/analytic summary: %.0f steps; largest overlap %.4g of the radius; time in the fix %.4g s "
+                "of %.4g s (%.3g %%, slowest rank)\n",
+                static_cast<double>(update->ntimestep - run_first_step_), out[1], out[0], elapsed,
+                elapsed > 0 ? 100.0 * out[0] / elapsed : 0.0);
+  if (screen) fputs(buf, screen);
+  if (logfile) fputs(buf, logfile);
+}

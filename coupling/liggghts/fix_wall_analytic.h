@@ -1,0 +1,59 @@
+// drycoat: LIGGGHTS fix wall/analytic -- exact walls made of cylinders parallel to z (contact
+// from inside or outside) and planes, each optionally turning about the z axis (a surface
+// velocity), with the contact laws of wall/gran (Walton-Braun or spring-dashpot normal,
+// tangential history), in one fix and without facets. Documentation:
+// coupling/liggghts/fix_wall_analytic.md; geometry and laws: drycoat/analytic_walls.hpp.
+//
+//   fix ID group wall/analytic model walton-braun|hooke [type T] [omega W] [friction MU]
+//       [slots N] [cell H]  WALL ...
+//   WALL: zcylinder R CX CY inside|outside [type T] [omega W] [friction MU]
+//       | plane PX PY PZ NX NY NZ [type T] [omega W] [friction MU]
+//
+// Per atom (fix property/atom, kept over restarts and MPI exchange): the contact history of
+// up to N walls at once; and force_<ID>, the wall force of this step (as wall/gran's
+// store_force: fix contact/events counts its contacts).
+#pragma once
+#include <liggghts/fix.h>
+
+#include <vector>
+
+#include "drycoat/analytic_walls.hpp"
+
+namespace LAMMPS_NS {
+
+class FixWallAnalytic : public Fix {
+ public:
+  FixWallAnalytic(class LAMMPS *, int, char **);
+  ~FixWallAnalytic() override;
+  int setmask() override;
+  void post_create() override;
+  void pre_delete(bool) override;
+  void init() override;
+  void setup(int) override;
+  void post_force(int) override;
+  void post_run() override;
+  double compute_vector(int) override;
+
+ private:
+  bool walton_braun_ = true;
+  std::vector<drycoat::AnalyticWall> walls_;
+  int slots_ = 4;
+  double cell_ = -1;   // grid cell (m); < 0: chosen from the particles and the box
+  // laws_[k * (ntypes + 1) + itype]: wall k, particle type itype (1..ntypes)
+  std::vector<drycoat::WallLaw> laws_;
+  int ntypes_ = 0;
+  drycoat::WallGrid grid_;
+  class FixPropertyAtom *history_ = nullptr;   // <ID>_contacts: slots x (wall + 1, delta_max, shear xyz)
+  class FixPropertyAtom *force_ = nullptr;     // force_<ID>: this step's wall force
+  // output: contacts now, the largest overlap / radius at the last step and since the run began
+  double contacts_ = 0, worst_now_ = 0, worst_run_ = 0;
+  double reduced_[3] = {0, 0, 0};
+  bigint reduced_step_ = -1;
+  double fix_time_ = 0, run_start_ = 0;
+  bigint run_first_step_ = 0;
+  void read_laws();
+  void build_grid();
+  void compute(bool update_shear);
+};
+
+}   // namespace LAMMPS_NS
