@@ -280,6 +280,11 @@ def contact_statistics(run, d, radii, vol, depth=None, contact_law=None, windows
             continue
         frames = read_dump(path)
         cols = [f"c_c{kind}[{k}]" for k in range(1, 17)]
+        if kind == "pw" and frames and "f_w_walls[1]" in frames[0][1]:
+            # walls=analytic: fix wall/analytic's per-particle sample (id, x y z, normal and
+            # tangential force, overlap) laid out as the 16 columns (contact point: unknown)
+            a = [f"f_w_walls[{k}]" for k in range(1, 8)]
+            cols = ["x", "y", "z", "x", "y", "z", "id", "id", "id"] + a
         rows = [np.column_stack([fr[c] for c in cols]) for _, fr in frames if len(fr[cols[0]])]
         data = np.vstack(rows) if rows else np.zeros((0, 16))
         fn = np.linalg.norm(data[:, 9:12], axis=1)

@@ -21,16 +21,24 @@
 
 #include "fix_args.h"
 #include "per_atom.h"
+#include "restart_blob.h"
+#include "restart_sync.h"
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
 
 namespace {
 const char *kUsage =
-    "fix ID group wall/analytic model walton-braun|hooke [type T] [omega W] [friction MU] [slots N] [cell H] "
-    "WALL ...; WALL: zcylinder R CX CY inside|outside [type T] [omega W] [friction MU] | plane PX PY PZ NX NY NZ "
-    "[type T] [omega W] [friction MU]";
-constexpr int kSlotValues = 5;   // wall index + 1 (0: free), delta_max, shear x y z
+    "fix ID group wall/analytic model walton-braun|hooke [type T] [omega W|rotate W] [friction MU] [slots N] "
+    "[cell H] WALL ...; WALL: zcylinder R CX CY inside|outside [type T] [omega W|rotate W] [friction MU] | plane "
+    "PX PY PZ NX NY NZ [type T] [omega W|rotate W] [friction MU]";
+constexpr std::uint32_t kRestartMagic = drycoat_restart::magic("dcWA");
+constexpr std::uint32_t kRestartVersion = 1;
+constexpr int kRestartValues = 2;   // step and LIGGGHTS' time (the turning walls' angle)
+// per atom: the number of walls in contact, then per slot the wall's number + 1 (0: free),
+// then per slot delta_max and the shear displacement (x y z)
+constexpr int kSlotValues = 5;
+constexpr int kSampleValues = 7;   // per atom, this step: normal force xyz, tangential force xyz, overlap
 }   // namespace
 
 FixWallAnalytic::FixWallAnalytic(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg) {
@@ -51,6 +59,7 @@ FixWallAnalytic::FixWallAnalytic(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
   // defaults of the walls that follow: type, omega, friction
   int type_default = -1;
   double omega_default = 0, friction_default = -1;
+  bool rotate_default = false;
   int iarg = 5;
   while (iarg < narg) {
     const std::string k = arg[iarg];
@@ -68,6 +77,7 @@ FixWallAnalytic::FixWallAnalytic(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
       c.shape = side == "inside" ? drycoat::WallShape::CylinderInside : drycoat::WallShape::CylinderOutside;
       c.type = type_default;
       c.omega = omega_default;
+      c.rotates = rotate_default;
       c.friction = friction_default;
       walls_.push_back(c);
       iarg += 5;
@@ -84,6 +94,7 @@ FixWallAnalytic::FixWallAnalytic(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
       for (int d = 0; d < 3; ++d) pl.n[d] /= std::sqrt(n2);
       pl.type = type_default;
       pl.omega = omega_default;
+      pl.rotates = rotate_default;
       pl.friction = friction_default;
       walls_.push_back(pl);
       iarg += 7;
@@ -93,8 +104,9 @@ FixWallAnalytic::FixWallAnalytic(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
         fail("type must be an atom type 1.." + std::to_string(atom->ntypes) + ", got " + arg[iarg + 1]);
       (w ? w->type : type_default) = static_cast<int>(t);
       iarg += 2;
-    } else if (k == "omega") {
-      (w ? w->omega : omega_default) = num("omega", iarg + 1);
+    } else if (k == "omega" || k == "rotate") {   // the surface turns; with rotate the geometry too
+      (w ? w->omega : omega_default) = num(k, iarg + 1);
+      (w ? w->rotates : rotate_default) = k == "rotate";
       iarg += 2;
     } else if (k == "friction") {
       const double mu = num("friction", iarg + 1);
@@ -118,10 +130,19 @@ FixWallAnalytic::FixWallAnalytic(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
   if (walls_.empty()) fail("no wall given");
   for (size_t k = 0; k < walls_.size(); ++k)
     if (walls_[k].type < 1) fail("wall " + std::to_string(k + 1) + " has no type: give 'type T' before or after it");
+  for (size_t k = 0; k < walls_.size(); ++k)
+    if (walls_[k].rotates && walls_[k].omega != 0) moving_.push_back(static_cast<int>(k));
+    else walls_[k].rotates = false;   // rotate 0: a still wall
+  now_ = walls_;
   vector_flag = 1;
   size_vector = 3;
   global_freq = 1;
   extvector = 0;
+  peratom_flag = 1;
+  size_peratom_cols = kSampleValues;
+  peratom_freq = 1;
+  time_depend = 1;      // the turning walls' angle follows the simulation clock
+  restart_global = 1;   // which the restart files keep for it
 }
 
 FixWallAnalytic::~FixWallAnalytic() {}
@@ -132,18 +153,30 @@ int FixWallAnalytic::setmask() { return POST_FORCE; }
 // wall force of the step under the ID fix contact/events reads (wall/gran's store_force name)
 void FixWallAnalytic::post_create() {
   history_ = drycoat_fix::add_per_atom(lmp, this, "contacts",
-                                       std::vector<const char *>(static_cast<size_t>(slots_) * kSlotValues, "0"));
+                                       std::vector<const char *>(1 + static_cast<size_t>(slots_) * kSlotValues, "0"));
   const std::string fid = std::string("force_") + id;
   std::vector<const char *> a = {fid.c_str(), "all", "property/atom", fid.c_str(), "vector", "no", "no", "no", "0",
                                  "0",         "0"};
   force_ = modify->add_fix_property_atom(static_cast<int>(a.size()), const_cast<char **>(a.data()), style);
   force_->set_internal();
+  // this step's contact, for dumps (the fix's per-atom output): normal and tangential force,
+  // largest overlap; not in restart files (written again at every step)
+  const std::string sid = std::string(id) + "_sample";
+  std::vector<const char *> b = {sid.c_str(), "all", "property/atom", sid.c_str(), "vector", "no", "no", "no"};
+  for (int k = 0; k < kSampleValues; ++k) b.push_back("0");
+  sample_ = modify->add_fix_property_atom(static_cast<int>(b.size()), const_cast<char **>(b.data()), style);
+  sample_->set_internal();
+  array_atom = sample_->array_atom;
+  drycoat_fix::add_grow_callback(lmp, this);
 }
+
+void FixWallAnalytic::grow_arrays(int) { array_atom = sample_->array_atom; }
 
 void FixWallAnalytic::pre_delete(bool unfixflag) {
   if (!unfixflag) return;
   drycoat_fix::delete_per_atom(lmp, history_);
   drycoat_fix::delete_per_atom(lmp, force_);
+  drycoat_fix::delete_per_atom(lmp, sample_);
 }
 
 namespace {
@@ -205,9 +238,22 @@ void FixWallAnalytic::build_grid() {
   MPI_Allreduce(&rmax_local, &rmax, 1, MPI_DOUBLE, MPI_MAX, world);
   const double *lo = domain->boxlo, *hi = domain->boxhi;
   const double span = std::max(hi[0] - lo[0], hi[1] - lo[1]);
-  const double h = cell_ > 0 ? cell_ : std::max(4.0 * rmax, span / 256.0);
+  // the cell hardly matters (1000 light particles, the reduced chamber: 0.6, 2 and 4 mm
+  // within the scatter of the runs); fewer cells stay in cache
+  const double h = cell_ > 0 ? cell_ : std::max(4.0 * rmax, span / 100.0);
   // a margin of one cell: a particle pushed a little past the box edge still finds its walls
   grid_.build(walls_, lo[0] - h, lo[1] - h, hi[0] + h, hi[1] + h, rmax, h);
+  // the rigidly turning walls, if they turn together: their own grid at t = 0, over the
+  // square that holds the box turned by any angle
+  turning_grid_ = !moving_.empty();
+  for (int k : moving_)
+    if (walls_[k].omega != walls_[moving_[0]].omega) turning_grid_ = false;
+  if (turning_grid_) {
+    double reach = 0;
+    for (double cx : {lo[0], hi[0]})
+      for (double cy : {lo[1], hi[1]}) reach = std::max(reach, std::hypot(cx, cy));
+    turning_.build(walls_, -reach - h, -reach - h, reach + h, reach + h, rmax, h, true);
+  }
 }
 
 void FixWallAnalytic::setup(int) {
@@ -221,14 +267,16 @@ void FixWallAnalytic::setup(int) {
   int ncyl = 0, nplane = 0, nturn = 0;
   for (const auto &w : walls_) {
     (w.shape == drycoat::WallShape::Plane ? nplane : ncyl)++;
-    if (w.omega != 0) ++nturn;
+    if (w.omega != 0 && !w.rotates) ++nturn;
   }
   char buf[512];
   std::snprintf(buf, sizeof buf,
-                "fix wall/analytic: model %s, %d cylinders and %d planes (%d turning); grid of %d cells, %.3g walls "
-                "per cell on average, for radii up to %g m; %d contact slots per particle\n",
-                walton_braun_ ? "walton-braun" : "hooke", ncyl, nplane, nturn, grid_.cells(), grid_.mean_candidates(),
-                grid_.rmax(), slots_);
+                "fix wall/analytic: model %s, %d cylinders and %d planes (%d with a turning surface, %d turning "
+                "rigidly%s); grid of %d cells, %.3g walls per cell on average, for radii up "
+                "to %g m; %d contact slots per particle\n",
+                walton_braun_ ? "walton-braun" : "hooke", ncyl, nplane, nturn, static_cast<int>(moving_.size()),
+                moving_.empty() ? "" : (turning_grid_ ? ": their own turning grid" : ": tried for every particle"),
+                grid_.cells(), grid_.mean_candidates(), grid_.rmax(), slots_);
   if (screen) fputs(buf, screen);
   if (logfile) fputs(buf, logfile);
 }
@@ -246,63 +294,88 @@ void FixWallAnalytic::compute(bool update_shear) {
   const int nlocal = atom->nlocal;
   double **hist = history_->array_atom;
   double **fw = force_->array_atom;
+  double **sample = sample_->array_atom;
   const double dt = update->dt;
   const int nt1 = ntypes_ + 1;
   const double rgrid = grid_.rmax();
   const int nwalls = static_cast<int>(walls_.size());
   int contacts = 0;
   double worst = 0;
+  const int N = slots_;
+  // the walls whose geometry turns: where they are at this step (angle omega t)
+  const double t_now = update->get_cur_time();
+  for (int k : moving_) now_[k] = walls_[k].turned(walls_[k].omega * t_now);
+  const int nmoving = static_cast<int>(moving_.size());
+  const double back = nmoving ? -walls_[moving_[0]].omega * t_now : 0.0;   // turns back to t = 0
+  const double back_c = std::cos(back), back_s = std::sin(back);
+  std::vector<int> &cand_all = scratch_;
   for (int i = 0; i < nlocal; ++i) {
-    double *fwi = fw[i];
-    fwi[0] = fwi[1] = fwi[2] = 0;
-    double *h = hist[i];
     if (!(mask[i] & groupbit)) continue;
+    double *h = hist[i];   // [walls in contact, N wall tags, N x (delta_max, shear xyz)]
     const double r = radius[i];
     const int *cand;
     int nc = grid_.candidates(x[i][0], x[i][1], cand);
     if (r > rgrid) {   // a particle larger than the grid was made for: every wall
       nc = nwalls;
       cand = nullptr;
+    } else if (nmoving > 0) {   // the cell's still walls and the turning ones near
+      cand_all.assign(cand, cand + nc);
+      if (turning_grid_) {   // the particle's place at t = 0 in the turning walls' grid
+        const double *xi = x[i];
+        const int *tc;
+        const int ntc = turning_.candidates(back_c * xi[0] - back_s * xi[1], back_s * xi[0] + back_c * xi[1], tc);
+        cand_all.insert(cand_all.end(), tc, tc + ntc);
+      } else {
+        cand_all.insert(cand_all.end(), moving_.begin(), moving_.end());
+      }
+      cand = cand_all.data();
+      nc = static_cast<int>(cand_all.size());
     }
+    // the common case, in free flight: no wall near, none touched at the last step (its
+    // force_ is zero then: it is written here only)
+    if (nc == 0 && h[0] == 0) continue;
+    double *fwi = fw[i], *smp = sample[i];
+    fwi[0] = fwi[1] = fwi[2] = 0;
+    for (int e = 0; e < kSampleValues; ++e) smp[e] = 0;
+    double *tags = h + 1, *state = h + 1 + N;
     unsigned used = 0;   // slots touched this step
     for (int c = 0; c < nc; ++c) {
       const int k = cand ? cand[c] : c;
       drycoat::WallTouch t;
-      bool hit;
+      bool hit = false;
       try {
-        hit = drycoat::touch(walls_[k], x[i], r, t);
+        hit = drycoat::touch(now_[k], x[i], r, t);
       } catch (const std::exception &e) {
         error->one(FLERR, (std::string("fix wall/analytic: ") + e.what()).c_str());
       }
       if (!hit) continue;
       // this wall's slot: the one holding it, else a free one
       int s = -1, free_slot = -1;
-      for (int q = 0; q < slots_; ++q) {
-        const double tag = h[q * kSlotValues];
-        if (tag == k + 1) {
+      for (int q = 0; q < N; ++q) {
+        if (tags[q] == k + 1) {
           s = q;
           break;
         }
-        if (tag == 0 && free_slot < 0 && !(used & (1u << q))) free_slot = q;
+        if (tags[q] == 0 && free_slot < 0) free_slot = q;
       }
       if (s < 0) {
         if (free_slot < 0)
-          error->one(FLERR, ("fix wall/analytic: a particle touches more than " + std::to_string(slots_) +
+          error->one(FLERR, ("fix wall/analytic: a particle touches more than " + std::to_string(N) +
                              " walls at once; raise 'slots' (up to 8)")
                                 .c_str());
         s = free_slot;
-        double *sl = h + s * kSlotValues;
-        sl[0] = k + 1;
-        sl[1] = sl[2] = sl[3] = sl[4] = 0;
+        tags[s] = k + 1;
+        double *sl = state + 4 * s;
+        sl[0] = sl[1] = sl[2] = sl[3] = 0;
       }
       used |= 1u << s;
-      double *sl = h + s * kSlotValues;
+      double *sl = state + 4 * s;
       drycoat::WallContactState st;
-      st.delta_max = sl[1];
-      st.shear[0] = sl[2];
-      st.shear[1] = sl[3];
-      st.shear[2] = sl[4];
-      const drycoat::AnalyticWall &w = walls_[k];
+      st.delta_max = sl[0];
+      st.shear[0] = sl[1];
+      st.shear[1] = sl[2];
+      st.shear[2] = sl[3];
+      const drycoat::AnalyticWall &w = now_[k];
       double vwall[3] = {0, 0, 0};
       if (w.omega != 0) {   // the surface at the contact point c = x - (r - delta) en
         const double lever = r - t.delta;
@@ -310,12 +383,17 @@ void FixWallAnalytic::compute(bool update_shear) {
         vwall[0] = -w.omega * cy;
         vwall[1] = w.omega * cx;
       }
-      double F[3], T[3];
-      drycoat::wall_force(laws_[k * nt1 + type[i]], t, v[i], omega[i], vwall, r, dt, update_shear, st, F, T);
-      sl[1] = st.delta_max;
-      sl[2] = st.shear[0];
-      sl[3] = st.shear[1];
-      sl[4] = st.shear[2];
+      double F[3], T[3], Fn = 0;
+      drycoat::wall_force(laws_[k * nt1 + type[i]], t, v[i], omega[i], vwall, r, dt, update_shear, st, F, T, &Fn);
+      for (int d = 0; d < 3; ++d) {
+        smp[d] += Fn * t.en[d];
+        smp[3 + d] += F[d] - Fn * t.en[d];
+      }
+      smp[6] = std::max(smp[6], t.delta);
+      sl[0] = st.delta_max;
+      sl[1] = st.shear[0];
+      sl[2] = st.shear[1];
+      sl[3] = st.shear[2];
       for (int d = 0; d < 3; ++d) {
         f[i][d] += F[d];
         torque[i][d] += T[d];
@@ -325,9 +403,17 @@ void FixWallAnalytic::compute(bool update_shear) {
       worst = std::max(worst, t.delta / r);
     }
     // the walls no longer touched: their history ends (as wall/gran's, zeroed out of contact)
-    for (int q = 0; q < slots_; ++q)
-      if (!(used & (1u << q)) && h[q * kSlotValues] != 0)
-        for (int e = 0; e < kSlotValues; ++e) h[q * kSlotValues + e] = 0;
+    int in_contact = 0;
+    for (int q = 0; q < N; ++q) {
+      if (used & (1u << q)) {
+        ++in_contact;
+      } else if (tags[q] != 0) {
+        tags[q] = 0;
+        double *sl = state + 4 * q;
+        sl[0] = sl[1] = sl[2] = sl[3] = 0;
+      }
+    }
+    h[0] = in_contact;
   }
   contacts_ = contacts;
   worst_now_ = worst;
@@ -359,4 +445,21 @@ void FixWallAnalytic::post_run() {
                 elapsed > 0 ? 100.0 * out[0] / elapsed : 0.0);
   if (screen) fputs(buf, screen);
   if (logfile) fputs(buf, logfile);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Restart files: the walls' angle is omega t on LIGGGHTS' clock, which its restart files do not
+// keep (restart_sync.h): saved here, and set back at the same step.
+
+void FixWallAnalytic::write_restart(FILE *fp) {
+  drycoat_restart::Writer w(kRestartMagic, kRestartVersion);
+  w.add(static_cast<double>(update->ntimestep));
+  w.add(update->get_cur_time());
+  w.write(fp, comm->me == 0);
+}
+
+void FixWallAnalytic::restart(char *buf) {
+  const drycoat_restart::Reader r =
+      drycoat_restart::read_fix_blob(error, buf, kRestartMagic, kRestartVersion, kRestartValues, style, id);
+  drycoat_restart::restore_clock(lmp, r.values()[0], r.values()[1], id, style);
 }

@@ -1,9 +1,11 @@
 #!/usr/bin/python3
-"""The reduced hybridizer DEM in the rotor frame (static walls, fix frame/rotating)
+"""The reduced hybridizer DEM in the rotor frame (static walls, fix frame/rotating), with
+its walls exact (walls=analytic: fix wall/analytic) and as static meshes (walls=mesh),
 against the lab frame (the rotor mesh turned by move/mesh rotate): the same particles,
 start and steps, run one after the other in this invocation on one core; prints the
-particle-steps per second of each, the ratio, and where the time goes (LIGGGHTS' timer
-breakdown). Goal: rotor frame >= 10x the lab frame and >= 5 M particle-steps/s per core.
+particle-steps per second of each, the ratios, and where the time goes (LIGGGHTS' timer
+breakdown). Goals (issue 21): walls=analytic >= 30 M particle-steps/s per core for 1000
+light particles at 5000 rpm; the earlier goal of the mesh rotor frame was 5 M/s.
 
 Usage: bench_chamber_dem.py [n=1000 particles=light t_end=0.0005 ...]"""
 import json
@@ -33,16 +35,19 @@ def run(args):
 def main():
     args = sys.argv[1:] or ["n=1000", "particles=light", "t_end=0.0005"]
     res = {}
-    for frame, extra in (("lab", ["frame=lab"]), ("rotor", ["frame=rotor"])):
+    for frame, extra in (("lab", ["frame=lab"]), ("rotor mesh", ["frame=rotor", "walls=mesh"]),
+                         ("rotor analytic", ["frame=rotor", "walls=analytic"])):
         res[frame] = run(args + extra)
     rec = res["lab"][0]
     print(f"reduced hybridizer, {rec['params']['n']} {rec['params']['particles']} particles, "
           f"{rec['params']['rpm']:g} rpm, {rec['nsteps']} steps of {rec['dt']:.3g} s, one core")
     for frame, (r, parts) in res.items():
-        print(f"  {frame:5s} frame: {r['particle_steps_per_s'] / 1e6:6.2f} M particle-steps/s; time: "
+        print(f"  {frame:14s}: {r['particle_steps_per_s'] / 1e6:6.2f} M particle-steps/s; time: "
               + ", ".join(f"{k} {float(v):.0f} %" for k, v in parts.items()))
-    ratio = res["rotor"][0]["particle_steps_per_s"] / res["lab"][0]["particle_steps_per_s"]
-    print(f"  rotor / lab: {ratio:.2f}  (goal >= 10, and >= 5 M particle-steps/s)")
+    rate = {k: r["particle_steps_per_s"] for k, (r, _) in res.items()}
+    print(f"  rotor mesh / lab: {rate['rotor mesh'] / rate['lab']:.2f}; rotor analytic / rotor mesh: "
+          f"{rate['rotor analytic'] / rate['rotor mesh']:.2f}; rotor analytic / lab: "
+          f"{rate['rotor analytic'] / rate['lab']:.2f}  (goal: rotor analytic >= 30 M particle-steps/s)")
 
 
 if __name__ == "__main__":

@@ -6,6 +6,7 @@ particle in the lab frame with the rotor mesh turning, and the study runner
 import csv
 import json
 import math
+import re
 import os
 import tempfile
 import unittest
@@ -228,6 +229,51 @@ class FrameAgainstLab(unittest.TestCase):
               f"differs by at most {worst * 1e6:.1f} um")
         self.assertGreater(moved, 2e-3)                  # the blade did strike it (it was at rest)
         self.assertLess(worst, 0.02 * moved)
+
+
+class FrameAgainstLabExactWalls(unittest.TestCase):
+    """The same particle with walls=analytic in both frames (fix wall/analytic: in the lab the
+    rotor's exact cylinders turn rigidly, in the rotor frame they stand and the casing's
+    surface turns at -W): one geometry, so the two paths differ only by the frames'
+    integration. Measured: 0.52 um after 0.5 ms (one blade strike, a 9.9 mm path); 51 um
+    after 3 ms (10 wall contacts, the casing among them, a 92 mm path)."""
+
+    def paths(self, t_end, tmp, dumps=300):
+        out = {}
+        for frame in ("lab", "rotor"):
+            p = rc.PARAMS.parse(["particles=light", "n=1", f"t_end={t_end}", f"frame={frame}", f"dumps={dumps}",
+                                 "rpm=5000", "walls=analytic"])
+            a = math.radians(20)
+            start = (0.05 * math.cos(a), 0.05 * math.sin(a), 0.002)
+            path, log = one_particle_lab_path(p, contacts.PARAMS.parse([]), os.path.join(tmp, frame), start)
+            events = int(re.search(r"particle-wall: (\d+) events", log).group(1))
+            out[frame] = (path, events)
+        return out
+
+    def test_struck_by_a_blade(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            r = self.paths(0.0005, tmp)
+        (lab, e_lab), (rot, e_rot) = r["lab"], r["rotor"]
+        moved = math.dist(lab[0][1:], lab[-1][1:])
+        worst = max(math.dist(a[1:], b[1:]) for a, b in zip(lab, rot))
+        print(f"\nexact walls, struck by a blade: moved {moved * 1e3:.2f} mm; frames differ by {worst * 1e6:.3f} um")
+        self.assertGreater(moved, 2e-3)
+        self.assertEqual((e_lab, e_rot), (1, 1))
+        self.assertLess(worst, 1e-6)
+
+    def test_to_the_casing_and_back(self):
+        with tempfile.TemporaryDirectory() as tmp:
+            r = self.paths(0.003, tmp, dumps=6000)      # every 20 steps: the casing contact is seen
+        (lab, e_lab), (rot, e_rot) = r["lab"], r["rotor"]
+        moved = sum(math.dist(a[1:], b[1:]) for a, b in zip(lab, lab[1:]))
+        worst = max(math.dist(a[1:], b[1:]) for a, b in zip(lab, rot))
+        reach = max(math.hypot(x, y) for _, x, y in lab)
+        print(f"\nexact walls, 3 ms: {e_lab} / {e_rot} wall events (lab / rotor frame), path {moved * 1e3:.1f} mm, "
+              f"out to r = {reach * 1e3:.3f} mm; frames differ by {worst * 1e6:.1f} um")
+        self.assertGreater(reach, 0.075 - 75e-6 / 2)     # it did touch the casing (centre within r of it)
+        self.assertGreaterEqual(e_lab, 5)
+        self.assertEqual(e_lab, e_rot)
+        self.assertLess(worst, 0.002 * moved)
 
 
 class ContactSampling(unittest.TestCase):

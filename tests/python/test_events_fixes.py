@@ -606,7 +606,7 @@ class BadArguments(unittest.TestCase):
             ("fix ev all contact/events walls casing nothere", "fix contact/events: wall fix 'nothere' not found "
                                                                 "(define the wall fixes before contact/events)"),
             ("fix ev all contact/events walls integr",
-             "fix contact/events: fix integr is a nve/sphere, not a wall/gran fix"),
+             "fix contact/events: fix integr is a nve/sphere, not a wall/gran or wall/analytic fix"),
             (plain + "fix ev all contact/events walls casing plain",
              "fix contact/events: wall fix plain does not store its per-atom force: add 'store_force yes' to it"),
             ("fix ev all contact/events walls",

@@ -41,9 +41,22 @@ struct AnalyticWall {
   double p[3] = {0, 0, 0};        // plane: a point
   double n[3] = {0, 0, 1};        // plane: unit normal towards the particles
   double omega = 0;               // the surface turns at omega (rad/s) about the z axis through the origin
+  bool rotates = false;           // and the geometry with it (rigid rotation: angle omega t)
   int type = 0;                   // the wall's atom type (its contact properties)
   double friction = -1;           // < 0: the type pair's coefficientFriction
   bool z_invariant() const { return shape != WallShape::Plane || n[2] == 0.0; }
+  // this wall turned by the angle theta about the z axis through the origin
+  AnalyticWall turned(double theta) const {
+    AnalyticWall w = *this;
+    const double c = std::cos(theta), s = std::sin(theta);
+    w.cx = c * cx - s * cy;
+    w.cy = s * cx + c * cy;
+    w.p[0] = c * p[0] - s * p[1];
+    w.p[1] = s * p[0] + c * p[1];
+    w.n[0] = c * n[0] - s * n[1];
+    w.n[1] = s * n[0] + c * n[1];
+    return w;
+  }
 };
 
 struct WallTouch {
@@ -96,11 +109,13 @@ inline double signed_distance_xy(const AnalyticWall &w, double x, double y) {
 
 // The walls a particle of radius <= rmax anywhere in a square cell of the xy plane can touch:
 // a uniform grid over [x0, x1] x [y0, y1]; a point outside it gets every wall. Walls that are
-// not z-invariant are in every cell.
+// not z-invariant are in every cell. Only the walls with rotates == turning are listed: a grid
+// of the still walls, or one of the rigidly turning walls at their t = 0 places (looked up at
+// the particle's position turned back by the walls' angle).
 class WallGrid {
  public:
   void build(const std::vector<AnalyticWall> &walls, double x0, double y0, double x1, double y1, double rmax,
-             double cell) {
+             double cell, bool turning = false) {
     walls_ = static_cast<int>(walls.size());
     x0_ = x0;
     y0_ = y0;
@@ -112,7 +127,8 @@ class WallGrid {
     start_.assign(static_cast<size_t>(nx_) * ny_ + 1, 0);
     list_.clear();
     all_.clear();
-    for (int k = 0; k < walls_; ++k) all_.push_back(k);
+    for (int k = 0; k < walls_; ++k)
+      if (walls[k].rotates == turning) all_.push_back(k);
     const double half_diag = 0.5 * std::sqrt(2.0) * cell;
     for (int j = 0; j < ny_; ++j)
       for (int i = 0; i < nx_; ++i) {
@@ -123,6 +139,7 @@ class WallGrid {
           // signed distance changes no faster than the distance: the particle can touch the
           // wall only if the cell centre is within rmax + half_diag of the surface on the
           // particles' side, or in the solid (a particle pushed into it still feels the wall)
+          if (w.rotates != turning) continue;
           if (!w.z_invariant() || signed_distance_xy(w, xc, yc) <= rmax + half_diag) list_.push_back(k);
         }
         start_[static_cast<size_t>(j) * nx_ + i + 1] = static_cast<int>(list_.size());
@@ -134,7 +151,7 @@ class WallGrid {
     const double fx = (x - x0_) * inv_h_, fy = (y - y0_) * inv_h_;
     if (!(fx >= 0 && fy >= 0 && fx < nx_ && fy < ny_)) {
       first = all_.data();
-      return walls_;
+      return static_cast<int>(all_.size());
     }
     const size_t c = static_cast<size_t>(static_cast<int>(fy)) * nx_ + static_cast<int>(fx);
     first = list_.data() + start_[c];
@@ -168,7 +185,8 @@ struct WallContactState {
 // The force and torque on a particle (velocity v, spin w, radius r) in contact t with a wall
 // whose surface moves at vwall at the contact; history st updated (shear only if update_shear)
 inline void wall_force(const WallLaw &law, const WallTouch &t, const double *v, const double *w, const double *vwall,
-                       double r, double dt, bool update_shear, WallContactState &st, double *F, double *T) {
+                       double r, double dt, bool update_shear, WallContactState &st, double *F, double *T,
+                       double *Fn_out = nullptr) {
   const double *en = t.en;
   const double delta = t.delta;
   const double vr[3] = {v[0] - vwall[0], v[1] - vwall[1], v[2] - vwall[2]};
@@ -218,6 +236,7 @@ inline void wall_force(const WallLaw &law, const WallTouch &t, const double *v, 
     }
   }
   for (int d = 0; d < 3; ++d) F[d] = Fn * en[d] + Ft[d];
+  if (Fn_out) *Fn_out = Fn;
   // torque (-cr en) x Ft
   T[0] = -cr * (en[1] * Ft[2] - en[2] * Ft[1]);
   T[1] = -cr * (en[2] * Ft[0] - en[0] * Ft[2]);

@@ -162,6 +162,17 @@ class RotatingFrame {
     }
     Vec3 torque(double I, const Vec3& w, const Vec3& t_other) const {
       // I alpha = -I Omega_dot - Omega x (I u)
+      if (along_z) {   // written out, Omega = (0, 0, W): Omega x L = (-W L_y, W L_x, 0)
+        const double W = s.Omega[2], Wd = s.Omega_dot[2];
+        double Lx = I * w[0], Ly = I * w[1];
+        if (mode == VelocityTerms::Implicit) {   // solve (c k x: c_w axis_z (-p_y, p_x))
+          const double px = Lx + 0.5 * dt * t_other[0], py = Ly + 0.5 * dt * t_other[1];
+          const double c = c_w * axis[2];
+          Lx = inv_w * (px + c * py);
+          Ly = inv_w * (py - c * px);
+        }
+        return {W * Ly, -W * Lx, -I * Wd};
+      }
       if (mode == VelocityTerms::HalfStep) return -1.0 * (I * s.Omega_dot + cross(s.Omega, I * w));
       const Vec3 L = solve(I * w + (0.5 * dt) * (t_other - I * s.Omega_dot), c_w, inv_w);
       return -1.0 * (I * s.Omega_dot + cross(s.Omega, L));

@@ -42,8 +42,11 @@ PARAMS = ParamSet("dem", [
     Param("t_end", 0.005, "s", "simulated time (thesis 1-2 s)", (1e-6, 100.0)),
     Param("frame", "rotor", "-", "rotor: static walls in the rotor's frame (fix frame/rotating); lab: the rotor "
           "mesh turns", choices=("rotor", "lab")),
-    Param("walls", "mesh", "-", "rotor frame: blades and inner cylinder as exact cylinders (primitive) or as "
-          "the lab frame's tessellated mesh, static (mesh)", choices=("primitive", "mesh")),
+    Param("walls", "mesh", "-", "analytic: casing, inner cylinder and blades as exact cylinders in one fix "
+          "wall/analytic (rotor frame: still, the casing's surface turning at -W; lab: the rotor's turning "
+          "rigidly); rotor frame only: primitive (blades and inner cylinder as wall/gran cylinders, the casing a "
+          "mesh) or mesh (the lab frame's tessellated walls, static); the lab frame's default is the rotor mesh "
+          "turned by move/mesh", choices=("analytic", "primitive", "mesh")),
     Param("outer_radius", 0.075, "m", "casing radius (table 3.1)", L),
     Param("inner_radius", 0.015, "m", "inner cylinder radius (table 3.1)", L),
     Param("depth", 0.004, "m", "axial length of the periodic slab", L),
@@ -311,6 +314,21 @@ def write_data(path, p, pts, v):
             f.write(f"{i} {vx + w * y:.15g} {vy - w * x:.15g} {vz:.15g} 0 0 {-w:.15g}\n")
 
 
+def analytic_walls(p):
+    """The walls as fix wall/analytic words (coupling/liggghts/fix_wall_analytic.md), all of the
+    wall type: the casing (particles inside), the inner cylinder and each blade cylinder
+    (particles outside). Rotor frame: all still, the casing's surface turning at -W; lab: the
+    casing still, the rotor's cylinders turning rigidly at W (at their t = 0 places at t = 0)."""
+    W = omega(p)
+    rotor = p["frame"] == "rotor"
+    casing = f"zcylinder {p['outer_radius']:.12g} 0 0 inside" + (f" omega {-W:.12g}" if rotor else "")
+    turn = "" if rotor else f" rotate {W:.12g}"
+    words = [casing, f"zcylinder {p['inner_radius']:.12g} 0 0 outside{turn}"]
+    rb = cylinder_radius(p)
+    words += [f"zcylinder {rb:.12g} {x:.12g} {y:.12g} outside{turn}" for x, y in blade_cylinders(p)]
+    return " ".join(words)
+
+
 def input_script(p, c, dt, nsteps, every, resume=None):
     """The LIGGGHTS input. Walls are wall/gran fixes with store_force (fix contact/events
     tells particle-wall contacts by the stored force): the casing (a mesh, its surface
@@ -344,7 +362,12 @@ def input_script(p, c, dt, nsteps, every, resume=None):
     drag = [] if src is None else [
         f"fix             drag all air/drag field {src['case']} interpolation linear frame mrf z_plane {src['z']:.12g}"
         + (" frame_fix frame" if rotor_frame else "")]
-    if rotor_frame:
+    if rotor_frame and p["walls"] == "analytic":
+        lines.append(contacts.analytic_wall_fix(c, "w_walls", analytic_walls(p)))
+        walls.append("w_walls")
+        lines += drag + ["fix             integr all nve/sphere",
+                         f"fix             frame all frame/rotating omega constant {W:.12g} gravity {GRAVITY:g} 0 -1 0"]
+    elif rotor_frame:
         lines.append(f"fix             casing all mesh/surface file casing.stl type 2 surface_ang_vel origin 0 0 0 "
                      f"axis 0 0 1 omega {-W:.12g}")
         if p["walls"] == "primitive":
@@ -362,6 +385,11 @@ def input_script(p, c, dt, nsteps, every, resume=None):
             walls.append("w_mesh")
         lines += drag + ["fix             integr all nve/sphere",
                          f"fix             frame all frame/rotating omega constant {W:.12g} gravity {GRAVITY:g} 0 -1 0"]
+    elif p["walls"] == "analytic":      # lab frame, the rotor's exact cylinders turning
+        lines += [f"fix             grav all gravity {GRAVITY:g} vector 0 -1 0",
+                  contacts.analytic_wall_fix(c, "w_walls", analytic_walls(p))]
+        lines += drag + ["fix             integr all nve/sphere"]
+        walls += ["w_walls"]
     else:
         lines += [f"fix             grav all gravity {GRAVITY:g} vector 0 -1 0",
                   "fix             casing all mesh/surface file casing.stl type 2",
@@ -392,6 +420,10 @@ def input_script(p, c, dt, nsteps, every, resume=None):
 
 CONTACT_COLUMNS = ("x1 y1 z1 x2 y2 z2 id1 id2 id3 fnx fny fnz ftx fty ftz delta").split()
 CONTACT_DUMPS = ("dump.contacts_pp", "dump.contacts_pw")
+# dump.contacts_pw of walls=analytic: per particle in contact, its wall force split (sums over
+# its walls) and its largest wall overlap
+ANALYTIC_PW_COLUMNS = ("id x y z f_w_walls[1] f_w_walls[2] f_w_walls[3] f_w_walls[4] f_w_walls[5] f_w_walls[6] "
+                       "f_w_walls[7]").split()
 
 
 def contact_every(p, nsteps):
@@ -404,8 +436,19 @@ def contact_sampling(p, nsteps, resume=None):
     positions of both, ids, normal and tangential force on the first, overlap) and
     wall/gran/local (contact point and particle position, mesh/triangle/particle ids, the
     same forces), which reports mesh walls of one wall/gran fix only -- walls=mesh, whose
-    casing and rotor are one fix; with primitive walls only the pairs are sampled."""
-    return contact_sampling_lines(contact_every(p, nsteps), p["frame"] == "lab" or p["walls"] == "mesh", resume)
+    casing and rotor are one fix; with primitive walls only the pairs are sampled. With
+    walls=analytic the wall contacts are fix wall/analytic's per-atom output (the particles
+    in contact: id, position, normal and tangential force, overlap; ANALYTIC_PW_COLUMNS)."""
+    every = contact_every(p, nsteps)
+    if p["walls"] == "analytic":
+        lines = contact_sampling_lines(every, False, resume)
+        if every:
+            lines += ["variable        w_touch atom f_w_walls_sample[7]",
+                      f"dump            cpw all custom {every} {CONTACT_DUMPS[1]} id x y z "
+                      + " ".join(f"f_w_walls[{k}]" for k in range(1, 8)),
+                      "dump_modify     cpw thresh v_w_touch > 0" + (" append yes" if resume else "")]
+        return lines
+    return contact_sampling_lines(every, p["frame"] == "lab" or p["walls"] == "mesh", resume)
 
 
 def contact_sampling_lines(every, mesh_walls, resume=None):
