@@ -35,6 +35,7 @@ from drycoat.params import Param, ParamError, ParamSet
 from drycoat import hybridizer  # (the scale parameter's range)
 
 from drycoat import ROOT  # noqa: E402
+from drycoat.fileio import atomic_open, read_json, read_text, run_stage, write_json_atomic, write_text_atomic
 TEMPLATE = os.path.join(ROOT, "openfoam-cases", "hybridizer-mrf")
 CORES = os.cpu_count() or 1
 
@@ -151,7 +152,7 @@ def same_case(case, p, geo):
     """True if `case` was set up from these air parameters and this geometry: a rerun may
     continue it from its latest written time."""
     try:
-        rec = json.load(open(os.path.join(case, CASE_RECORD)))
+        rec = read_json(os.path.join(case, CASE_RECORD))
     except (OSError, ValueError):
         return False
     return rec.get("air") == p and rec.get("geometry_id") == geo["geometry_id"]
@@ -164,7 +165,7 @@ def write_case_record(case, p, geo, mesh_dir):
            "mesh_dir": os.path.abspath(mesh_dir),
            "omega_rad_per_s": omega(p["rpm"]), "tip_speed_m_per_s": tip_speed(p, geo["scaled"]),
            "regions": geo["regions"]}
-    with open(os.path.join(case, CASE_RECORD), "w") as f:
+    with atomic_open(os.path.join(case, CASE_RECORD)) as f:
         json.dump(rec, f, indent=1)
 
 
@@ -178,14 +179,14 @@ def foam_entry(text, key, path):
 
 def read_foam_entry(path, key):
     """Value text of a top-level `key value;` entry of an OpenFOAM dictionary."""
-    return foam_entry(re.sub(r"//.*", "", open(path).read()), key, path)
+    return foam_entry(re.sub(r"//.*", "", read_text(path)), key, path)
 
 
 def air_block(tp):
     """The text of transportProperties that holds the air's nu and rho: the whole file for
     the single-phase case; for a two-phase (drift-flux) case, `phases (dispersed continuous);`,
     the continuous phase's sub-dictionary (the air, whose rho and mu the drag takes)."""
-    text = re.sub(r"(?s)/\*.*?\*/", "", re.sub(r"//.*", "", open(tp).read()))
+    text = re.sub(r"(?s)/\*.*?\*/", "", re.sub(r"//.*", "", read_text(tp)))
     m = re.search(r"(?m)^\s*phases\s*\(\s*(\w+)\s+(\w+)\s*\)\s*;", text)
     if not m:
         return text
@@ -305,7 +306,7 @@ def stop_monitor(case, p, progress_monitor):
             caserunner.progress(f"simpleFoam: probes settled at iteration {len(speeds)} (range < {p['probe_stop']:g} "
                                 f"of the fastest over the last max({STOP_WINDOW_MIN}, "
                                 f"{STOP_WINDOW_FRACTION:.0%}) iterations): stopping")
-            with open(os.path.join(case, STOP_RECORD), "w") as f:
+            with atomic_open(os.path.join(case, STOP_RECORD)) as f:
                 json.dump({"iteration": len(speeds), "rule": "probes_settled", "probe_stop": p["probe_stop"]}, f)
             caserunner.request_stop(case)
             state["asked"] = True
@@ -384,16 +385,16 @@ def main(argv=None):
     except ParamError as e:
         print(f"airflow: {e}", file=sys.stderr)
         return 2
-    geo = json.load(open(os.path.join(a.mesh, "geometry.json")))
+    geo = read_json(os.path.join(a.mesh, "geometry.json"))
     if a.reanalyse:
-        old = json.load(open(os.path.join(a.case, "convergence.json")))
+        old = read_json(os.path.join(a.case, "convergence.json"))
         names = [nm for nm, _ in probe_points(geo)]
         v = analyse(os.path.abspath(a.case), p, names, omega(p["rpm"]) * geo["scaled"]["blade_tip_radius"])
         for k in ("exit_code", "solver_wall_s", "cells", "nprocs", "rpm", "probe_names", "pipe_direction",
                   "total_wall_s"):
             v[k] = old[k]
         v["y_plus"] = old.get("y_plus") or caserunner.y_plus(os.path.abspath(a.case), "simpleFoam")
-        json.dump(v, open(os.path.join(a.case, "convergence.json"), "w"), indent=1)
+        write_json_atomic(os.path.join(a.case, "convergence.json"), v, indent=1)
         print(f"airflow: {v['status']} ({v['reason']})")
         return 0 if v["status"] == "converged" else 3
     case = os.path.abspath(a.case)
@@ -430,9 +431,9 @@ def main(argv=None):
         caserunner.write_paraview(case)
         caserunner.remove_decomposition(case)
         verdict["y_plus"] = caserunner.y_plus(case, "simpleFoam")
-    open(os.path.join(case, "case.foam"), "w").close()
+    write_text_atomic(os.path.join(case, "case.foam"), "")
     verdict["total_wall_s"] = time.time() - t0
-    with open(os.path.join(case, "convergence.json"), "w") as f:
+    with atomic_open(os.path.join(case, "convergence.json")) as f:
         json.dump(verdict, f, indent=1)
     print(f"airflow: {verdict['status']} ({verdict['reason']}) after {verdict['iterations']} iterations, "
           f"{verdict['solver_wall_s']:.0f} s on {n} rank(s), {geo['cells']} cells"
@@ -444,4 +445,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))

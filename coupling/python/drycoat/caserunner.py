@@ -21,6 +21,7 @@ import sys
 import time
 
 from drycoat import liggghts_run  # (stop_orphans: the same /proc search for a solver's ranks)
+from drycoat.fileio import atomic_open, read_bytes, read_text, write_text_atomic
 
 FOAM_ENV = {"WM_PROJECT_DIR": "/usr/share/openfoam"}
 PROGRESS_EVERY_S = 10.0
@@ -56,7 +57,7 @@ def run_app(case, args, log_name=None, nprocs=1, check=True, monitor=None):
     if nprocs > 1:
         cmd = mpirun_prefix(nprocs) + cmd + ["-parallel"]
     t0 = time.time()
-    with open(log, "w") as f:
+    with open(log, "w") as f:        # the solver's log, read while it runs: not atomic
         f.write("# " + " ".join(cmd) + "\n")
         f.flush()
         proc = subprocess.Popen(cmd, cwd=case, stdout=f, stderr=subprocess.STDOUT, env=env())
@@ -68,7 +69,7 @@ def run_app(case, args, log_name=None, nprocs=1, check=True, monitor=None):
                 monitor(log)
     dt = time.time() - t0
     if check and rc != 0:
-        tail = open(log, errors="replace").read().splitlines()[-15:]
+        tail = read_text(log, errors="replace").splitlines()[-15:]
         raise FoamError(f"{app} failed (exit {rc}), see {log}:\n" + "\n".join(tail))
     return rc, dt
 
@@ -81,7 +82,7 @@ def fill_template(template, case, tokens):
     every @NAME@ by tokens[NAME]; an unfilled token is an error."""
     for sub in ("0.orig", "constant", "system"):
         for fn in os.listdir(os.path.join(template, sub)):
-            txt = open(os.path.join(template, sub, fn)).read()
+            txt = read_text(os.path.join(template, sub, fn))
             for k, v in tokens.items():
                 txt = txt.replace("@" + k + "@", v)
             left = re.findall(r"@[A-Z_]+@", txt)
@@ -89,7 +90,7 @@ def fill_template(template, case, tokens):
                 raise FoamError(f"template {sub}/{fn}: unfilled {left}")
             dst = os.path.join(case, "0" if sub == "0.orig" else sub, fn)
             os.makedirs(os.path.dirname(dst), exist_ok=True)
-            with open(dst, "w") as f:
+            with atomic_open(dst) as f:
                 f.write(txt)
 
 
@@ -101,13 +102,13 @@ def import_gmsh(case, msh, walls, zones):
     for patch in walls:
         run_app(case, ["foamDictionary", "constant/polyMesh/boundary", "-entry", f"entry0/{patch}/type", "-set",
                        "wall"], log_name=f"foamDictionary.{patch}")
-    b = open(os.path.join(case, "constant/polyMesh/boundary")).read()
+    b = read_text(os.path.join(case, "constant/polyMesh/boundary"))
     for patch in walls:
         if not re.search(patch + r"\s*\{\s*type\s+wall;", b):
             raise FoamError(f"patch {patch} is missing or not a wall in constant/polyMesh/boundary")
     if "defaultFaces" in b:
         raise FoamError("mesh has unassigned boundary faces (defaultFaces): check the physical groups")
-    cz = open(os.path.join(case, "constant/polyMesh/cellZones"), "rb").read()
+    cz = read_bytes(os.path.join(case, "constant/polyMesh/cellZones"))
     for z in zones:
         if z.encode() not in cz:
             raise FoamError(f"cell zone {z} missing after gmshToFoam")
@@ -198,9 +199,9 @@ def set_start(case, start):
     """startFrom latestTime (a restart) or startTime (fresh) in system/controlDict (and in
     the processors' copies, which decomposed runs read from the case's system/)."""
     path = os.path.join(case, "system", "controlDict")
-    txt = open(path).read()
+    txt = read_text(path)
     txt = re.sub(r"(?m)^startFrom\s+\S+;", f"startFrom       {'latestTime' if start else 'startTime'};", txt)
-    with open(path, "w") as f:
+    with atomic_open(path) as f:
         f.write(txt)
 
 
@@ -209,19 +210,17 @@ def request_stop(case):
     system/controlDict; the case's controlDict must have runTimeModifiable true, and the
     solver reads it again before its next iteration)."""
     path = os.path.join(case, "system", "controlDict")
-    txt = open(path).read()
+    txt = read_text(path)
     new = re.sub(r"(?m)^stopAt\s+\S+;", "stopAt          writeNow;", txt)
     if new != txt:
-        tmp = path + ".tmp"
-        with open(tmp, "w") as f:
+        with atomic_open(path) as f:
             f.write(new)
-        os.replace(tmp, path)
 
 
 def clear_stop(case):
     path = os.path.join(case, "system", "controlDict")
-    txt = open(path).read()
-    with open(path, "w") as f:
+    txt = read_text(path)
+    with atomic_open(path) as f:
         f.write(re.sub(r"(?m)^stopAt\s+writeNow;", "stopAt          endTime;", txt))
 
 
@@ -262,7 +261,7 @@ def run_solver(case, app, nprocs, restart_fields, monitor=None, initial_time=0.0
 def write_paraview(case):
     """foamToVTK of the latest time (VTK/) and the empty case.foam ParaView opens."""
     run_app(case, ["foamToVTK", "-latestTime", "-overwrite"], check=False)
-    open(os.path.join(case, "case.foam"), "w").close()
+    write_text_atomic(os.path.join(case, "case.foam"), "")
 
 
 YPLUS_RE = re.compile(r"patch (\S+) y\+ : min = ([-+0-9.eE]+), max = ([-+0-9.eE]+), average = ([-+0-9.eE]+)")
@@ -275,7 +274,7 @@ def y_plus(case, app):
     (mean: arithmetic over the patch's faces, as the function object prints it); {} when
     the tool printed none."""
     run_app(case, [app, "-postProcess", "-func", "yPlus", "-latestTime"], log_name="yPlus", check=False)
-    text = open(os.path.join(case, "log.yPlus"), errors="replace").read()
+    text = read_text(os.path.join(case, "log.yPlus"), errors="replace")
     return {m.group(1): {"min": float(m.group(2)), "max": float(m.group(3)), "mean": float(m.group(4))}
             for m in YPLUS_RE.finditer(text)}
 
@@ -320,7 +319,7 @@ def read_logs(case, app):
     interrupted run's (each block from a 'Time = ' line to the next)."""
     blocks = {}
     for lg in solver_logs(case, app):
-        text = open(lg, errors="replace").read()
+        text = read_text(lg, errors="replace")
         starts = [m.start() for m in re.finditer(r"(?m)^Time = ", text)]
         if not starts:
             blocks[(-1.0, lg)] = text
@@ -337,7 +336,7 @@ def solver_wall(case, app):
     each log's last ExecutionTime."""
     total = 0.0
     for lg in solver_logs(case, app):
-        ts = re.findall(r"(?m)^ExecutionTime = ([0-9.eE+-]+)", open(lg, errors="replace").read())
+        ts = re.findall(r"(?m)^ExecutionTime = ([0-9.eE+-]+)", read_text(lg, errors="replace"))
         total += float(ts[-1]) if ts else 0.0
     return total
 
@@ -354,7 +353,7 @@ def read_probes(case, field="U", name="probes", vectors=None):
         if not os.path.exists(path):
             continue
         new = {}
-        for line in open(path):
+        for line in read_text(path).splitlines():
             if line.startswith("#") or not line.strip():
                 continue
             nums = [float(x) for x in line.replace("(", " ").replace(")", " ").split()]
@@ -376,7 +375,7 @@ def monitor_steady(app, max_iter, probe_names=None, case=None):
     state = {"first_it": None}
 
     def mon(log):
-        text = open(log, errors="replace").read()
+        text = read_text(log, errors="replace")
         its = re.findall(r"(?m)^Time = ([0-9.eE+-]+)", text)
         if not its:
             progress(f"{app}: starting")

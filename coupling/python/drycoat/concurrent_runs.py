@@ -9,6 +9,8 @@ import os
 import subprocess
 import time
 
+from drycoat.fileio import read_text
+
 PY = "/usr/bin/python3"
 
 
@@ -54,7 +56,8 @@ def run_many(jobs, tasks, script, done=lambda out, args: False):
             last_report = time.time()
             state = []
             for out in running:
-                lines = [ln for ln in open(out + ".log", errors="replace") if ln.startswith("progress:")]
+                lines = [ln for ln in read_text(out + ".log", errors="replace").splitlines()
+                         if ln.startswith("progress:")]
                 state.append(f"{os.path.basename(out)}: " + (lines[-1][len("progress:"):].strip().split(",")[0]
                                                              if lines else "starting"))
             print(f"progress: {len(codes)} of {len(tasks)} runs done; " + "; ".join(state), flush=True)

@@ -342,7 +342,7 @@ def run_logged(cmd, cwd, log, label, fresh=False):
     its next line. Returns (exit code, the log's last line, the warnings)."""
     warned = []
     last = ""
-    with open(log, "w") as logf:
+    with open(log, "w") as logf:     # a stream the stage writes into: not atomic
         logf.write("# " + " ".join(shlex.quote(c) for c in cmd) + "\n")
         logf.flush()
         proc = subprocess.Popen(cmd, cwd=cwd, stdout=logf, stderr=subprocess.STDOUT, env=stage_env(fresh),

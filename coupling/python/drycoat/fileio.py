@@ -52,7 +52,10 @@ def write_error(path, e):
 
 
 def _tmp_name(path):
-    return os.path.join(os.path.dirname(path) or ".", f".{os.path.basename(path)}.tmp{os.getpid()}")
+    """.NAME.tmpPID.EXT beside path: hidden, and with path's extension (the writers that pick
+    the format from it: meshio, gmsh, matplotlib)."""
+    stem, ext = os.path.splitext(os.path.basename(path))
+    return os.path.join(os.path.dirname(path) or ".", f".{stem}.tmp{os.getpid()}{ext}")
 
 
 def _remove(path):
@@ -115,6 +118,11 @@ def write_json_atomic(path, obj, indent=1):
 def read_text(path, errors=None):
     """The text of the file at path (the file closed again)."""
     with open(path, errors=errors) as f:
+        return f.read()
+
+
+def read_bytes(path):
+    with open(path, "rb") as f:
         return f.read()
 
 

@@ -34,6 +34,7 @@ import os
 import sys
 
 from drycoat.params import Param, ParamError, ParamSet
+from drycoat.fileio import atomic_open, atomic_path, run_stage
 
 # ----------------------------------------------------------------------------------
 # Parameters: one home, one set of checks. Lengths in metres, multiplied by `scale`.
@@ -606,7 +607,8 @@ def surface_triangles(group_names):
 def write_stl(path, group_names):
     import meshio
     pts, tri = surface_triangles(group_names)
-    meshio.write(path, meshio.Mesh(pts, [("triangle", tri)]), file_format="stl", binary=False)
+    with atomic_path(path) as tmp:
+        meshio.write(tmp, meshio.Mesh(pts, [("triangle", tri)]), file_format="stl", binary=False)
     return len(tri)
 
 
@@ -672,7 +674,8 @@ def main(argv=None):
         info = build(p, with_pipe=not a.no_pipe)
         gmsh.option.setNumber("Mesh.MshFileVersion", 2.2)
         gmsh.option.setNumber("Mesh.SaveAll", 0)
-        gmsh.write(os.path.join(a.out, "hybridizer.msh"))
+        with atomic_path(os.path.join(a.out, "hybridizer.msh")) as tmp:
+            gmsh.write(tmp)
         n_rot = write_stl(os.path.join(a.out, "rotor.stl"), ["rotor_walls"])
         n_ch = write_stl(os.path.join(a.out, "chamber.stl"), ["chamber_walls", "pipe_walls"])
     finally:
@@ -686,7 +689,7 @@ def main(argv=None):
               "cells": info["cells"], "mesh_level": MESH_LEVELS[p["mesh"]], "volumes_m3": info["volumes"],
               "analytic_m3": analytic_volumes(p), "surfaces": info["surfaces"],
               "stl_triangles": {"rotor": n_rot, "chamber": n_ch}, "regions": regions(p)}
-    with open(os.path.join(a.out, "geometry.json"), "w") as f:
+    with atomic_open(os.path.join(a.out, "geometry.json")) as f:
         json.dump(record, f, indent=1)
     print(f"hybridizer: {info['cells']} tetrahedra, fluid volume {info['volumes']['fluid']:.4e} m3, "
           f"surfaces {info['surfaces']}, STL rotor {n_rot} / chamber {n_ch} triangles -> {a.out}")
@@ -694,4 +697,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))

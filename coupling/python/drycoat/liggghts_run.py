@@ -6,6 +6,7 @@ import re
 import signal
 import subprocess
 import time
+from drycoat.fileio import atomic_open, read_text
 
 PROGRESS_EVERY_S = 10.0
 
@@ -33,7 +34,7 @@ def mpirun(nprocs, exe, script, log="log.liggghts", core=None):
 def last_step(log_path):
     """(number of runs set up so far, last thermo step of the current run) from the log."""
     try:
-        text = open(log_path, errors="replace").read()
+        text = read_text(log_path, errors="replace")
     except OSError:
         return 0, None
     runs = text.count("Setting up run")
@@ -72,7 +73,7 @@ def run(cmd, cwd, segments, n_particles, dt, label="liggghts", log="log.liggghts
     out_path = os.path.join(cwd, "liggghts.out")
     total = sum(segments) or 1
     t0 = time.time()
-    with open(out_path, "w") as out:
+    with open(out_path, "w") as out:        # LIGGGHTS' screen output, a stream: not atomic
         proc = subprocess.Popen(cmd, cwd=cwd, stdout=out, stderr=subprocess.STDOUT, env=env)
         first = None          # (time, step) of the first step seen: the rate is the mean since then
         while True:
@@ -99,7 +100,7 @@ def run(cmd, cwd, segments, n_particles, dt, label="liggghts", log="log.liggghts
                 print(f"progress: {label}: step {done} of {total} (t = {done * dt:.4g} s simulated), "
                       + (f"{rate:.3g} particle-steps/s, " if rate > 0 else "") + left, flush=True)
     wall = time.time() - t0
-    text = open(out_path, errors="replace").read()
+    text = read_text(out_path, errors="replace")
     return rc, wall, text
 
 
@@ -163,7 +164,7 @@ def truncate_dump(path, before_step):
     """Drop the frames of a dump from `before_step` on (a resumed run writes them again)."""
     if not os.path.exists(path):
         return
-    text = open(path).read()
+    text = read_text(path)
     blocks = text.split("ITEM: TIMESTEP\n")
 
     def step_of(b):
@@ -172,7 +173,7 @@ def truncate_dump(path, before_step):
         except ValueError:
             return None        # a frame cut off by a kill: dropped
     kept = [b for b in blocks[1:] if step_of(b) is not None and step_of(b) < before_step]
-    with open(path, "w") as f:
+    with atomic_open(path) as f:
         f.write("".join("ITEM: TIMESTEP\n" + b for b in kept))
 
 
@@ -180,7 +181,7 @@ def dump_frames_steps(path):
     if not os.path.exists(path):
         return []
     steps = []
-    for b in open(path).read().split("ITEM: TIMESTEP\n")[1:]:
+    for b in read_text(path).split("ITEM: TIMESTEP\n")[1:]:
         try:
             steps.append(int(b.split("\n", 1)[0]))
         except ValueError:
@@ -210,7 +211,7 @@ def run_phase(out, phase, make_input, dumps, nsteps, n_particles, dt, nprocs, ex
             for _, f in restart_files(out, phase):
                 os.remove(f)
         script = f"in.{phase}"
-        with open(os.path.join(out, script), "w") as f:
+        with atomic_open(os.path.join(out, script)) as f:
             f.write(make_input(os.path.basename(path) if path else None))
         log = f"log.liggghts.{phase}"
         if os.path.exists(os.path.join(out, log)):
@@ -223,11 +224,11 @@ def run_phase(out, phase, make_input, dumps, nsteps, n_particles, dt, nprocs, ex
         rc, wall, _ = run(mpirun(nprocs, exe, script, log=log), out, [nsteps], n_particles, dt,
                           label=f"dem {phase}", log=log, on_poll=lambda: keep_last_restarts(out, phase))
         if not os.path.exists(os.path.join(out, log)):     # LIGGGHTS did not start (mpirun's message)
-            tail = open(os.path.join(out, "liggghts.out"), errors="replace").read().strip().splitlines()[-8:]
-            with open(os.path.join(out, log), "w") as f:
+            tail = read_text(os.path.join(out, "liggghts.out"), errors="replace").strip().splitlines()[-8:]
+            with atomic_open(os.path.join(out, log)) as f:
                 f.write("ERROR: LIGGGHTS did not start:\n" + "\n".join(tail) + "\n")
             return rc or 1, wall, step
-        text = open(os.path.join(out, log), errors="replace").read()
+        text = read_text(os.path.join(out, log), errors="replace")
         if rc != 0 and step is not None and "Setting up run" not in text:
             continue                      # an unreadable restart file (killed while writing): the older one
         keep_last_restarts(out, phase)

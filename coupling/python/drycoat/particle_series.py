@@ -4,6 +4,7 @@ ParticleSeries: vertex cells, the particles' positions are the points (so they m
 ParaView); add_surface: triangles (moving walls)."""
 import os
 from xml.sax.saxutils import quoteattr
+from drycoat.fileio import atomic_open
 
 
 class ParticleSeries:
@@ -32,7 +33,7 @@ class ParticleSeries:
         self.entries.append((t, os.path.join(os.path.basename(self.dir), name)))
 
     def close(self):
-        with open(self.base + ".pvd", "w") as f:
+        with atomic_open(self.base + ".pvd") as f:
             f.write('<?xml version="1.0"?>\n<VTKFile type="Collection" version="0.1">\n<Collection>\n')
             for t, rel in self.entries:
                 f.write(f'  <DataSet timestep="{t:.9g}" part="0" file={quoteattr(rel)}/>\n')

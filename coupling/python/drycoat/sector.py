@@ -43,6 +43,7 @@ from drycoat import contacts
 from drycoat.constants import GRAVITY
 from drycoat.params import Param, ParamError, ParamSet
 from drycoat import liggghts_run
+from drycoat.fileio import atomic_open, atomic_path, read_json, read_text, run_stage, write_json_atomic
 
 
 DRIVER = liggghts_run.driver_path()
@@ -263,13 +264,14 @@ def write_walls_stl(path, b, zw, nseg=WALL_SEGMENTS):
             r0 = b["R1"] + (b["R2"] - b["R1"]) * k / n
             r1 = b["R1"] + (b["R2"] - b["R1"]) * (k + 1) / n
             quad(container_to_lab(r0, phi), container_to_lab(r1, phi))
-    meshio.write(path, meshio.Mesh(np.array(pts), [("triangle", np.array(tris))]), file_format="stl", binary=False)
+    with atomic_path(path) as tmp:
+        meshio.write(tmp, meshio.Mesh(np.array(pts), [("triangle", np.array(tris))]), file_format="stl", binary=False)
 
 
 def write_data(path, parts, b, zw):
     """LIGGGHTS data file of the discs: parts = (type, d, rho2d, x, y, vx, vy[, omega_z])."""
     R2 = b["R2"]
-    with open(path, "w") as f:
+    with atomic_open(path) as f:
         f.write("drycoat sector container state\n\n")
         f.write(f"{len(parts)} atoms\n{len(b['types']) + 1} atom types\n\n")
         f.write(f"{-1.2 * R2:.9g} {1.2 * R2:.9g} xlo xhi\n{-1.2 * R2:.9g} {0.5 * R2:.9g} ylo yhi\n"
@@ -410,7 +412,7 @@ def run_phase(out, p, b, dt, phase, nsteps, dump_every, theta0, start_file, n_pa
 
 def check_log(out, phase):
     """None, or why the phase's run failed (NaN/inf in the thermo output, an ERROR)."""
-    log = open(os.path.join(out, f"log.liggghts.{phase}"), errors="replace").read()
+    log = read_text(os.path.join(out, f"log.liggghts.{phase}"), errors="replace")
     bad = [ln for ln in log.splitlines() if ln.strip() and ln.split()[0].isdigit() and
            any(w.lower() in ("nan", "-nan", "inf", "-inf") for w in ln.split())]
     if bad:
@@ -443,7 +445,7 @@ def main(argv=None):
     done = os.path.join(a.out, "sector.json")
     if os.path.exists(done) and os.environ.get("DRYCOAT_FRESH") != "1" and not a.dry_run:
         try:
-            finished = json.load(open(done))
+            finished = read_json(done)
         except ValueError:
             finished = {}
         if finished.get("params") == p and finished.get("exit_code") == 0 and \
@@ -452,9 +454,9 @@ def main(argv=None):
             return 0
     # a run of other parameters in this folder is not continued: it is redone
     prev = os.path.join(a.out, "sector-params.json")
-    if os.path.exists(prev) and json.load(open(prev)) != p:
+    if os.path.exists(prev) and read_json(prev) != p:
         os.environ["DRYCOAT_FRESH"] = "1"
-    json.dump(p, open(prev, "w"), indent=1)
+    write_json_atomic(prev, p, indent=1)
     rng = random.Random(p["seed"])
     dmax = max(t["d"] for t in b["types"])
     zw = 2 * dmax       # box half-thickness (z periodic); the wall strip spans half of it
@@ -491,7 +493,7 @@ def main(argv=None):
         if f.startswith("walls_") and f.endswith(".stl") and os.environ.get("DRYCOAT_FRESH") == "1":
             os.remove(os.path.join(a.out, f))
     if a.dry_run:
-        json.dump(rec, open(os.path.join(a.out, "sector.json"), "w"), indent=1)
+        write_json_atomic(os.path.join(a.out, "sector.json"), rec, indent=1)
         return 0
     exe = "liggghts" if p["frame"] == "lab" else DRIVER
     walls, restarted = 0.0, {}
@@ -529,7 +531,7 @@ def main(argv=None):
     steps = (0 if settled_ok else n_settle - (restarted.get("settle") or 0)) + \
         (n_osc - (restarted.get("oscillate") or 0) if n_osc else 0)
     rec["particle_steps_per_s"] = len(parts) * steps / sum(loops) if loops and sum(loops) > 0 else None
-    json.dump(rec, open(os.path.join(a.out, "sector.json"), "w"), indent=1)
+    write_json_atomic(os.path.join(a.out, "sector.json"), rec, indent=1)
     for phase in ("settle", "oscillate"):           # a finished run needs no restart files
         for _, f in liggghts_run.restart_files(a.out, phase):
             os.remove(f)
@@ -540,4 +542,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))

@@ -32,13 +32,14 @@ Writes DIR/case (OpenFOAM case: constant/polyMesh, constant/transportProperties,
 DIR/pipe.json (length, radius, frames, bulk and largest speeds, unmapped cells) and log files.
 """
 import argparse
-import json
 import os
 import re
 import shutil
 import sys
 
 from drycoat.params import Param, ParamError, ParamSet
+from drycoat.fileio import (atomic_open, atomic_path, read_json, read_text, run_stage, write_json_atomic,
+                            write_text_atomic)
 
 PARAMS = ParamSet("pipe-field", [
     Param("pipe_cells", 10, "-", "tetrahedra across the straight pipe's diameter", (4, 60))])
@@ -47,7 +48,7 @@ PARAMS = ParamSet("pipe-field", [
 def bent_path(mesh_dir):
     """The bent pipe (hybridizer.pipe_path) of the mesh folder's geometry."""
     from drycoat import hybridizer
-    geo = json.load(open(os.path.join(mesh_dir, "geometry.json")))
+    geo = read_json(os.path.join(mesh_dir, "geometry.json"))
     return hybridizer.pipe_path(geo["params"]), geo
 
 
@@ -85,7 +86,7 @@ def sample_case(case, pts):
     from vtk.util import numpy_support as ns
     foam = os.path.join(case, "case.foam")
     if not os.path.exists(foam):
-        open(foam, "w").close()
+        write_text_atomic(foam, "")
     r = vtk.vtkOpenFOAMReader()
     r.SetFileName(foam)
     r.UpdateInformation()
@@ -144,7 +145,8 @@ def build_mesh(out, L, rp, margin, cells):
         gmsh.model.mesh.generate(3)
         gmsh.option.setNumber("Mesh.MshFileVersion", 2.2)
         path = os.path.join(out, "straight_pipe.msh")
-        gmsh.write(path)
+        with atomic_path(path) as tmp:
+            gmsh.write(tmp)
         n = sum(len(t) for t in gmsh.model.mesh.getElements(3)[1])
     finally:
         gmsh.finalize()
@@ -152,7 +154,7 @@ def build_mesh(out, L, rp, margin, cells):
 
 
 def read_cell_centres(case):
-    txt = open(os.path.join(case, "0", "C")).read()
+    txt = read_text(os.path.join(case, "0", "C"))
     m = re.search(r"internalField\s+nonuniform\s+List<vector>\s*(\d+)\s*\(", txt)
     if not m:
         raise RuntimeError(f"{case}/0/C: no nonuniform cell-centre list")
@@ -177,7 +179,7 @@ def sections(C, U, L, n=12):
 
 
 def write_U(case, U):
-    with open(os.path.join(case, "0", "U"), "w") as f:
+    with atomic_open(os.path.join(case, "0", "U")) as f:
         f.write("FoamFile\n{\n    version 2.0;\n    format ascii;\n    class volVectorField;\n    object U;\n}\n"
                 "// the bent pipe's air, mapped to the straight pipe (openfoam-cases/straight_pipe.py)\n"
                 "dimensions [0 1 -1 0 0 0 0];\n\n")
@@ -200,12 +202,12 @@ def make(mesh_dir, bent_case, out, p):
     os.makedirs(os.path.join(case, "system"))
     os.makedirs(os.path.join(case, "constant"))
     os.makedirs(os.path.join(case, "0"))
-    with open(os.path.join(case, "system", "controlDict"), "w") as f:
+    with atomic_open(os.path.join(case, "system", "controlDict")) as f:
         f.write(FOAM_HEADER.format("controlDict") + "application none;\nstartFrom latestTime;\nstartTime 0;\n"
                 "stopAt endTime;\nendTime 0;\ndeltaT 1;\nwriteControl timeStep;\nwriteInterval 1;\n")
     for name, body in (("fvSchemes", "ddtSchemes {} gradSchemes {} divSchemes {} laplacianSchemes {} "
                         "interpolationSchemes { default linear; } snGradSchemes {}\n"), ("fvSolution", "")):
-        with open(os.path.join(case, "system", name), "w") as f:
+        with atomic_open(os.path.join(case, "system", name)) as f:
             f.write(FOAM_HEADER.format(name) + body)
     shutil.copy(os.path.join(bent_case, "constant", "transportProperties"), os.path.join(case, "constant"))
     msh, n_tets = build_mesh(out, L, rp, rp, p["pipe_cells"])
@@ -219,7 +221,7 @@ def make(mesh_dir, bent_case, out, p):
     for fn in os.listdir(os.path.join(case, "0")):
         if fn != "U":
             os.remove(os.path.join(case, "0", fn))
-    open(os.path.join(case, "case.foam"), "w").close()
+    write_text_atomic(os.path.join(case, "case.foam"), "")
     inside = (C[:, 2] >= 0) & (C[:, 2] <= L)
     # bulk speed: the cells' axial velocity averaged by volume (tets of one size class: by count)
     rec = {"length_m": L, "radius_m": rp, "cells": int(len(C)), "tets_gmsh": int(n_tets),
@@ -230,7 +232,7 @@ def make(mesh_dir, bent_case, out, p):
            "bent_case": os.path.abspath(bent_case), "geometry_id": geo["geometry_id"], "params": p,
            "geometry_params": geo["params"],
            "path": path}
-    json.dump(rec, open(os.path.join(out, "pipe.json"), "w"), indent=1)
+    write_json_atomic(os.path.join(out, "pipe.json"), rec, indent=1)
     return rec
 
 
@@ -247,7 +249,7 @@ def main(argv=None):
             raise ParamError(f"--mesh {a.mesh}: no geometry.json (not a mesh folder of ./Allrun)")
         if not os.path.isdir(os.path.join(a.case, "constant", "polyMesh")):
             raise ParamError(f"--case {a.case}: not an OpenFOAM case (no constant/polyMesh)")
-        geo = json.load(open(os.path.join(a.mesh, "geometry.json")))
+        geo = read_json(os.path.join(a.mesh, "geometry.json"))
         if not geo.get("with_pipe", True) or "pipe_exit" not in geo.get("regions", {}):
             raise ParamError(f"--mesh {a.mesh}: the geometry has no recirculation pipe")
     except ParamError as e:
@@ -266,4 +268,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))
