@@ -19,7 +19,6 @@ Usage: reduced_chamber.py --out DIR [particles=light n=1000 rpm=5000 t_end=0.01 
 Writes walls (rotor.stl, casing.stl), initial.data, in.chamber, dump.chamber, chamber.json.
 """
 import argparse
-import json
 import math
 import os
 import random
@@ -28,6 +27,7 @@ import sys
 from drycoat.params import Param, ParamError, ParamSet
 from drycoat import contacts
 from drycoat import liggghts_run
+from drycoat.fileio import atomic_open, atomic_path, read_json, read_text, run_stage, write_json_atomic
 
 DRIVER = liggghts_run.driver_path()
 # thesis text (table 3.1 says "radius" and 3.5 g/cc): light magnesium, heavy titanium
@@ -117,11 +117,11 @@ def air_source(p):
     if not (os.path.isdir(case) and os.path.exists(os.path.join(mesh, "geometry.json"))):
         raise ParamError(f"air_field={p['air_field']}: {run} is not the folder of a finished ./Allrun air run "
                          "(no cfd/ and mesh/geometry.json)")
-    if not os.path.exists(conv) or json.load(open(conv)).get("status") != "converged":
+    if not os.path.exists(conv) or read_json(conv).get("status") != "converged":
         raise ParamError(f"air_field={p['air_field']}: the air field {case} has not converged (or not finished)")
     from drycoat import airflow
     air = airflow.case_air(case)
-    geo = json.load(open(os.path.join(mesh, "geometry.json")))
+    geo = read_json(os.path.join(mesh, "geometry.json"))
     if abs(air["rpm"] - p["rpm"]) > 1e-6 * abs(p["rpm"]):
         raise ParamError(f"rpm={p['rpm']:g}: the air field {p['air_field']} turns at {air['rpm']:g} rpm (its "
                          f"MRFProperties); give rpm={air['rpm']:g} or a field made at {p['rpm']:g} rpm")
@@ -250,8 +250,9 @@ def write_walls(out, p):
             off = len(pts)
             pts += q
             tris += [(a + off, b + off, c + off) for a, b, c in t]
-        meshio.write(os.path.join(out, f"{name}.stl"), meshio.Mesh(np.array(pts), [("triangle", np.array(tris))]),
-                     file_format="stl", binary=False)
+        with atomic_path(os.path.join(out, f"{name}.stl")) as tmp:
+            meshio.write(tmp, meshio.Mesh(np.array(pts), [("triangle", np.array(tris))]), file_format="stl",
+                         binary=False)
 
 
 def start_state(p, rng):
@@ -304,7 +305,7 @@ def write_data(path, p, pts, v):
     d, rho = PARTICLE_SETS[p["particles"]]
     w = omega(p) if p["frame"] == "rotor" else 0.0
     R = 1.05 * p["outer_radius"]
-    with open(path, "w") as f:
+    with atomic_open(path) as f:
         f.write(f"drycoat reduced hybridizer start\n\n{len(pts)} atoms\n2 atom types\n\n"
                 f"{-R:.9g} {R:.9g} xlo xhi\n{-R:.9g} {R:.9g} ylo yhi\n0 {p['depth']:.9g} zlo zhi\n\nAtoms\n\n")
         for i, (x, y, z) in enumerate(pts, 1):
@@ -501,7 +502,7 @@ def main(argv=None):
     write_walls(a.out, p)
     pts, v = start_state(p, random.Random(p["seed"]))
     write_data(os.path.join(a.out, "initial.data"), p, pts, v)
-    with open(os.path.join(a.out, "in.chamber"), "w") as f:
+    with atomic_open(os.path.join(a.out, "in.chamber")) as f:
         f.write(input_script(p, c, dt, nsteps, every))
     d = PARTICLE_SETS[p["particles"]][0]
     ov, vc = tip_overlap(p, c)
@@ -516,7 +517,7 @@ def main(argv=None):
                                                  ["dump.chamber"] + [f for f in CONTACT_DUMPS
                                                                      if contact_every(p, nsteps)],
                                                  nsteps, p["n"], dt, 1, DRIVER)
-    log = open(os.path.join(a.out, "log.liggghts.run"), errors="replace").read()
+    log = read_text(os.path.join(a.out, "log.liggghts.run"), errors="replace")
     loops = liggghts_run.loop_times(log)
     fast = contacts.fastest_particle(log, c, wall_pair(p, c), d, omega(p) * (p["outer_radius"] - p["blade_tip_gap"]))
     rec = {"params": p, "fastest": fast, "contacts": c, "dt": dt, "nsteps": nsteps, "dump_every": every, "wall_s": wall,
@@ -533,7 +534,7 @@ def main(argv=None):
                       "geometry_id": src["geo"]["geometry_id"], "field_stamp": field_stamp(src)}
         m = [ln for ln in log.splitlines() if ln.startswith("fix air/drag summary:")]
         rec["air"]["summary"] = m[-1] if m else None
-    json.dump(rec, open(os.path.join(a.out, "chamber.json"), "w"), indent=1)
+    write_json_atomic(os.path.join(a.out, "chamber.json"), rec, indent=1)
     if rc != 0 or "ERROR" in log:
         print("reduced_chamber: " + liggghts_run.failure_message(rc, log,
                                                                  contacts.lost_particle_message(log, kn_reb, c["kn"]),
@@ -547,4 +548,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))
