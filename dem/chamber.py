@@ -24,6 +24,7 @@ from drycoat import contacts
 from drycoat.constants import GRAVITY
 from drycoat.particles import PARTICLE_SETS
 from drycoat import liggghts_run
+from drycoat.fileio import atomic_open, read_text, run_stage, write_json_atomic
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 DRIVER = liggghts_run.driver_path()
@@ -203,7 +204,7 @@ def write_start_positions(path, n, d, seed, zone, in_solid=None):
         if all((x - a) ** 2 + (y - b) ** 2 + (z - c) ** 2 > h * h for a, b, c in near):
             pts.append((x, y, z))
             cells.setdefault(key, []).append((x, y, z))
-    with open(path, "w") as f:
+    with atomic_open(path) as f:
         for x, y, z in pts:
             f.write(f"create_atoms 1 single {x:.12g} {y:.12g} {z:.12g} units box\n")
 
@@ -298,7 +299,7 @@ def dem_walls(out, p, geo, mesh):
                                                  p["dem_wall_segments"])
     finally:
         gmsh.finalize()
-    with open(stamp, "w") as f:
+    with atomic_open(stamp) as f:
         json.dump({"walls": want, "triangles": {"rotor": n_rot, "chamber": n_ch},
                    "cfd_triangles": geo.get("stl_triangles")}, f, indent=1)
     print(f"chamber: DEM walls from the Gmsh model: rotor {n_rot}, chamber + pipe {n_ch} triangles (the CFD's: "
@@ -319,7 +320,7 @@ def prepare(out, p, geo, air, mesh, case, nsteps, every, rho_g=None, resume=None
     script = input_script(p, reg["dem_box"], skin, 2 * math.pi / air["omega"], os.path.abspath(case),
                           os.path.abspath(rotor_stl), os.path.abspath(chamber_stl), nsteps, every, rho_g, resume,
                           geo["scaled"]["blade_tip_radius"])
-    with open(os.path.join(out, "in.chamber"), "w") as f:
+    with atomic_open(os.path.join(out, "in.chamber")) as f:
         f.write(script)
     zone = reg["dem_start"][p["start"]]
     in_solid = None
@@ -418,10 +419,10 @@ def main(argv=None):
 
     def make_input(resume):
         prepare(a.out, p, geo, air, a.mesh, a.case, nsteps, every, a.rho_g, resume)
-        return open(os.path.join(a.out, "in.chamber")).read()
+        return read_text(os.path.join(a.out, "in.chamber"))
     r_code, wall, restarted = liggghts_run.run_phase(a.out, "run", make_input, ["dump.chamber"], nsteps, p["n"], dt,
                                                      p["dem_nprocs"], DRIVER)
-    out = open(os.path.join(a.out, "log.liggghts.run"), errors="replace").read()
+    out = read_text(os.path.join(a.out, "log.liggghts.run"), errors="replace")
     loops = liggghts_run.loop_times(out)
     fast = contacts.fastest_particle(out, c, wall_pair, p["d_p"], tip)
     rec = {"params": p, "kn_given": kn_given, "fastest": fast, "rpm": air["rpm"],
@@ -432,7 +433,7 @@ def main(argv=None):
            "loop_s": loops, "exit_code": r_code,
            "geometry_id": geo["geometry_id"], "radial_zones": zones,
            "radial_zones_thirds": reg["radial_zones"], "restarted_from_step": restarted}
-    json.dump(rec, open(os.path.join(a.out, "chamber.json"), "w"), indent=1)
+    write_json_atomic(os.path.join(a.out, "chamber.json"), rec, indent=1)
     if r_code != 0:
         print("chamber: " + liggghts_run.failure_message(r_code, out,
                                                          contacts.lost_particle_message(out, kn_reb, c["kn"]),
@@ -446,4 +447,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))

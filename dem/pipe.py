@@ -31,7 +31,6 @@ Usage: pipe.py --mesh MESH_DIR --case BENT_CFD_CASE --field PIPE_FIELD_DIR --out
 Writes pipe_walls.stl, initial.data, in.pipe, dump.pipe, dump.contacts_pp/pw, pipe_dem.json.
 """
 import argparse
-import json
 import math
 import os
 import random
@@ -44,6 +43,7 @@ from drycoat import reduced_chamber
 from drycoat.constants import GRAVITY
 from drycoat.particles import PARTICLE_SETS, REDUCED_SETS
 from drycoat.reduced_chamber import CONTACT_DUMPS, cylinder_strip
+from drycoat.fileio import atomic_open, atomic_path, read_json, read_text, run_stage, write_json_atomic
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 
@@ -73,8 +73,8 @@ def load_field(field_dir, mesh_dir):
     rec_path = os.path.join(field_dir, "pipe.json")
     if not os.path.exists(rec_path):
         raise ParamError(f"--field {field_dir}: no pipe.json (not an output folder of openfoam-cases/straight_pipe.py)")
-    rec = json.load(open(rec_path))
-    geo = json.load(open(os.path.join(mesh_dir, "geometry.json")))
+    rec = read_json(rec_path)
+    geo = read_json(os.path.join(mesh_dir, "geometry.json"))
     if rec["geometry_id"] != geo["geometry_id"]:
         raise ParamError(f"--field {field_dir}: made on geometry {rec['geometry_id']}, the mesh folder is "
                          f"{geo['geometry_id']}")
@@ -121,7 +121,8 @@ def straight_walls(path, rp, L, nseg, margin):
         off = len(pts)
         pts += q
         tris += [(a + off, b + off, cc + off) for a, b, cc in t]
-    meshio.write(path, meshio.Mesh(np.array(pts), [("triangle", np.array(tris))]), file_format="stl", binary=False)
+    with atomic_path(path) as tmp:
+        meshio.write(tmp, meshio.Mesh(np.array(pts), [("triangle", np.array(tris))]), file_format="stl", binary=False)
     return len(tris)
 
 
@@ -168,7 +169,7 @@ def start_velocities(p, field, bent_case, straight, bent):
 
 def write_data(path, p, pts, v, box):
     d, rho = PARTICLE_SETS[p["particles"]]
-    with open(path, "w") as f:
+    with atomic_open(path) as f:
         f.write(f"drycoat pipe start ({p['pipe']})\n\n{len(pts)} atoms\n2 atom types\n\n"
                 f"{box[0]:.9g} {box[1]:.9g} xlo xhi\n{box[2]:.9g} {box[3]:.9g} ylo yhi\n"
                 f"{box[4]:.9g} {box[5]:.9g} zlo zhi"
@@ -289,7 +290,7 @@ def main(argv=None):
     every = max(1, nsteps // p["dumps"])
     nsteps = every * max(1, nsteps // every)
     make = lambda resume: input_script(p, c, dt, nsteps, every, drag_case, field, resume)   # noqa: E731
-    with open(os.path.join(a.out, "in.pipe"), "w") as f:
+    with atomic_open(os.path.join(a.out, "in.pipe")) as f:
         f.write(make(None))
     d = PARTICLE_SETS[p["particles"]][0]
     print(f"pipe: {p['n']} {p['particles']} particles ({d:.3g} m) in the {p['pipe']} pipe (L = {L:.4f} m, "
@@ -297,7 +298,7 @@ def main(argv=None):
           f"{field['largest_speed_m_per_s']:.1f} m/s overlaps by {ov:.3f} d", flush=True)
     dumps = ["dump.pipe"] + (list(CONTACT_DUMPS) if p["contact_samples"] > 0 else [])
     rc, wall, restarted = liggghts_run.run_phase(a.out, "run", make, dumps, nsteps, p["n"], dt, 1, DRIVER)
-    log = open(os.path.join(a.out, "log.liggghts.run"), errors="replace").read()
+    log = read_text(os.path.join(a.out, "log.liggghts.run"), errors="replace")
     loops = liggghts_run.loop_times(log)
     rec = {"params": p, "contacts": c, "dt": dt, "nsteps": nsteps, "dump_every": every, "wall_s": wall,
            "exit_code": rc, "restarted_from_step": restarted, "length_m": L, "radius_m": rp,
@@ -310,7 +311,7 @@ def main(argv=None):
     rec.update(parse_summaries(log))
     d, rho = PARTICLE_SETS[p["particles"]]
     rec["fastest"] = contacts.fastest_particle(log, c, contacts.wall_pair(c, (d, rho)), d)
-    json.dump(rec, open(os.path.join(a.out, "pipe_dem.json"), "w"), indent=1)
+    write_json_atomic(os.path.join(a.out, "pipe_dem.json"), rec, indent=1)
     if rc != 0 or "ERROR" in log:
         print("pipe: " + liggghts_run.failure_message(rc, log, contacts.lost_particle_message(log),
                                                       os.path.join(a.out, "log.liggghts.run")), file=sys.stderr)
@@ -323,4 +324,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))

@@ -6,7 +6,8 @@ The model lives in the drycoat package (drycoat.reduced_chamber); this is the st
 """
 import sys
 
+from drycoat.fileio import run_stage
 from drycoat.reduced_chamber import main
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))

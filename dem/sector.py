@@ -6,7 +6,8 @@ The model lives in the drycoat package (drycoat.sector); this is the stage scrip
 """
 import sys
 
+from drycoat.fileio import run_stage
 from drycoat.sector import main
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))

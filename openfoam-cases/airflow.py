@@ -6,7 +6,8 @@ The model lives in the drycoat package (drycoat.airflow); this is the stage scri
 """
 import sys
 
+from drycoat.fileio import run_stage
 from drycoat.airflow import main
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))

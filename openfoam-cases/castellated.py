@@ -20,7 +20,6 @@ DIR/castellated.json (cells, hexes, non-orthogonality, checkMesh verdict, wall t
 log.blockMesh, log.snappyHexMesh, log.checkMesh.
 """
 import argparse
-import json
 import os
 import re
 import shutil
@@ -30,6 +29,7 @@ import time
 from drycoat import caserunner
 
 from drycoat.params import Param, ParamError, ParamSet
+from drycoat.fileio import atomic_open, read_bytes, read_json, read_text, run_stage, write_json_atomic
 
 PARAMS = ParamSet("castellated-mesh", [
     Param("cells_per_radius", 25, "-", "background cubes across the casing radius (cell side casing_radius / "
@@ -43,7 +43,7 @@ RECORD = "castellated.json"
 def write(case, rel, cls, body):
     path = os.path.join(case, rel)
     os.makedirs(os.path.dirname(path), exist_ok=True)
-    with open(path, "w") as f:
+    with atomic_open(path) as f:
         f.write(HEADER.format(cls=cls, obj=os.path.basename(rel)) + body + "\n")
 
 
@@ -107,7 +107,7 @@ def check_mesh_summary(log_text):
 
 def foam_body(path):
     """An ascii OpenFOAM mesh file without its comments and FoamFile header."""
-    text = re.sub(r"(?s)/\*.*?\*/", "", open(path, errors="replace").read())
+    text = re.sub(r"(?s)/\*.*?\*/", "", read_text(path, errors="replace"))
     return re.sub(r"(?s)FoamFile\s*\{.*?\}", "", re.sub(r"//.*", "", text))
 
 
@@ -119,7 +119,7 @@ def rotor_faces_outside_zone(case, zone="rotor_zone", patch="rotor"):
     to the casing and the outlet port, and the solver stops (adjustPhi), measured at 15 cells
     per radius with 98.3 mm. Returns (outside, total)."""
     pm = os.path.join(case, "constant", "polyMesh")
-    b = open(os.path.join(pm, "boundary")).read()
+    b = read_text(os.path.join(pm, "boundary"))
     m = re.search(patch + r"\s*\{[^}]*?nFaces\s+(\d+);[^}]*?startFace\s+(\d+);", b)
     if not m:
         raise caserunner.FoamError(f"no patch {patch} in {pm}/boundary")
@@ -138,19 +138,19 @@ def rotor_faces_outside_zone(case, zone="rotor_zone", patch="rotor"):
 
 def make(mesh_dir, out, cells_per_radius):
     """The castellated mesh of the geometry in mesh_dir, in out/constant/polyMesh."""
-    geo = json.load(open(os.path.join(mesh_dir, "geometry.json")))
+    geo = read_json(os.path.join(mesh_dir, "geometry.json"))
     t0 = time.time()
     h = write_dicts(out, geo, cells_per_radius)
     copy_surfaces(mesh_dir, out)
     caserunner.run_app(out, ["blockMesh"])
     caserunner.run_app(out, ["snappyHexMesh", "-overwrite"])
     caserunner.run_app(out, ["checkMesh"], check=False)
-    rec = check_mesh_summary(open(os.path.join(out, "log.checkMesh"), errors="replace").read())
-    b = open(os.path.join(out, "constant/polyMesh/boundary")).read()
+    rec = check_mesh_summary(read_text(os.path.join(out, "log.checkMesh"), errors="replace"))
+    b = read_text(os.path.join(out, "constant/polyMesh/boundary"))
     missing = [pt for pt in PATCHES if not re.search(pt + r"\s*\{\s*type\s+wall;", b)]
     if missing:
         raise caserunner.FoamError(f"snappyHexMesh made no wall patch {missing}: check the STL surfaces of {mesh_dir}")
-    if b"rotor_zone" not in open(os.path.join(out, "constant/polyMesh/cellZones"), "rb").read():
+    if b"rotor_zone" not in read_bytes(os.path.join(out, "constant/polyMesh/cellZones")):
         raise caserunner.FoamError("snappyHexMesh made no cell zone rotor_zone")
     outside, total = rotor_faces_outside_zone(out)
     rec.update(rotor_faces=total, rotor_faces_outside_zone=outside)
@@ -158,7 +158,7 @@ def make(mesh_dir, out, cells_per_radius):
         raise caserunner.FoamError(f"checkMesh fails the castellated mesh: see {os.path.join(out, 'log.checkMesh')}")
     rec.update(cell_size_m=h, cells_per_radius=cells_per_radius, geometry_id=geo["geometry_id"],
                mesh_dir=os.path.abspath(mesh_dir), wall_s=time.time() - t0)
-    json.dump(rec, open(os.path.join(out, RECORD), "w"), indent=1)
+    write_json_atomic(os.path.join(out, RECORD), rec, indent=1)
     return rec
 
 
@@ -192,4 +192,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))

@@ -56,7 +56,6 @@ Prints one line per case and writes DIR/probe.json.
 import argparse
 import glob
 import gzip
-import json
 import os
 import re
 import shutil
@@ -64,6 +63,7 @@ import subprocess
 import sys
 
 from drycoat.constants import GRAVITY
+from drycoat.fileio import atomic_open, read_json, read_text, run_stage, write_json_atomic, write_text_atomic
 import castellated  # noqa: E402  (the castellated mesh's dictionaries)
 
 EXAMPLES = "/usr/share/doc/openfoam-examples/examples"
@@ -77,26 +77,26 @@ def copy_tutorial(src, dst):
     for gz in glob.glob(os.path.join(dst, "**", "*.gz"), recursive=True):
         with gzip.open(gz, "rt") as f:
             text = f.read()
-        with open(gz[:-3], "w") as f:
+        with atomic_open(gz[:-3]) as f:
             f.write(text)
         os.remove(gz)
 
 
 def run(case, *args, log):
     r = subprocess.run(list(args), cwd=case, env=ENV, capture_output=True, text=True, timeout=1800)
-    with open(os.path.join(case, f"log.{log}"), "w") as f:
+    with atomic_open(os.path.join(case, f"log.{log}")) as f:
         f.write(r.stdout + r.stderr)
     return r
 
 
 def courant(case, app):
-    text = open(os.path.join(case, f"log.{app}"), errors="replace").read()
+    text = read_text(os.path.join(case, f"log.{app}"), errors="replace")
     return [float(m) for m in re.findall(r"^Courant Number mean: \S+ max: (\S+)", text, re.M)]
 
 
 def shear_block_vertices(path, k):
     """x += k y for every vertex of a blockMeshDict's vertices list."""
-    s = open(path).read()
+    s = read_text(path)
     i = s.index("vertices")
     j = s.index(");", i)
 
@@ -104,7 +104,7 @@ def shear_block_vertices(path, k):
         x, y, z = map(float, m.group(1).split())
         return f"({x + k * y:.9g} {y:.9g} {z:.9g})"
     s = s[:i] + re.sub(r"\(\s*([-0-9.eE+]+\s+[-0-9.eE+]+\s+[-0-9.eE+]+)\s*\)", one, s[i:j]) + s[j:]
-    open(path, "w").write(s)
+    write_text_atomic(path, s)
 
 
 def non_orthogonality(case):
@@ -123,8 +123,8 @@ def dambreak(out, sheared, steps):
     nonorth, ok = non_orthogonality(case)
     run(case, "setFields", log="setFields")
     cd = os.path.join(case, "system/controlDict")    # a few dozen steps are enough
-    text = re.sub(r"^endTime .*;", "endTime 0.05;", open(cd).read(), flags=re.M)
-    with open(cd, "w") as f:
+    text = re.sub(r"^endTime .*;", "endTime 0.05;", read_text(cd), flags=re.M)
+    with atomic_open(cd) as f:
         f.write(text)
     return case, nonorth, ok, "interFoam"
 
@@ -154,7 +154,7 @@ def lid_box(out, app, skew, steps):
     case = os.path.join(out, f"lid-{app}" + ("-sheared" if skew else ""))
     for d in ("0", "constant", "system"):
         os.makedirs(os.path.join(case, d))
-    w = lambda rel, cls, body: open(os.path.join(case, rel), "w").write(  # noqa: E731
+    w = lambda rel, cls, body: write_text_atomic(os.path.join(case, rel),  # noqa: E731
         HEADER.format(cls=cls, obj=os.path.basename(rel)) + body + "\n")
     x2, x3 = (1.25, 0.3) if skew else (1.0, 0.0)
     y3 = 0.85 if skew else 1.0
@@ -228,12 +228,12 @@ p_rghFinal { $p_rgh; relTol 0; }
 def castellated_chamber(out, mesh_dir, steps):
     """Case 6 (module docstring): a castellated hex mesh of the hybridizer from its STL walls,
     driftFluxFoam with MRF, particles and gravity."""
-    geo = json.load(open(os.path.join(mesh_dir, "geometry.json")))
+    geo = read_json(os.path.join(mesh_dir, "geometry.json"))
     case = os.path.join(out, "chamber-castellated-driftFluxFoam")
     os.makedirs(os.path.join(case, "0"))
     castellated.write_dicts(case, geo, 25)        # 4 mm cubes at scale 1, the mixture cases' mesh
     castellated.copy_surfaces(mesh_dir, case)
-    w = lambda rel, cls, body: open(os.path.join(case, rel), "w").write(  # noqa: E731
+    w = lambda rel, cls, body: write_text_atomic(os.path.join(case, rel),  # noqa: E731
         HEADER.format(cls=cls, obj=os.path.basename(rel)) + body + "\n")
     tau = 2330 * (20e-6) ** 2 / (18 * 1.8e-5)        # Stokes relaxation time of a 20 um silicon particle
     w("system/controlDict", "dictionary",
@@ -256,7 +256,7 @@ runTimeModifiable no; adjustTimeStep no; maxCo 1; maxDeltaT 1;""")
 
 
 def alpha_range(case, app):
-    text = open(os.path.join(case, f"log.{app}"), errors="replace").read()
+    text = read_text(os.path.join(case, f"log.{app}"), errors="replace")
     m = re.findall(r"Min\(alpha\.particles\) = (\S+)\s+Max\(alpha\.particles\) = (\S+)", text)
     return (min(float(a) for a, _ in m), max(float(b) for _, b in m)) if m else None
 
@@ -303,7 +303,7 @@ def main(argv=None):
         r = run(case, app, log=app)
         co = courant(case, app)
         co = co if case.endswith("castellated-driftFluxFoam") else co[: a.steps + 1]
-        v = verdict(co, r.returncode, open(os.path.join(case, f"log.{app}"), errors="replace").read())
+        v = verdict(co, r.returncode, read_text(os.path.join(case, f"log.{app}"), errors="replace"))
         rows.append({"case": os.path.basename(case), "solver": app, "non_orthogonality_max_deg": nonorth,
                      "checkMesh_ok": ok, "exit_code": r.returncode, "max_courant_per_step": co, "verdict": v,
                      "alpha_range": alpha_range(case, app) if app == "driftFluxFoam" else None})
@@ -312,9 +312,9 @@ def main(argv=None):
               + (f"; largest over {len(co)} steps {max(co):.3g}" if len(co) > 6 else "")
               + (f"; alpha in [{rows[-1]['alpha_range'][0]:.6g}, {rows[-1]['alpha_range'][1]:.6g}]"
                  if rows[-1]["alpha_range"] else ""))
-    json.dump(rows, open(os.path.join(a.out, "probe.json"), "w"), indent=1)
+    write_json_atomic(os.path.join(a.out, "probe.json"), rows, indent=1)
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))

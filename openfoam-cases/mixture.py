@@ -35,7 +35,6 @@ exits 3; one that ran but is not statistically steady exits 3 too unless --keep-
 Usage: mixture.py --cmesh CMESH_DIR --mesh MESH_DIR --case CASE_DIR [--init CASE] [key=value ...]
 """
 import argparse
-import json
 import math
 import os
 import re
@@ -48,6 +47,7 @@ from drycoat import airflow  # (omega, probe points, radial lines: the single-ph
 
 from drycoat.constants import GRAVITY
 from drycoat.params import Param, ParamError, ParamSet
+from drycoat.fileio import read_json, read_text, run_stage, write_json_atomic, write_text_atomic
 
 TEMPLATE = os.path.join(os.path.dirname(os.path.abspath(__file__)), "hybridizer-drift")
 CORES = os.cpu_count() or 1
@@ -142,7 +142,7 @@ def latest_time(case):
 
 def same_case(case, p, geo, init, cm):
     try:
-        rec = json.load(open(os.path.join(case, CASE_RECORD)))
+        rec = read_json(os.path.join(case, CASE_RECORD))
     except (OSError, ValueError):
         return False
     return (rec.get("mixture") == p and rec.get("geometry_id") == geo["geometry_id"] and rec.get("init") == init
@@ -152,11 +152,11 @@ def same_case(case, p, geo, init, cm):
 def write_case_record(case, p, geo, mesh_dir, cmesh, init, t_start):
     rec = {"geometry_id": geo["geometry_id"], "geometry": geo["params"], "scaled": geo["scaled"], "mixture": p,
            "mesh_dir": os.path.abspath(mesh_dir),
-           "castellated": json.load(open(os.path.join(cmesh, "castellated.json"))), "init": init,
+           "castellated": read_json(os.path.join(cmesh, "castellated.json")), "init": init,
            "t_start": t_start, "omega_rad_per_s": airflow.omega(p["rpm"]),
            "tip_speed_m_per_s": airflow.omega(p["rpm"]) * geo["scaled"]["blade_tip_radius"], "tau_p_s": tau_p(p),
            "settling_velocity_m_per_s": tau_p(p) * GRAVITY, "regions": geo["regions"]}
-    json.dump(rec, open(os.path.join(case, CASE_RECORD), "w"), indent=1)
+    write_json_atomic(os.path.join(case, CASE_RECORD), rec, indent=1)
 
 
 # ----------------------------------------------------------------------------------
@@ -189,7 +189,7 @@ def read_series(case, name, column=1):
     for start in caserunner._times(base):
         for fn in sorted(os.listdir(os.path.join(base, start))):
             new = {}
-            for line in open(os.path.join(base, start, fn)):
+            for line in read_text(os.path.join(base, start, fn)).splitlines():
                 if line.startswith("#") or not line.strip():
                     continue
                 v = line.split()
@@ -228,7 +228,7 @@ def solver_text(case):
     logs = caserunner.solver_logs(case, APP)
     if not logs:
         return ""
-    first = open(logs[0], errors="replace").read()
+    first = read_text(logs[0], errors="replace")
     m = re.search(r"(?m)^Time = ", first)
     return (first[:m.start()] if m else "") + caserunner.read_logs(case, APP)
 
@@ -305,7 +305,7 @@ def monitor(case, t_end):
     state = {"t_first": None}
 
     def mon(log):
-        text = open(log, errors="replace").read()
+        text = read_text(log, errors="replace")
         steps = parse_log(text[-20000:])
         if not steps["t"]:
             caserunner.progress(f"{APP}: starting")
@@ -340,8 +340,8 @@ def main(argv=None):
     except ParamError as e:
         print(f"mixture: {e}", file=sys.stderr)
         return 2
-    geo = json.load(open(os.path.join(a.mesh, "geometry.json")))
-    cm = json.load(open(os.path.join(a.cmesh, "castellated.json")))
+    geo = read_json(os.path.join(a.mesh, "geometry.json"))
+    cm = read_json(os.path.join(a.cmesh, "castellated.json"))
     if cm["geometry_id"] != geo["geometry_id"]:
         print(f"mixture: {a.cmesh} meshes another geometry than {a.mesh}", file=sys.stderr)
         return 2
@@ -350,7 +350,7 @@ def main(argv=None):
     if init:
         lt = latest_time(init)
         try:
-            init_status = json.load(open(os.path.join(init, RECORD))).get("status")
+            init_status = read_json(os.path.join(init, RECORD)).get("status")
         except (OSError, ValueError):
             init_status = None
         if init_status not in ("steady", "not-steady"):
@@ -392,9 +392,9 @@ def main(argv=None):
         caserunner.write_paraview(case)
         caserunner.remove_decomposition(case)
         v["y_plus"] = caserunner.y_plus(case, APP)
-    open(os.path.join(case, "case.foam"), "w").close()
+    write_text_atomic(os.path.join(case, "case.foam"), "")
     v["total_wall_s"] = time.time() - t_wall
-    json.dump(v, open(os.path.join(case, RECORD), "w"), indent=1)
+    write_json_atomic(os.path.join(case, RECORD), v, indent=1)
     print(f"mixture: {v['status']} ({v['reason']}); alpha {p['alpha']:g}, {v['steps']} steps to t = "
           f"{v['t_reached']} s, {v['solver_wall_s']:.0f} s on {p['nprocs']} rank(s), {cm['cells']} cells"
           + (f", particle volume drift {v['mass_drift_rel']:.2e}" if 'mass_drift_rel' in v else "")
@@ -406,4 +406,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))

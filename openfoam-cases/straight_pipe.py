@@ -6,7 +6,8 @@ The model lives in the drycoat package (drycoat.straight_pipe); this is the stag
 """
 import sys
 
+from drycoat.fileio import run_stage
 from drycoat.straight_pipe import main
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))

@@ -21,6 +21,7 @@ import numpy as np
 
 from drycoat.liggghts_dump import DumpError, read_dump
 from drycoat.particle_series import ParticleSeries
+from drycoat.fileio import atomic_open, read_json, run_stage
 
 
 def write_rotor_series(stl, omega, times, base):
@@ -50,7 +51,7 @@ def main(argv=None):
     a = ap.parse_args(argv)
     os.makedirs(a.out, exist_ok=True)
     try:
-        rec = json.load(open(os.path.join(a.run, "chamber.json")))
+        rec = read_json(os.path.join(a.run, "chamber.json"))
         zones = rec["radial_zones"]
         frames = read_dump(os.path.join(a.run, "dump.chamber"))
     except DumpError as e:
@@ -82,7 +83,7 @@ def main(argv=None):
     series.close()
     write_rotor_series(os.path.join(a.mesh, "rotor.stl"), rec["omega_rad_per_s"], [step * dt for step, _ in frames],
                        os.path.join(a.out, a.rotor_series))
-    with open(os.path.join(a.out, "regions.csv"), "w", newline="") as f:
+    with atomic_open(os.path.join(a.out, "regions.csv"), newline="") as f:
         wr = csv.DictWriter(f, fieldnames=list(rows[0]))
         wr.writeheader()
         wr.writerows(rows)
@@ -106,7 +107,7 @@ def main(argv=None):
     last = rows[-1]
     summary = dict(last, n_start=rows[0]["n"], lost=rows[0]["n"] - last["n"], rpm=rec["rpm"],
                    drag=rec["params"]["drag"], wall_s=rec["wall_s"], nsteps=rec["nsteps"])
-    with open(os.path.join(a.out, "summary.json"), "w") as f:
+    with atomic_open(os.path.join(a.out, "summary.json")) as f:
         json.dump(summary, f, indent=1)
     print(f"chamber_dem: t = {last['t']:.4g} s, {last['n']} particles (inner {last['inner']}, middle {last['middle']}, "
           f"blade {last['blade']}), mean swirl {last['mean_swirl_m_per_s']:.2f} m/s; ParaView: "
@@ -115,4 +116,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))

@@ -14,7 +14,6 @@ Writes dt_study.csv and dt_study.md.
 """
 import argparse
 import csv
-import json
 import os
 import sys
 
@@ -22,6 +21,7 @@ from drycoat import concurrent_runs
 from drycoat import contacts
 from drycoat import reduced_chamber
 from drycoat.params import Param, ParamError, ParamSet
+from drycoat.fileio import atomic_open, read_json, read_text, run_stage, write_text_atomic
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 
@@ -80,19 +80,20 @@ def main(argv=None):
         mine = CHAMBER_PARAMS.parse([x for x in targs if x.partition("=")[0] in CHAMBER_PARAMS])
         theirs = contacts.PARAMS.parse([x for x in targs if x.partition("=")[0] in contacts.PARAMS])
         return concurrent_runs.finished(out, "chamber.json", mine) and \
-            json.load(open(os.path.join(out, "chamber.json"))).get("contacts") == theirs
+            read_json(os.path.join(out, "chamber.json")).get("contacts") == theirs
     codes = concurrent_runs.run_many(o["jobs"], tasks, os.path.join(ROOT, "dem/reduced_chamber.py"), done)
     for row in rows:
         out = row.get("out")
         if not out:
             continue
         if codes[out] != 0:
-            why = [ln.strip() for ln in open(out + ".log", errors="replace") if "failed" in ln or "ERROR" in ln][-1:]
+            why = [ln.strip() for ln in read_text(out + ".log", errors="replace").splitlines()
+                   if "failed" in ln or "ERROR" in ln][-1:]
             row["status"] = f"stopped (exit {codes[out]}): " + (why[0] if why else f"see {out}.log")
             continue
         import chamber_zones  # numpy: imported where used, so that the scene loads before setup
         s = chamber_zones.analyse(out, os.path.join(out, "report"))
-        rec = json.load(open(os.path.join(out, "chamber.json")))
+        rec = read_json(os.path.join(out, "chamber.json"))
         row.update(status="ok", dt_s=rec["dt"], wall_s=rec["wall_s"], nsteps=rec["nsteps"],
                    **{k: s.get(k) for k in QUANTITIES})
     ref = next((r for r in rows if r["case"] == "spc80" and r.get("status") == "ok"), None)
@@ -106,7 +107,7 @@ def main(argv=None):
                     r[f"d_{k}"] = r[k] / ref[k] - 1
     keys = ["case", "rpm", "kn", "steps_per_collision", "status", "dt_s", "nsteps", "wall_s"] + \
         [x for k in QUANTITIES for x in (k, f"d_{k}")]
-    with open(os.path.join(a.out, "dt_study.csv"), "w", newline="") as fh:
+    with atomic_open(os.path.join(a.out, "dt_study.csv"), newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=keys, extrasaction="ignore")
         w.writeheader()
         w.writerows(rows)
@@ -124,11 +125,11 @@ def main(argv=None):
         cells = [f"{r[k]:.4g} ({100 * r[f'd_{k}']:+.1f} %)" if r.get(f"d_{k}") is not None else
                  (f"{r[k]:.4g}" if r.get(k) is not None else "-") for k in QUANTITIES]
         lines.append(f"| {r['case']} | {r['dt_s']:.3g} | {r['wall_s']:.0f} | " + " | ".join(cells) + " | ok |")
-    open(os.path.join(a.out, "dt_study.md"), "w").write("\n".join(lines) + "\n")
+    write_text_atomic(os.path.join(a.out, "dt_study.md"), "\n".join(lines) + "\n")
     print("\n".join(lines))
     bad = [r for r in rows if r.get("status", "").startswith("stopped")]
     return 3 if bad else 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))

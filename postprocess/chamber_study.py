@@ -42,7 +42,6 @@ Usage: chamber_study.py --out DIR [loadings=500,1000 rpms=5000,8000 jobs=2] [cha
 """
 import argparse
 import csv
-import json
 import math
 import os
 import re
@@ -52,6 +51,7 @@ from drycoat import concurrent_runs
 from drycoat import contacts
 from drycoat import reduced_chamber
 from drycoat.params import Param, ParamError, ParamSet
+from drycoat.fileio import atomic_open, read_json, read_text, run_stage, write_json_atomic, write_text_atomic
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 
@@ -219,7 +219,7 @@ def air_outside_pct(rec):
 def analyse_run(out):
     import chamber_zones  # numpy: imported where used, so that the scene loads before setup
     s = chamber_zones.analyse(out, os.path.join(out, "report"))
-    rec = json.load(open(os.path.join(out, "chamber.json")))
+    rec = read_json(os.path.join(out, "chamber.json"))
     n, T = s["n"], s["t_end"]
     pp = s.get("pp_events_per_particle_per_s")
     pw = s.get("pw_events_per_particle_per_s")
@@ -259,14 +259,14 @@ def fmt(v, f):
 
 
 def write_outputs(out, rows, tr, o, q):
-    with open(os.path.join(out, "study.csv"), "w", newline="") as fh:
+    with atomic_open(os.path.join(out, "study.csv"), newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
-    json.dump({"rows": rows, "trends": [dict(zip(("id", "statement", "drycoat", "thesis", "verdict"), t)) for t in tr],
-               "params": dict(q, loadings=o["loadings"], rpms=o["rpms"], air_fields=o["air_fields"])},
-              open(os.path.join(out, "study.json"), "w"),
-              indent=1)
+    write_json_atomic(os.path.join(out, "study.json"),
+                      {"rows": rows, "trends": [dict(zip(("id", "statement", "drycoat", "thesis", "verdict"), t))
+                                                for t in tr],
+                       "params": dict(q, loadings=o["loadings"], rpms=o["rpms"], air_fields=o["air_fields"])}, indent=1)
     air = "without and with air (" + o["air_fields"] + ")" if o["air_fields"] != "none" else "no air"
     lines = [f"# chamber-dem study: {q['particles']} particles, {q['frame']} frame, t_end = {q['t_end']:g} s, "
              f"{air}", "", "| " + " | ".join(h for _, _, h in COLUMNS) + " |",
@@ -278,7 +278,7 @@ def write_outputs(out, rows, tr, o, q):
               "| trend | drycoat | thesis (ch. 3) | verdict |", "|---|---|---|---|"]
     for t in tr:
         lines.append(f"| {t[0]}: {t[1]} | {t[2]} | {t[3]} | {t[4]} |")
-    open(os.path.join(out, "study.md"), "w").write("\n".join(lines) + "\n")
+    write_text_atomic(os.path.join(out, "study.md"), "\n".join(lines) + "\n")
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -334,7 +334,7 @@ def main(argv=None):
         if not (concurrent_runs.finished(out, "chamber.json", mine)
                 and os.path.exists(os.path.join(out, "dump.chamber"))):
             return False
-        rec = json.load(open(os.path.join(out, "chamber.json")))
+        rec = read_json(os.path.join(out, "chamber.json"))
         # the same contacts, and the same air field (one made again under the same name is
         # another field: its convergence record differs)
         return rec.get("contacts") == c and (rec.get("air") or {}).get("field_stamp") == \
@@ -353,10 +353,10 @@ def main(argv=None):
         return 3
     tr = trends([r for r in rows if not r["air"]], o["rpms"]) + air_trends(rows)
     write_outputs(a.out, rows, tr, o, q)
-    print(open(os.path.join(a.out, "study.md")).read())
+    print(read_text(os.path.join(a.out, "study.md")))
     print(f"chamber-study: {len(rows)} runs; table and trends in {os.path.join(a.out, 'study.md')}")
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))

@@ -50,7 +50,6 @@ Usage: chamber_zones.py RUN_DIR --out DIR [--zones 7]
 """
 import argparse
 import csv
-import json
 import math
 import os
 import sys
@@ -59,6 +58,7 @@ import numpy as np
 
 from drycoat.liggghts_dump import DumpError, read_dump
 from drycoat.particle_series import ParticleSeries
+from drycoat.fileio import atomic_open, read_json, read_text, run_stage, write_json_atomic
 
 
 def zone_radii(r_in, r_out, n):
@@ -115,7 +115,7 @@ def kinetic_pressure(x, y, v, wm, volume):
 
 
 def analyse(run, out, n_zones=7):
-    rec = json.load(open(os.path.join(run, "chamber.json")))
+    rec = read_json(os.path.join(run, "chamber.json"))
     p = rec["params"]
     W = rec["omega_rad_per_s"]
     frames = read_dump(os.path.join(run, "dump.chamber"))
@@ -166,7 +166,7 @@ def analyse(run, out, n_zones=7):
                     "radius": rad})
     series.close()
     # contact-steps and totals from the fix's summary line (the whole run)
-    log = open(os.path.join(run, "log.liggghts.run"), errors="replace").read()
+    log = read_text(os.path.join(run, "log.liggghts.run"), errors="replace")
     summary = {"particles": p["particles"], "n": p["n"], "rpm": p["rpm"], "frame": p["frame"],
                # the run's end (the events are counted over the whole run; the last dump
                # may come a few steps before it)
@@ -189,7 +189,7 @@ def analyse(run, out, n_zones=7):
     cstats, czones = contact_statistics(run, d, radii, vol, D, rec.get("contacts"), dt=dt)
     cwin = cstats.pop("contact_windows", [])
     if cwin:
-        with open(os.path.join(out, "contact_windows.csv"), "w", newline="") as f:
+        with atomic_open(os.path.join(out, "contact_windows.csv"), newline="") as f:
             w = csv.DictWriter(f, fieldnames=list(cwin[0]))
             w.writeheader()
             w.writerows(cwin)
@@ -201,7 +201,7 @@ def analyse(run, out, n_zones=7):
         summary["contact_pressure_zones"] = [r["contact_pressure"] for r in czones]
         if "stored_energy_density" in czones[0]:
             summary["stored_energy_density_zones"] = [r["stored_energy_density"] for r in czones]
-        with open(os.path.join(out, "contact_pressure.csv"), "w", newline="") as f:
+        with atomic_open(os.path.join(out, "contact_pressure.csv"), newline="") as f:
             w = csv.DictWriter(f, fieldnames=list(czones[0]))
             w.writeheader()
             w.writerows(czones)
@@ -214,11 +214,11 @@ def analyse(run, out, n_zones=7):
     summary["lost"] = n0 - n1
     for name, rows in (("zones", zrows), ("regions", rrows), ("collisions", crows)):
         if rows:
-            with open(os.path.join(out, f"{name}.csv"), "w", newline="") as f:
+            with atomic_open(os.path.join(out, f"{name}.csv"), newline="") as f:
                 w = csv.DictWriter(f, fieldnames=list(rows[0]))
                 w.writeheader()
                 w.writerows(rows)
-    json.dump(summary, open(os.path.join(out, "summary.json"), "w"), indent=1)
+    write_json_atomic(os.path.join(out, "summary.json"), summary, indent=1)
     plots(zrows, rrows, crows, out, n_zones, p)
     return summary
 
@@ -420,4 +420,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))

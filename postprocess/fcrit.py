@@ -13,7 +13,6 @@ Usage: fcrit.py --out DIR [freqs=1.5,2,2.5,3,3.5 rounds=2 jobs=2 skip_cycles=1] 
 """
 import argparse
 import csv
-import json
 import os
 import sys
 import time
@@ -21,6 +20,7 @@ import time
 from drycoat import concurrent_runs
 from drycoat import sector
 from drycoat.params import Param, ParamError, ParamSet
+from drycoat.fileio import atomic_open, run_stage, write_json_atomic
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 
@@ -136,7 +136,7 @@ def main(argv=None):
         return 3
     wall = time.time() - t0
     fs = sorted(points)
-    with open(os.path.join(a.out, "fcrit_sweep.csv"), "w", newline="") as fh:
+    with atomic_open(os.path.join(a.out, "fcrit_sweep.csv"), newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["f_Hz", "asymmetry_deg", "asymmetry_sem_deg", "swing_deg", "mean_e_trans", "wall_s",
                     "particle_steps_per_s", "pendulum_length_m", "f_rigid_bed_hz"])
@@ -172,7 +172,7 @@ def main(argv=None):
               f"below {points[lo]['f_rigid_bed_lower_bound_hz']:.3f} Hz); "
               f"most stagnant heap (smallest swing, {min(swing):.3g} deg) at {f_still:.3f} Hz; "
               f"{len(fs)} runs in {wall:.0f} s ({result['runs_wall_s_sum']:.0f} core-s of LIGGGHTS)")
-    json.dump(result, open(os.path.join(a.out, "fcrit.json"), "w"), indent=1)
+    write_json_atomic(os.path.join(a.out, "fcrit.json"), result, indent=1)
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -195,4 +195,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))

@@ -17,12 +17,12 @@ Usage: grid_convergence.py --out DIR CASE_COARSE CASE_MEDIUM CASE_FINE
 """
 import argparse
 import csv
-import json
 import math
 import os
 import sys
 
 import pitot  # noqa: E402
+from drycoat.fileio import atomic_open, read_json, run_stage
 
 
 def apparent_order(h, phi, max_iter=200):
@@ -60,11 +60,11 @@ def main(argv=None):
     os.makedirs(a.out, exist_ok=True)
     info = []
     for c in a.cases:
-        conv = json.load(open(os.path.join(c, "convergence.json")))
+        conv = read_json(os.path.join(c, "convergence.json"))
         geo_vol = None
         mesh_json = os.path.join(os.path.dirname(c), "mesh-" + os.path.basename(c).split("-")[-1], "geometry.json")
         if os.path.exists(mesh_json):
-            geo_vol = json.load(open(mesh_json))["volumes_m3"]["fluid"]
+            geo_vol = read_json(mesh_json)["volumes_m3"]["fluid"]
         res = pitot.evaluate(c)
         vals = {f"{r['quantity']} ({r['location']})": r["computed"] for r in res["rows"]}
         info.append({"case": c, "cells": conv["cells"], "wall_s": conv["solver_wall_s"], "vol": geo_vol,
@@ -82,7 +82,7 @@ def main(argv=None):
         rows.append((q, phi, g))
         print(f"{q:56s} {phi[2]:8.2f} {phi[1]:8.2f} {phi[0]:8.2f} {g['p']:6.2f} {g['phi_ext']:8.2f} "
               f"{100 * g['gci_fine']:8.2f}%" + ("  (oscillatory)" if g["oscillatory"] else ""))
-    with open(os.path.join(a.out, "gci.csv"), "w", newline="") as f:
+    with atomic_open(os.path.join(a.out, "gci.csv"), newline="") as f:
         w = csv.writer(f)
         w.writerow(["quantity", "coarse", "medium", "fine", "r21", "r32", "p", "phi_ext", "gci_fine_pct",
                     "oscillatory"])
@@ -94,7 +94,7 @@ def main(argv=None):
     credible = [(q, g) for q, _, g in rows if not g["oscillatory"] and 0.5 <= g["p"] <= 4 and g["phi_ext"]]
     print(f"\nRichardson-credible quantities: {', '.join(q for q, _ in credible) or 'none'}")
     print(f"{'mesh':8s} {'cells':>8} {'iterations':>10} {'wall_s':>8} {'status':>14}  mean |error| vs Richardson")
-    with open(os.path.join(a.out, "error_vs_walltime.csv"), "w", newline="") as f:
+    with atomic_open(os.path.join(a.out, "error_vs_walltime.csv"), newline="") as f:
         w = csv.writer(f)
         w.writerow(["mesh", "cells", "h_m", "iterations", "solver_wall_s", "status", "mean_rel_error_credible"])
         pts = []
@@ -120,4 +120,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))

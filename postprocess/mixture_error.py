@@ -14,11 +14,11 @@ Writes DIR/error.md, DIR/error.csv, DIR/error.json.
 """
 import argparse
 import csv
-import json
 import os
 import sys
 
 import mixture_study  # noqa: E402
+from drycoat.fileio import atomic_open, run_stage, write_json_atomic, write_text_atomic
 
 FIGURES = (("speed_blade", "blade-region |U| (m/s)"), ("speed_centre", "chamber-centre |U| (m/s)"),
            ("speed_pipe", "pipe |U| (m/s)"), ("p_range", "pressure range (Pa)"),
@@ -56,7 +56,7 @@ def main(argv=None):
                      "err_coarse": changes["coarse"][k] - changes["ref"][k], "err_half_co": half - changes["ref"][k],
                      "absolute": True})
     os.makedirs(a.out, exist_ok=True)
-    with open(os.path.join(a.out, "error.csv"), "w", newline="") as f:
+    with atomic_open(os.path.join(a.out, "error.csv"), newline="") as f:
         w = csv.writer(f)
         w.writerow(["figure", "reference", "coarse", "half_co", "err_coarse", "err_half_co"])
         for r in rows:
@@ -81,11 +81,11 @@ def main(argv=None):
             lines.append(f"| {r['figure']} | {r['reference']:.4g} | {r['coarse']:.4g} | {100 * r['err_coarse']:+.1f} % "
                          f"| {r['half_co']:.4g} | {100 * r['err_half_co']:+.1f} % |")
     lines.append("")
-    open(os.path.join(a.out, "error.md"), "w").write("\n".join(lines) + "\n")
-    json.dump({"rows": rows, "runs": runs}, open(os.path.join(a.out, "error.json"), "w"), indent=1)
+    write_text_atomic(os.path.join(a.out, "error.md"), "\n".join(lines) + "\n")
+    write_json_atomic(os.path.join(a.out, "error.json"), {"rows": rows, "runs": runs}, indent=1)
     print("\n".join(lines))
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))

@@ -20,13 +20,13 @@ Writes DIR/mixture_scale.json, DIR/mixture_scale.md, DIR/mixture_scale.png.
 Exits 4 when a case is flagged (not statistically steady), 3 when one failed.
 """
 import argparse
-import json
 import math
 import os
 import sys
 
 import mixture_study  # noqa: E402
 from scale_study import CUTS, departure  # noqa: E402
+from drycoat.fileio import run_stage, write_json_atomic, write_text_atomic
 
 QUANTITIES = ("speed", "pressure", "intensity", "alpha")
 LABELS = {"speed": "|UMean| / U_tip", "pressure": "pMean / (ρ_m U_tip²)", "intensity": "√(2 kMean/3) / U_tip",
@@ -109,9 +109,9 @@ def main(argv=None):
                          + ", ".join(f"{x:.3f}" for x in speeds) + f" | {dep} |")
         lines.append("")
     os.makedirs(a.out, exist_ok=True)
-    open(os.path.join(a.out, "mixture_scale.md"), "w").write("\n".join(lines) + "\n")
-    json.dump({"rows": rows, "profiles": {c["case"]: c["profiles"] for c in cases}},
-              open(os.path.join(a.out, "mixture_scale.json"), "w"), indent=1)
+    write_text_atomic(os.path.join(a.out, "mixture_scale.md"), "\n".join(lines) + "\n")
+    write_json_atomic(os.path.join(a.out, "mixture_scale.json"),
+                      {"rows": rows, "profiles": {c["case"]: c["profiles"] for c in cases}}, indent=1)
     plot(groups, os.path.join(a.out, "mixture_scale.png"))
     print("\n".join(lines))
     flagged = [c for c in cases if c["res"]["status"] != "steady"]
@@ -150,4 +150,4 @@ def plot(groups, path):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))

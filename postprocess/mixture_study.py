@@ -26,13 +26,13 @@ DIR/probes.png. Exits 4 when a case is flagged (not statistically steady), 3 whe
 import argparse
 import csv
 import glob
-import json
 import math
 import os
 import sys
 
 import pitot  # noqa: E402  (latest_line_dir, mag)
 from scale_study import read_csv_columns  # noqa: E402
+from drycoat.fileio import atomic_open, read_json, run_stage, write_json_atomic, write_text_atomic
 
 CUTS = ("radial_mid_depth", "radial_front")
 THESIS = ("thesis (section 5.3): velocity contours almost unchanged between 3 % and 10 %; multiphase velocities "
@@ -41,8 +41,8 @@ THESIS = ("thesis (section 5.3): velocity contours almost unchanged between 3 % 
 
 
 def load(case):
-    rec = json.load(open(os.path.join(case, "drycoat-case.json")))
-    res = json.load(open(os.path.join(case, "mixture.json")))
+    rec = read_json(os.path.join(case, "drycoat-case.json"))
+    res = read_json(os.path.join(case, "mixture.json"))
     return {"case": case, "rec": rec, "res": res, "alpha": rec["mixture"]["alpha"]}
 
 
@@ -196,7 +196,7 @@ def write_table(rows, out):
         r["d_blade"] = change(r["speed_blade"], ref["speed_blade"])
         r["d_centre"] = change(r["speed_centre"], ref["speed_centre"])
         r["d_pipe"] = change(r["speed_pipe"], ref["speed_pipe"])
-    with open(os.path.join(out, "mixture_table.csv"), "w", newline="") as f:
+    with atomic_open(os.path.join(out, "mixture_table.csv"), newline="") as f:
         w = csv.writer(f)
         w.writerow(cols)
         for r in rows:
@@ -231,7 +231,7 @@ def write_table(rows, out):
                      f"| {r['mass_drift_rel']:.2e} | {r['steady_drift']:.3g} | {r['courant_max']:.2f} | {r['steps']} "
                      f"| {r['solver_wall_s']:.0f} |")
     lines += ["", THESIS + ".", ""]
-    open(os.path.join(out, "mixture.md"), "w").write("\n".join(lines) + "\n")
+    write_text_atomic(os.path.join(out, "mixture.md"), "\n".join(lines) + "\n")
     return lines
 
 
@@ -296,8 +296,8 @@ def main(argv=None):
     lines = write_table(rows, a.out)
     profs = [profiles(c) for c in cases]
     plot(cases, profs, a.out)
-    json.dump({"rows": rows, "profiles": profs, "thesis": THESIS}, open(os.path.join(a.out, "mixture.json"), "w"),
-              indent=1)
+    write_json_atomic(os.path.join(a.out, "mixture.json"), {"rows": rows, "profiles": profs, "thesis": THESIS},
+                      indent=1)
     print("\n".join(lines))
     flagged = [c for c in cases if c["res"]["status"] != "steady"]
     for c in flagged:
@@ -306,4 +306,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))

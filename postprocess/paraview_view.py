@@ -20,6 +20,7 @@ import json
 import os
 import sys
 
+from drycoat.fileio import atomic_open, run_stage
 
 STATE = r'''# drycoat ParaView view, written by postprocess/paraview_view.py -- open with
 #   paraview --script=THIS_FILE   (or render: postprocess/render_view.py THIS_FILE out.png, which also
@@ -189,7 +190,7 @@ def write_view(out, case=None, walls=(), particles=None, normal=(0.0, 0.0, 1.0),
            "particles": rel(particles) if particles else None, "normal": list(normal),
            "view_up": list(view_up), "slice_origin": list(slice_origin), "title": title, "point_size": point_size}
     path = os.path.join(out, "view.py")
-    with open(path, "w") as f:
+    with atomic_open(path) as f:
         f.write(STATE.replace("@CFG@", json.dumps(cfg, indent=1)))
     return path
 
@@ -250,4 +251,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))

@@ -29,7 +29,6 @@ particle series for ParaView, with the run's pipe_walls.stl).
 """
 import argparse
 import csv
-import json
 import os
 import sys
 
@@ -37,6 +36,7 @@ import numpy as np
 
 from drycoat.liggghts_dump import DumpError, read_dump
 from drycoat.particle_series import ParticleSeries
+from drycoat.fileio import atomic_open, read_json, read_text, run_stage, write_json_atomic, write_text_atomic
 from chamber_zones import contact_event_totals  # noqa: E402
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -83,13 +83,13 @@ def contact_forces(run):
 
 
 def analyse(run, skip=None, series=None):
-    rec = json.load(open(os.path.join(run, "pipe_dem.json")))
-    field = json.load(open(os.path.join(rec["field"], "pipe.json")))
+    rec = read_json(os.path.join(run, "pipe_dem.json"))
+    field = read_json(os.path.join(rec["field"], "pipe.json"))
     p = rec["params"]
     straight = p["pipe"] == "straight"
     path, L = field["path"], rec["length_m"]
     T = rec["nsteps"] * rec["dt"]
-    log = open(os.path.join(run, "log.liggghts.run"), errors="replace").read()
+    log = read_text(os.path.join(run, "log.liggghts.run"), errors="replace")
     res = {"pipe": p["pipe"], "particles": p["particles"], "n": p["n"], "t_end_s": T, "length_m": L,
            "bulk_air_speed_m_per_s": rec["bulk_air_speed_m_per_s"],
            "air_transit_s": L / rec["bulk_air_speed_m_per_s"], "particle_steps_per_s": rec["particle_steps_per_s"]}
@@ -206,7 +206,7 @@ def write(results, alongs, out):
             "mean_normal_force_pw_N", "mean_tangential_force_pw_N", "mean_normal_force_pp_N",
             "mean_tangential_force_pp_N", "mean_normal_force_N", "mean_tangential_force_N", "max_overlap_pw_m",
             "mean_particle_axial_speed_m_per_s", "particle_steps_per_s", "lost", "outside_pipe_in_dumps"]
-    with open(os.path.join(out, "pipes.csv"), "w", newline="") as f:
+    with atomic_open(os.path.join(out, "pipes.csv"), newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys, extrasaction="ignore")
         w.writeheader()
         w.writerows(results)
@@ -220,10 +220,9 @@ def write(results, alongs, out):
         lines.append(f"| {k} | " + " | ".join(fmt(r.get(k)) for r in results) + " |")
     lines += ["", "## Against the thesis", "", "| | statement | drycoat | holds |", "|---|---|---|---|"]
     lines += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in judge(results)]
-    open(os.path.join(out, "pipes.md"), "w").write("\n".join(lines) + "\n")
-    json.dump({"runs": results, "along": alongs, "thesis": judge(results)},
-              open(os.path.join(out, "summary.json"), "w"),
-              indent=1)
+    write_text_atomic(os.path.join(out, "pipes.md"), "\n".join(lines) + "\n")
+    write_json_atomic(os.path.join(out, "summary.json"), {"runs": results, "along": alongs, "thesis": judge(results)},
+                      indent=1)
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -260,7 +259,7 @@ def main(argv=None):
     results, alongs = [], []
     try:
         for run in a.runs:
-            rec = json.load(open(os.path.join(run, "pipe_dem.json")))
+            rec = read_json(os.path.join(run, "pipe_dem.json"))
             os.makedirs(a.out, exist_ok=True)
             r, al = analyse(run, a.skip, os.path.join(a.out, f"particles_{rec['params']['pipe']}"))
             overall_forces(r)
@@ -288,4 +287,4 @@ def fmt_num(v):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))

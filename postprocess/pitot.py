@@ -36,6 +36,7 @@ import json
 import math
 import os
 import sys
+from drycoat.fileio import atomic_open, read_json, run_stage
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REFERENCE = os.path.join(HERE, "reference", "air_reference.csv")
@@ -160,8 +161,8 @@ def mag(v):
 def evaluate(case, ref=None):
     """Computed quantities of one case with reference bands and verdicts."""
     ref = ref or read_reference()
-    conv = json.load(open(os.path.join(case, "convergence.json")))
-    rec = json.load(open(os.path.join(case, "drycoat-case.json")))
+    conv = read_json(os.path.join(case, "convergence.json"))
+    rec = read_json(os.path.join(case, "drycoat-case.json"))
     rpm, tip = conv["rpm"], rec["tip_speed_m_per_s"]
     names = conv["probe_names"]
     U = dict(zip(names, read_probe_vectors(case)))
@@ -373,7 +374,7 @@ def main(argv=None):
     os.makedirs(a.out, exist_ok=True)
     results = [evaluate(c) for c in a.cases]
     ok = True
-    with open(os.path.join(a.out, "pitot.csv"), "w", newline="") as f:
+    with atomic_open(os.path.join(a.out, "pitot.csv"), newline="") as f:
         w = csv.writer(f)
         w.writerow(["case", "rpm", "quantity", "location", "computed_m_per_s", "ref_low", "ref_high", "pass"])
         for res in results:
@@ -398,7 +399,7 @@ def main(argv=None):
     n_all = sum(len(res["rows"]) for res in results)
     summary = {"cases": [{k: v for k, v in res.items() if k != "case"} | {"case": os.path.basename(res["case"])}
                          for res in results], "bands_met": n_pass, "bands": n_all}
-    with open(os.path.join(a.out, "pitot.json"), "w") as f:
+    with atomic_open(os.path.join(a.out, "pitot.json")) as f:
         json.dump(summary, f, indent=1)
     print("pitot: " + "; ".join(f"{res['rpm']:g} rpm: " + ", ".join(
         f"{short_name(r)} {r['computed']:.1f} {'pass' if r['pass'] else 'FAIL'}" for r in res["rows"])
@@ -416,7 +417,7 @@ def scaling(results, out):
     rpms = [r["rpm"] for r in results]
     q = [(row["quantity"], row["location"]) for row in results[0]["rows"]]
     lines = []
-    with open(os.path.join(out, "rpm_scaling.csv"), "w", newline="") as f:
+    with atomic_open(os.path.join(out, "rpm_scaling.csv"), newline="") as f:
         w = csv.writer(f)
         w.writerow(["quantity", "location"] + [f"{x:g}" for x in rpms] + ["slope_m_per_s_per_krpm", "R2"])
         for i, key in enumerate(q):
@@ -442,4 +443,4 @@ def scaling(results, out):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))

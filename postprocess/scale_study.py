@@ -31,6 +31,8 @@ import math
 import os
 import sys
 
+from drycoat.fileio import atomic_open, read_json, run_stage
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 import pitot  # noqa: E402
 
@@ -50,7 +52,7 @@ def normalised_profiles(case, tip_speed):
     """{cut: {"s": s/L, "speed", "pressure", "intensity"}} from the latest samples. The
     sets function object leaves out points outside the mesh (inside a blade), so s/L is
     taken from the sample's own distance over the cut's full length."""
-    rec = json.load(open(os.path.join(case, "drycoat-case.json")))
+    rec = read_json(os.path.join(case, "drycoat-case.json"))
     d = pitot.latest_line_dir(case)
     if d is None:
         raise SystemExit(f"scale_study: {case} has no radial line samples (postProcessing/radialLines)")
@@ -103,8 +105,8 @@ def departure(ref, other):
 
 def case_record(case):
     """What the case's own records say (no field read): scale, rpm, tip speed, Re, y+."""
-    conv = json.load(open(os.path.join(case, "convergence.json")))
-    rec = json.load(open(os.path.join(case, "drycoat-case.json")))
+    conv = read_json(os.path.join(case, "convergence.json"))
+    rec = read_json(os.path.join(case, "drycoat-case.json"))
     u_tip = rec["tip_speed_m_per_s"]
     r_tip = rec["regions"]["tip_radius"]
     return {"case": case, "scale": rec["geometry"]["scale"], "rpm": rec["air"]["rpm"], "tip_speed": u_tip,
@@ -176,7 +178,7 @@ def main(argv=None):
     ref = check_cases(cases)
     for c in cases:
         add_fields(c)
-    with open(os.path.join(a.out, "scale_study.csv"), "w", newline="") as f:
+    with atomic_open(os.path.join(a.out, "scale_study.csv"), newline="") as f:
         w = csv.writer(f)
         w.writerow(["scale", "rpm", "cut", "s_over_L", "speed_over_Utip", "p_over_Utip2", "intensity"])
         for c in cases:
@@ -198,7 +200,7 @@ def main(argv=None):
             r = ref["pitot"][k]
             deps.append({"scale": c["scale"], "case": label(c, ref), "cut": "pitot", "quantity": k, "max_diff": v - r,
                          "rms_diff": abs(v - r), "relative": (v - r) / r if r else float("nan")})
-    with open(os.path.join(a.out, "scale_departures.csv"), "w", newline="") as f:
+    with atomic_open(os.path.join(a.out, "scale_departures.csv"), newline="") as f:
         w = csv.writer(f)
         w.writerow(["scale", "case", "cut", "quantity", "largest_diff_vs_1x", "rms_diff_vs_1x", "relative"])
         for d in deps:
@@ -220,7 +222,7 @@ def main(argv=None):
         print(f"  {d['case']:>11s} {d['cut']:17s} {d['quantity']:44s} {d['max_diff']:+.4f} / {d['rms_diff']:.4f}{rel}")
     deps_json = [{k: finite_or_none(v) if isinstance(v, float) else v for k, v in d.items()} for d in deps]
     summary = {"cases": [{k: v for k, v in c.items() if k != "profiles"} for c in cases], "departures": deps_json}
-    with open(os.path.join(a.out, "scale_study.json"), "w") as f:
+    with atomic_open(os.path.join(a.out, "scale_study.json")) as f:
         json.dump(summary, f, indent=1)
     plot(cases, ref, os.path.join(a.out, "scale_profiles.png"))
     bad = [c for c in cases if c["status"] != "converged"]
@@ -231,4 +233,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))

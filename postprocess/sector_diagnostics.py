@@ -42,7 +42,6 @@ Usage: sector_diagnostics.py RUN_DIR [--out DIR] [--skip-cycles 2]
 """
 import argparse
 import csv
-import json
 import math
 import os
 import sys
@@ -53,6 +52,7 @@ from drycoat.constants import GRAVITY
 
 from drycoat.liggghts_dump import DumpError, read_dump  # noqa: F401  (also used by the tests)
 from drycoat.particle_series import ParticleSeries
+from drycoat.fileio import atomic_open, read_json, run_stage, write_json_atomic
 
 ALPHA = 5.0
 
@@ -213,7 +213,7 @@ def fit_decay(cycles, s):
 
 
 def analyse(run, out=None, skip_cycles=2, plots=True):
-    rec = json.load(open(os.path.join(run, "sector.json")))
+    rec = read_json(os.path.join(run, "sector.json"))
     p, bed = rec["params"], rec["bed"]
     f, th0, dt = p["f"], bed["theta0_deg"], rec["dt"]
     R1, R2, psi = bed["R1"], bed["R2"], math.radians(bed["psi_deg"])
@@ -252,7 +252,7 @@ def analyse(run, out=None, skip_cycles=2, plots=True):
             mean, std, nc = mixing_cells(rr, ph, fr["type"] == 2, R1, R2, psi, d0)
             row.update(conc_mean=mean, conc_std=std, cells=nc)
         rows.append(row)
-    with open(os.path.join(out, "timeseries.csv"), "w", newline="") as fh:
+    with atomic_open(os.path.join(out, "timeseries.csv"), newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
@@ -274,7 +274,7 @@ def analyse(run, out=None, skip_cycles=2, plots=True):
                     "e_rot": float(np.mean([r["e_rot"] for r in sel])),
                     "e_trans_rel": float(np.mean([r["e_trans_rel"] for r in sel])),
                     "gyration_radius": float(np.mean([r["gyration_radius"] for r in sel]))})
-    with open(os.path.join(out, "cycles.csv"), "w", newline="") as fh:
+    with atomic_open(os.path.join(out, "cycles.csv"), newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=list(per[0]) if per else ["cycle"])
         w.writeheader()
         w.writerows(per)
@@ -318,7 +318,7 @@ def analyse(run, out=None, skip_cycles=2, plots=True):
             if key != "excess":
                 summary.update({f"conc_{key}_start": s[0], f"conc_{key}_end": s[-1]})
         summary["c_inf"] = c_inf
-    json.dump(summary, open(os.path.join(out, "summary.json"), "w"), indent=1)
+    write_json_atomic(os.path.join(out, "summary.json"), summary, indent=1)
     if escaped_max:
         raise SectorRunError(f"{run}: up to {escaped_max} particles outside the container's walls "
                              "(tunnelled: lower the time step, steps_per_contact up)")
@@ -455,4 +455,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))

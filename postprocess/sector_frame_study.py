@@ -10,13 +10,13 @@ Usage: sector_frame_study.py --out DIR [freqs=1.5,2.6,3.5 seeds=3 jobs=2] [secto
 """
 import argparse
 import csv
-import json
 import math
 import os
 import sys
 
 import fcrit  # noqa: E402
 from drycoat.params import Param, ParamError, ParamSet
+from drycoat.fileio import atomic_open, run_stage, write_json_atomic
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 sector = fcrit.sector
@@ -92,13 +92,12 @@ def main(argv=None):
             for fr in ("lab", "container")}
     print(f"throughput (mean over the runs, one core each, {o['jobs']} at once): lab {rate['lab'] / 1e6:.2f} M, "
           f"container {rate['container'] / 1e6:.2f} M particle-steps/s, ratio {rate['container'] / rate['lab']:.2f}")
-    with open(os.path.join(a.out, "frame_study.csv"), "w", newline="") as fh:
+    with atomic_open(os.path.join(a.out, "frame_study.csv"), newline="") as fh:
         w = csv.DictWriter(fh, fieldnames=list(rows[0]))
         w.writeheader()
         w.writerows(rows)
-    json.dump({"rows": rows, "throughput": rate, "all_agree": ok_all},
-              open(os.path.join(a.out, "frame_study.json"), "w"),
-              indent=1)
+    write_json_atomic(os.path.join(a.out, "frame_study.json"),
+                      {"rows": rows, "throughput": rate, "all_agree": ok_all}, indent=1)
     differ = [f"{r['quantity']} at {r['f_Hz']:g} Hz" for r in rows if not r["agree"]]
     print(f"frame-study: the frames agree on {len(rows) - len(differ)} of {len(rows)} quantities within twice the "
           f"standard error of {o['seeds']} seeds" + (f"; they DIFFER on {', '.join(differ)}" if differ else ""))
@@ -106,4 +105,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))

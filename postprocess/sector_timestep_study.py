@@ -8,12 +8,12 @@ Usage: sector_timestep_study.py --out DIR [--spc 10,20,50] [--stiff] [sector key
 """
 import argparse
 import csv
-import json
 import os
 import sys
 
 import fcrit  # noqa: E402
 from drycoat.params import Param, ParamError, ParamSet
+from drycoat.fileio import atomic_open, read_json, run_stage
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 PARAMS = ParamSet("dt-study", [
@@ -56,7 +56,7 @@ def main(argv=None):
         except sector_diagnostics.SectorRunError as e:
             rows.append({"case": name, "status": f"FAILED: {e}"})
             continue
-        rec = json.load(open(os.path.join(out, "sector.json")))
+        rec = read_json(os.path.join(out, "sector.json"))
         rows.append({"case": name, "status": "ok", "dt_s": rec["dt"], "wall_s": rec["wall_s"],
                      "asymmetry_deg": s["asymmetry_deg"], "mean_e_trans": s["mean_e_trans"],
                      "conc_std_end": s.get("conc_std_end"), "particle_steps_per_s": rec["particle_steps_per_s"]})
@@ -89,7 +89,7 @@ def main(argv=None):
         mix = f"  mixing curve rms diff {r['mixing_curve_rms_diff']:.4f}" if "mixing_curve_rms_diff" in r else ""
         print(f"{r['case']:10s} {r['dt_s']:10.3g} {r['wall_s']:9.0f} {r['asymmetry_deg']:9.3f} {dA:8.3f} "
               f"{r['mean_e_trans']:10.4g} {dE:7.3f}  ok{mix}")
-    with open(os.path.join(a.out, "timestep_study.csv"), "w", newline="") as fh:
+    with atomic_open(os.path.join(a.out, "timestep_study.csv"), newline="") as fh:
         keys = sorted({k for r in rows for k in r})
         w = csv.DictWriter(fh, fieldnames=keys)
         w.writeheader()
@@ -98,4 +98,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run_stage(main))
