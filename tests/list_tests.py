@@ -27,7 +27,8 @@ def constant(body, name):
 
 
 def cases(path):
-    tree = ast.parse(open(path).read(), path)
+    with open(path) as f:
+        tree = ast.parse(f.read(), path)
     module = os.path.basename(path)[:-3]
     tier, serial = constant(tree.body, "TIER"), bool(constant(tree.body, "SERIAL"))
     if tier not in TIERS:

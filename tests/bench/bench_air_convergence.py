@@ -22,7 +22,6 @@ Writes DIR/<level>/mesh, DIR/<level>/<rpm>-<variant> (the cases) and DIR/converg
 an existing case with the same parameters is continued/reused by airflow.py.
 """
 import argparse
-import json
 import os
 import subprocess
 import sys
@@ -32,6 +31,7 @@ PY = "/usr/bin/python3"
 sys.path.insert(0, os.path.join(ROOT, "coupling", "python"))
 # the stage scripts it runs import the drycoat package
 import drycoat  # noqa: E402
+from drycoat.fileio import read_json, write_json_atomic  # noqa: E402
 os.environ["PYTHONPATH"] = drycoat.pythonpath()
 VARIANTS = {"before": ["algorithm=simple", "probe_stop=0"], "after": ["algorithm=simple", "probe_stop=0.005"],
             "simplec": ["algorithm=simplec", "probe_stop=0"]}
@@ -46,7 +46,7 @@ def replay(cases, tol=0.005):
           "fastest / over its own |")
     print("|---|---|---|---|---|---|")
     for case in cases:
-        v = json.load(open(os.path.join(case, "convergence.json")))
+        v = read_json(os.path.join(case, "convergence.json"))
         res, _ = caserunner.parse_residuals(caserunner.read_logs(case, "simpleFoam"))
         _, U = caserunner.read_probes(case)
         S = [[math.sqrt(sum(c * c for c in u)) for u in row] for row in U]
@@ -101,7 +101,7 @@ def main(argv=None):
                 r = subprocess.run([PY, os.path.join(ROOT, "openfoam-cases/airflow.py"), "--mesh", mesh, "--case", case,
                                     "--keep-not-converged", f"rpm={rpm}", f"nprocs={opt['nprocs']}"] + VARIANTS[var],
                                    capture_output=True, text=True)
-                v = json.load(open(os.path.join(case, "convergence.json")))
+                v = read_json(os.path.join(case, "convergence.json"))
                 res[var] = v
                 print(f"{level} {rpm} rpm {var}: {v['status']}, {v['iterations']} iterations, "
                       f"{v['solver_wall_s']:.0f} s (exit {r.returncode})", flush=True)
@@ -121,7 +121,7 @@ def main(argv=None):
                              "probe_rel_diff_max": rel, "probe_diff_over_fastest": rel_fast,
                              "probes": {"base": sb, "new": sv}})
     os.makedirs(a.out, exist_ok=True)
-    json.dump(rows, open(os.path.join(a.out, "convergence_cost.json"), "w"), indent=1)
+    write_json_atomic(os.path.join(a.out, "convergence_cost.json"), rows, indent=1)
     print("\n| level (cells) | rpm | iterations before / after (ratio) | solver s before / after (ratio) | verdicts | "
           "probe speeds: largest relative difference / over the fastest |")
     print("|---|---|---|---|---|---|")

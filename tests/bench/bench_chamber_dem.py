@@ -8,7 +8,6 @@ breakdown). Goals (issue 21): walls=analytic >= 30 M particle-steps/s per core f
 light particles at 5000 rpm; the earlier goal of the mesh rotor frame was 5 M/s.
 
 Usage: bench_chamber_dem.py [n=1000 particles=light t_end=0.0005 ...]"""
-import json
 import os
 import re
 import subprocess
@@ -19,6 +18,7 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 # the stage scripts it runs import the drycoat package
 sys.path.insert(0, os.path.join(ROOT, "coupling", "python"))
 import drycoat  # noqa: E402
+from drycoat.fileio import read_json, read_text  # noqa: E402
 os.environ["PYTHONPATH"] = drycoat.pythonpath()
 
 
@@ -26,8 +26,8 @@ def run(args):
     with tempfile.TemporaryDirectory() as d:
         subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "dem/reduced_chamber.py"), "--out", d] + args,
                        check=True, stdout=subprocess.DEVNULL)
-        rec = json.load(open(os.path.join(d, "chamber.json")))
-        log = open(os.path.join(d, "log.liggghts.run")).read()
+        rec = read_json(os.path.join(d, "chamber.json"))
+        log = read_text(os.path.join(d, "log.liggghts.run"))
     parts = dict(re.findall(r"^(Pair|Neigh|Comm|Outpt|Other)\s+time \(%\) = \S+ \((\S+)\)", log, re.M))
     return rec, parts
 

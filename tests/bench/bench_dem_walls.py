@@ -13,7 +13,6 @@ of each is used (the least disturbed on a shared machine).
 
 Usage: bench_dem_walls.py CASE_DIR MESH_DIR [n=1000] [steps=4000] [repeat=2] [key=value ...]
 (key=value: chamber-air DEM parameters, e.g. d_p=1e-3 kn=2e5 start=chamber)"""
-import json
 import os
 import re
 import sys
@@ -21,6 +20,7 @@ import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
 from common import liggghts  # noqa: E402,F401  (sets the module path to dem/, meshes/, postprocess/)
+from drycoat.fileio import read_json  # noqa: E402
 
 
 def split(text, what):
@@ -32,12 +32,12 @@ def split(text, what):
 def run(case, mesh, walls, n, steps, extra):
     from drycoat import airflow
     import chamber
-    geo = json.load(open(os.path.join(mesh, "geometry.json")))
+    geo = read_json(os.path.join(mesh, "geometry.json"))
     p = chamber.parse_params([f"n={n}", f"walls={walls}"] + extra)
     with tempfile.TemporaryDirectory() as tmp:
         path = chamber.prepare(tmp, p, geo, airflow.case_air(case), mesh, case, steps, steps)
         r = liggghts(path, {}, cwd=tmp)
-        tri = json.load(open(os.path.join(tmp, "dem_walls.json")))["triangles"] if walls == "dem" else \
+        tri = read_json(os.path.join(tmp, "dem_walls.json"))["triangles"] if walls == "dem" else \
             geo.get("stl_triangles")
     loop = [float(x) for x in re.findall(r"Loop time of ([0-9.eE+-]+)", r.stdout)][-1]
     return loop, {k: split(r.stdout, k) for k in ("Pair", "Neigh", "Other")}, tri

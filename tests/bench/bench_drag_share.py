@@ -23,15 +23,15 @@ import tempfile
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "python"))
 from common import liggghts  # noqa: E402
+from drycoat.fileio import read_json  # noqa: E402
 
 
 def run(case, mesh, n, steps, drag, rho_g=None):
     """The chamber scene's input at dt = 2e-6 s (above the scene's time-step guard, which
     protects studies, not this cost measurement), n particles of 75 um from the hub zone."""
-    import json
     from drycoat import airflow
     import chamber
-    geo = json.load(open(os.path.join(mesh, "geometry.json")))
+    geo = read_json(os.path.join(mesh, "geometry.json"))
     p = chamber.parse_params([f"n={n}", "dt=9e-8", f"drag={drag}"])
     with tempfile.TemporaryDirectory() as tmp:
         path = chamber.prepare(tmp, p, geo, airflow.case_air(case), mesh, case, steps, steps, rho_g)

@@ -6,7 +6,6 @@ run one after the other in this invocation; prints each and the ratio container 
 Goal (oscillating): >= 10 M particle-steps/s per core.
 
 Usage: bench_sector.py [cycles=1] [settle=0.05] [bed=unary ...]"""
-import json
 import os
 import subprocess
 import sys
@@ -16,6 +15,7 @@ ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
 # the stage scripts it runs import the drycoat package
 sys.path.insert(0, os.path.join(ROOT, "coupling", "python"))
 import drycoat  # noqa: E402
+from drycoat.fileio import read_json  # noqa: E402
 os.environ["PYTHONPATH"] = drycoat.pythonpath()
 
 
@@ -23,7 +23,7 @@ def run(frame, args):
     with tempfile.TemporaryDirectory() as d:
         subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "dem/sector.py"), "--out", d, "f=2.6",
                         "dumps_per_cycle=4", f"frame={frame}"] + args, check=True, stdout=subprocess.DEVNULL)
-        return json.load(open(os.path.join(d, "sector.json")))
+        return read_json(os.path.join(d, "sector.json"))
 
 
 def main():

@@ -4,7 +4,6 @@ back into the front-cover centre) and swirl with the rotor, the blade-region spe
 of the order of the tip speed, the walls' nodes must carry the walls' velocities, the
 DEM rotor must turn the way the MRF zone does, the drag fix must take the air's density
 and viscosity from the case, and the pitot report must be written."""
-import json
 import math
 import os
 import subprocess
@@ -12,6 +11,7 @@ import tempfile
 import unittest
 
 from common import ROOT
+from drycoat.fileio import read_json, read_text, write_text_atomic
 
 TIER = "integration"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
 SERIAL = True  # a CFD case on both cores
@@ -22,7 +22,7 @@ PY = "/usr/bin/python3"
 def read_last_frame(path):
     """Last frame of a LIGGGHTS custom dump (id x y z vx vy vz) -> {id: (x..vz)}."""
     frames, cur, mode = [], None, None
-    for line in open(path):
+    for line in read_text(path).splitlines():
         if line.startswith("ITEM: ATOMS"):
             cur = {}
             frames.append(cur)
@@ -46,7 +46,7 @@ class AirSmoke(unittest.TestCase):
         cls.rc = subprocess.run([PY, os.path.join(ROOT, "openfoam-cases/airflow.py"), "--mesh", mesh, "--case", case,
                                  "rpm=5000", "nprocs=2"], capture_output=True, text=True)
         cls.case = case
-        cls.conv = json.load(open(os.path.join(case, "convergence.json")))
+        cls.conv = read_json(os.path.join(case, "convergence.json"))
 
     def test_converged(self):
         self.assertEqual(self.rc.returncode, 0, self.rc.stdout[-2000:] + self.rc.stderr[-2000:])
@@ -71,7 +71,7 @@ class AirSmoke(unittest.TestCase):
         self.assertAlmostEqual(air["rpm"], 5000.0, places=6)
         names = self.conv["probe_names"]
         U = dict(zip(names, pitot.read_probe_vectors(self.case)))
-        probes = json.load(open(os.path.join(self.mesh, "geometry.json")))["regions"]["probes"]
+        probes = read_json(os.path.join(self.mesh, "geometry.json"))["regions"]["probes"]
         for n in names:
             if n.startswith("blade_region"):
                 x, y, _ = probes[n]
@@ -91,9 +91,9 @@ class AirSmoke(unittest.TestCase):
         for fn in ("transportProperties", "MRFProperties"):
             shutil.copy(os.path.join(self.case, "constant", fn), os.path.join(reverse, "constant", fn))
         mrf = os.path.join(reverse, "constant", "MRFProperties")
-        txt = open(mrf).read()
+        txt = read_text(mrf)
         w = airflow.read_foam_entry(mrf, "omega")
-        open(mrf, "w").write(txt.replace(f"omega       {w}", f"omega       -{w}"))
+        write_text_atomic(mrf, txt.replace(f"omega       {w}", f"omega       -{w}"))
         turned = {}
         for label, case in (("as solved", self.case), ("reversed", reverse)):
             saved, self.case = self.case, case
@@ -104,7 +104,7 @@ class AirSmoke(unittest.TestCase):
                 self.case = saved
             # the rotor's angle from its n-fold pattern (independent of the vertex order):
             # phase of sum over the blade-tip vertices of exp(i n phi), divided by n
-            n = json.load(open(os.path.join(self.mesh, "geometry.json")))["params"]["n_blades"]
+            n = read_json(os.path.join(self.mesh, "geometry.json"))["params"]["n_blades"]
 
             def phase(path):
                 q = meshio.read(path).points
@@ -153,11 +153,11 @@ class AirSmoke(unittest.TestCase):
         from drycoat import airflow
         import chamber
         out = tempfile.mkdtemp(dir=self.tmp)
-        geo = json.load(open(os.path.join(self.mesh, "geometry.json")))
+        geo = read_json(os.path.join(self.mesh, "geometry.json"))
         p = chamber.parse_params([f"n={n}", f"dt={dt}", f"drag={drag}", f"start={start}"])
         path = chamber.prepare(out, p, geo, airflow.case_air(self.case), self.mesh, self.case, nsteps, nsteps)
-        script = open(path).read()
-        open(path, "w").write(script.replace("run             ", extra + "run             "))
+        script = read_text(path)
+        write_text_atomic(path, script.replace("run             ", extra + "run             "))
         r = liggghts(path, {}, nprocs=nprocs, cwd=out)
         return read_last_frame(os.path.join(out, "dump.chamber")), r.stdout, out
 
@@ -221,7 +221,7 @@ class AirSmoke(unittest.TestCase):
         latest = max((d for d in os.listdir(case) if re.fullmatch(r"[0-9.]+", d) and d != "0"), key=float)
         caserunner.run_app(case, ["foamDictionary", "system/controlDict", "-entry", "writeFormat", "-set", "ascii"])
         caserunner.run_app(case, ["postProcess", "-func", "writeCellCentres", "-time", latest])
-        text = open(os.path.join(case, latest, "C")).read()
+        text = read_text(os.path.join(case, latest, "C"))
 
         def field(m):
             x, y, z = (float(v) for v in m.groups())
@@ -229,7 +229,7 @@ class AirSmoke(unittest.TestCase):
         num = r"([-+0-9.eE]+)"
         body = re.sub(r"\(" + num + r" " + num + r" " + num + r"\)", field, text)
         body = body.replace("object      C;", "object      U;").replace("[0 1 0 0 0 0 0]", "[0 1 -1 0 0 0 0]")
-        open(os.path.join(case, latest, "U"), "w").write(body)
+        write_text_atomic(os.path.join(case, latest, "U"), body)
         r = subprocess.run([os.path.join(BUILD, "tests", "sample_case_check"), case], capture_output=True, text=True)
         self.assertEqual(r.returncode, 0, r.stderr)
         err = {ln.split()[0]: (float(ln.split()[1]), float(ln.split()[2])) for ln in r.stdout.splitlines()}

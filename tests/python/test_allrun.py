@@ -13,6 +13,7 @@ import types
 import unittest
 
 from common import ROOT
+from drycoat.fileio import read_json, read_text, write_json_atomic, write_text_atomic
 
 TIER = "unit"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
 
@@ -145,11 +146,11 @@ class BadInput(unittest.TestCase):
     def test_typed_parameters_and_existing_folder_protected(self):
         with tempfile.TemporaryDirectory() as d:
             os.makedirs(os.path.join(d, "mine"))
-            open(os.path.join(d, "mine", "precious.txt"), "w").write("user data")
+            write_text_atomic(os.path.join(d, "mine", "precious.txt"), "user data")
             r = allrun("air", "name=mine", runs=d)
             self.assertEqual(r.returncode, 2)
             self.assertIn("exists", r.stderr)
-            self.assertEqual(open(os.path.join(d, "mine", "precious.txt")).read(), "user data")
+            self.assertEqual(read_text(os.path.join(d, "mine", "precious.txt")), "user data")
 
 
 class RunNames(unittest.TestCase):
@@ -192,11 +193,11 @@ class AirCache(unittest.TestCase):
             mesh_dir, cfd_dir = os.path.join(run, "mesh"), os.path.join(run, "cfd")
             os.makedirs(mesh_dir)
             os.makedirs(cfd_dir)
-            open(os.path.join(mesh_dir, "hybridizer.msh"), "w").write("mesh")
+            write_text_atomic(os.path.join(mesh_dir, "hybridizer.msh"), "mesh")
             mrec = m.write_record(run, m.Stage("mesh", "mesh", None, kind="mesh", identity={}),
                                   mesh_dir, ["m"], {}, 1.0)
             for status, found in (("converged", 1), ("not-converged", 0)):
-                json.dump({"status": status}, open(os.path.join(cfd_dir, "convergence.json"), "w"))
+                write_json_atomic(os.path.join(cfd_dir, "convergence.json"), {"status": status}, indent=None)
                 m.write_record(run, m.Stage("cfd", "cfd", None, deps=["mesh"], kind="cfd", identity={"rpm": 1}),
                                cfd_dir, ["c"], {"mesh": mrec["digest"]}, 1.0)
                 self.assertEqual(len(m.air_field_in(run)), found, status)
@@ -246,7 +247,7 @@ class Resume(unittest.TestCase):
             r = allrun(*TINY_SECTOR, "name=tiny", runs=d)
             self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
             run = os.path.join(d, "tiny")
-            rec = json.load(open(os.path.join(run, "params")))
+            rec = read_json(os.path.join(run, "params"))
             self.assertEqual(rec["params"]["cycles"], 1.0)
             self.assertIsInstance(rec["params"]["steps_per_contact"], int)
             # same run, parameters written differently: up to date
@@ -280,7 +281,7 @@ class Resume(unittest.TestCase):
             os.makedirs(run)
             holder = hold_lock(run, "pid 4242 on testhost: ./Allrun sector")
             try:
-                json.dump({"scene": "sector", "params": {}}, open(os.path.join(run, "params"), "w"))
+                write_json_atomic(os.path.join(run, "params"), {"scene": "sector", "params": {}}, indent=None)
                 r = allrun(*TINY_SECTOR, "name=busy", "--force", runs=d)
                 self.assertEqual(r.returncode, 2)
                 self.assertIn("in use by pid 4242 on testhost", r.stderr)

@@ -4,7 +4,6 @@ scene's checks, one particle struck by a blade in the rotor frame against the sa
 particle in the lab frame with the rotor mesh turning, and the study runner
 (postprocess/chamber_study.py)."""
 import csv
-import json
 import math
 import re
 import os
@@ -19,6 +18,7 @@ import chamber_zones as cz
 from drycoat import contacts
 from drycoat import reduced_chamber as rc
 from drycoat.params import ParamError
+from drycoat.fileio import read_json, read_text
 
 TIER = "integration"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
 
@@ -386,7 +386,7 @@ class TimeStepStudy(unittest.TestCase):
         import chamber_dt_study as cdt
         with tempfile.TemporaryDirectory() as tmp:
             self.assertEqual(cdt.main(["--out", tmp, "n=20", "t_end=0.0001", "jobs=1", "contact_samples=10"]), 0)
-            rows = {r["case"]: r for r in csv.DictReader(open(os.path.join(tmp, "dt_study.csv")))}
+            rows = {r["case"]: r for r in csv.DictReader(read_text(os.path.join(tmp, "dt_study.csv")).splitlines())}
         dt = {k: float(r["dt_s"]) for k, r in rows.items() if r["status"] == "ok"}
         self.assertAlmostEqual(dt["spc10"] / dt["spc80"], 8.0, places=9)
         self.assertAlmostEqual(dt["spc40"] / dt["stiff10x"], math.sqrt(10), places=9)
@@ -421,7 +421,7 @@ class ChamberStudy(unittest.TestCase):
         with tempfile.TemporaryDirectory() as tmp:
             args = ["--out", tmp, "loadings=20,40", "rpms=5000,8000", "t_end=0.0004", "jobs=1", "dumps=5"]
             self.assertEqual(cs.main(args), 0)
-            study = json.load(open(os.path.join(tmp, "study.json")))
+            study = read_json(os.path.join(tmp, "study.json"))
             self.assertEqual(sorted((r["n"], r["rpm"]) for r in study["rows"]),
                              [(20, 5000.0), (20, 8000.0), (40, 5000.0), (40, 8000.0)])
             for r in study["rows"]:
@@ -434,7 +434,7 @@ class ChamberStudy(unittest.TestCase):
                 self.assertGreater(last["f_events[2]"].sum(), 0)
             self.assertTrue(os.path.exists(os.path.join(tmp, "study.png")))
             self.assertIn("| T2: total event rate per rpm doubling, 20 particles",
-                          open(os.path.join(tmp, "study.md")).read())
+                          read_text(os.path.join(tmp, "study.md")))
             dump = os.path.join(tmp, cs.run_name(20, 5000.0), "dump.chamber")
             before = os.stat(dump).st_mtime_ns
             self.assertEqual(cs.main(args), 0)                   # reused: nothing run again

@@ -6,13 +6,13 @@ buoyantBoussinesqPimpleFoam, which also rebuilds the cell velocity from the face
 diverges there as driftFluxFoam does. This test fails on the day an
 installed OpenFOAM runs the sheared cases: then the drift-flux cases can be built on
 drycoat's meshes and MIXTURE.md must be rewritten."""
-import json
 import os
 import subprocess
 import tempfile
 import unittest
 
 from common import ROOT
+from drycoat.fileio import read_json
 
 TIER = "integration"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
 
@@ -24,7 +24,7 @@ class DriftProbe(unittest.TestCase):
             r = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "openfoam-cases/drift_probe.py"), "--out", out,
                                 "--steps", "20"], capture_output=True, text=True, timeout=600)
             self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
-            rows = {x["case"]: x for x in json.load(open(os.path.join(out, "probe.json")))}
+            rows = {x["case"]: x for x in read_json(os.path.join(out, "probe.json"))}
         print("\n" + r.stdout)
         for case in ("damBreak", "lid-driftFluxFoam", "lid-pimpleFoam-sheared", "lid-buoyantBoussinesqPimpleFoam"):
             self.assertEqual(rows[case]["verdict"], "stable", rows[case])

@@ -1,6 +1,5 @@
 """Geometry: volumes against analytic values, patch and zone names, STL export, the DEM's
 own coarse walls, and invalid parameters refused before meshing."""
-import json
 import os
 import subprocess
 import tempfile
@@ -9,6 +8,7 @@ import unittest
 from common import ROOT
 
 from drycoat import hybridizer
+from drycoat.fileio import read_json, read_text
 
 TIER = "integration"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
 
@@ -152,7 +152,7 @@ class Export(unittest.TestCase):
             r = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "meshes/hybridizer.py"), "--out", d,
                                 "mesh=coarse", "n_blades=12", "scale=5"], capture_output=True, text=True)
             self.assertEqual(r.returncode, 0, r.stderr)
-            g = json.load(open(os.path.join(d, "geometry.json")))
+            g = read_json(os.path.join(d, "geometry.json"))
             self.assertEqual(len([n for n in g["regions"]["probes"] if n.startswith("blade_region")]), 12)
             self.assertAlmostEqual(g["regions"]["casing_radius"], 0.5)
 
@@ -163,7 +163,7 @@ class Export(unittest.TestCase):
             r = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "meshes/hybridizer.py"), "--out", d,
                                 "mesh=coarse"], capture_output=True, text=True)
             self.assertEqual(r.returncode, 0, r.stderr)
-            g = json.load(open(os.path.join(d, "geometry.json")))
+            g = read_json(os.path.join(d, "geometry.json"))
             self.assertGreater(g["cells"], 20000)
             # cells across the pipe: the pipe walls' triangles (return leg, z > depth) have
             # edges of about diameter / pipe_cells
@@ -182,7 +182,7 @@ class Export(unittest.TestCase):
             self.assertAlmostEqual(r_xy.max(), (0.095 ** 2 + 0.002 ** 2) ** 0.5, places=4)
             chamber = meshio.read(os.path.join(d, "chamber.stl"))
             self.assertGreater(chamber.points[:, 2].max(), 0.04)   # pipe in front of the cover
-            msh = open(os.path.join(d, "hybridizer.msh")).read(2000)
+            msh = read_text(os.path.join(d, "hybridizer.msh"))[:2000]
             self.assertIn("$MeshFormat\n2.2", msh)
             for name in ("rotor_zone", "stator_zone", "chamber_walls", "rotor_walls", "pipe_walls"):
                 self.assertIn(f'"{name}"', msh)
@@ -240,7 +240,7 @@ class DemWalls(unittest.TestCase):
             path = os.path.join(tmp, "atoms.in")
             chamber.write_start_positions(path, 1000, d, 3, zone,
                                           lambda x: hybridizer.in_rotor(p, x, margin=1.01 * d))
-            pts = [tuple(map(float, ln.split()[3:6])) for ln in open(path)]
+            pts = [tuple(map(float, ln.split()[3:6])) for ln in read_text(path).splitlines()]
         self.assertEqual(len(pts), 1000)
         rng = random.Random(1)
         for x in rng.sample(pts, 300):

@@ -8,6 +8,7 @@ import tempfile
 import unittest
 
 from common import ROOT, liggghts
+from drycoat.fileio import read_text, write_text_atomic
 
 TIER = "integration"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
 
@@ -34,7 +35,7 @@ class SingleParticle(unittest.TestCase):
             out = os.path.join(tmp, "v.txt")
             r = liggghts(SCRIPT, {"d": d, "rho": rho, "u": u, "dt": dt, "nsteps": nsteps,
                                   "integration": integration, "out": out, "every": every or max(1, nsteps // 10)})
-            rows = [tuple(map(float, ln.split())) for ln in open(out) if not ln.startswith("#")]
+            rows = [tuple(map(float, ln.split())) for ln in read_text(out).splitlines() if not ln.startswith("#")]
         return rows, r.stdout
 
     def check_regime(self, regime, d, rho, u, dt, nsteps, tol):
@@ -87,15 +88,15 @@ class SingleParticle(unittest.TestCase):
 
     def test_bad_arguments_refused(self):
         with tempfile.TemporaryDirectory() as tmp:
-            bad = open(SCRIPT).read().replace("integration ${integration}", "interpolation cubic")
+            bad = read_text(SCRIPT).replace("integration ${integration}", "interpolation cubic")
             path = os.path.join(tmp, "in.bad")
-            open(path, "w").write(bad)
+            write_text_atomic(path, bad)
             r = liggghts(path, {"d": 1e-4, "rho": 2500, "u": 1, "dt": 1e-5, "nsteps": 1, "integration": "auto",
                                 "out": os.path.join(tmp, "x"), "every": 1}, check=False)
             self.assertNotEqual(r.returncode, 0)
             self.assertIn("interpolation 'cubic': accepted values are nearest, cell, linear", r.stdout + r.stderr)
-            bad2 = open(SCRIPT).read().replace("field uniform ${u} 0 0", "field /nonexistent/case")
-            open(path, "w").write(bad2)
+            bad2 = read_text(SCRIPT).replace("field uniform ${u} 0 0", "field /nonexistent/case")
+            write_text_atomic(path, bad2)
             r = liggghts(path, {"d": 1e-4, "rho": 2500, "u": 1, "dt": 1e-5, "nsteps": 1, "integration": "auto",
                                 "out": os.path.join(tmp, "x"), "every": 1}, check=False)
             self.assertNotEqual(r.returncode, 0)
@@ -132,7 +133,7 @@ class InATurningFrame(unittest.TestCase):
             with open(os.path.join(tmp, "in.wind"), "w") as f:
                 f.write(script)
             liggghts(os.path.join(tmp, "in.wind"), {}, cwd=tmp)
-            lines = open(os.path.join(tmp, "traj.txt")).read().split("ITEM: TIMESTEP\n")[1:]
+            lines = read_text(os.path.join(tmp, "traj.txt")).split("ITEM: TIMESTEP\n")[1:]
         worst, path = 0.0, 0.0
         for block in lines:
             rows = block.splitlines()

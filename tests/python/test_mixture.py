@@ -8,7 +8,6 @@ same velocities as the air alone started from the same field, with a pressure ra
 by rho_m / rho_air (dimensional analysis of the incompressible momentum equation at high
 Reynolds number; the slip, gravity-driven here, is 1e-3 of the flow's speeds). The study
 report must be written; a mesh too coarse for the MRF zone is refused with its cause."""
-import json
 import math
 import os
 import re
@@ -18,6 +17,7 @@ import tempfile
 import unittest
 
 from common import ROOT
+from drycoat.fileio import read_json, read_text
 
 TIER = "integration"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
 SERIAL = True  # a CFD case on both cores
@@ -48,7 +48,7 @@ class MixtureSmoke(unittest.TestCase):
         cls.spin = run(MIX, "--case", t("spin"), *common, "alpha=0", "t_end=0.0008")
         cls.air = run(MIX, "--case", t("air"), "--init", t("spin"), *common, "alpha=0", "t_end=0.0016")
         cls.mix = run(MIX, "--case", t("mix"), "--init", t("spin"), *common, "alpha=0.1", "t_end=0.0016")
-        cls.res = {k: json.load(open(t(k, "mixture.json"))) for k in ("spin", "air", "mix")}
+        cls.res = {k: read_json(t(k, "mixture.json")) for k in ("spin", "air", "mix")}
 
     @classmethod
     def tearDownClass(cls):
@@ -65,7 +65,7 @@ class MixtureSmoke(unittest.TestCase):
         self.assertLess(m["alpha_max"], 0.1 * (1 + 1e-3))
         self.assertLess(m["mass_drift_rel"], 1e-6)                     # closed device: int(alpha dV) kept
         # the particle volume is alpha x the mesh's fluid volume (checkMesh's total)
-        log = open(self.t("cmesh", "log.checkMesh")).read()
+        log = read_text(self.t("cmesh", "log.checkMesh"))
         vol = float(re.search(r"Total volume = ([0-9.eE+-]+?)\.?\s", log).group(1))
         self.assertAlmostEqual(m["particle_volume_m3"]["first"] / vol, 0.1, delta=1e-6)
         self.assertEqual(m["t_start"], 0.0008)
@@ -102,7 +102,7 @@ class MixtureSmoke(unittest.TestCase):
         self.assertIn(r.returncode, (0, 4), r.stdout + r.stderr)     # 4: flagged not steady (a short run)
         for f in ("mixture_table.csv", "mixture.md", "profiles.png", "probes.png"):
             self.assertGreater(os.path.getsize(os.path.join(out, f)), 100, f)
-        self.assertIn("| 0.1 | 234.1 |", open(os.path.join(out, "mixture.md")).read())
+        self.assertIn("| 0.1 | 234.1 |", read_text(os.path.join(out, "mixture.md")))
 
     def test_particles_take_the_mixture_velocity_with_the_air_properties(self):
         # the DEM chamber scene's input on the mixture case: fix air/drag reads the castellated
@@ -117,7 +117,7 @@ class MixtureSmoke(unittest.TestCase):
         chamber.check_field_finished(self.t("mix"))   # steady: accepted (a not-steady one is refused)
         out = self.t("dem")
         os.makedirs(out)
-        geo = json.load(open(self.t("mesh", "geometry.json")))
+        geo = read_json(self.t("mesh", "geometry.json"))
         p = chamber.parse_params(["n=100", "dt=9e-8", "drag=1", "start=front_gap"])
         path = chamber.prepare(out, p, geo, air, self.t("mesh"), self.t("mix"), 5000, 5000)
         r = liggghts(path, {}, nprocs=1, cwd=out)

@@ -1,7 +1,6 @@
 """ParaView in the loop: a scene's view (view/view.py) renders headless with pvbatch, the
 image is not blank and shows what it should (the particles in their colour map, the
 walls), and the objects it loaded have the sizes of the run's outputs."""
-import json
 import os
 import subprocess
 import tempfile
@@ -9,6 +8,7 @@ import unittest
 
 from common import ROOT
 import render_view       # postprocess/ (common puts the stage folders on the path)
+from drycoat.fileio import read_json, write_text_atomic
 
 TIER = "integration"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
 
@@ -44,7 +44,7 @@ class SectorView(unittest.TestCase):
             png = os.path.join(d, "again.png")
             rc, out = render_view.render(os.path.join(run, "view", "view.py"), png)
             self.assertEqual(rc, 0, out[-2000:])
-            n = json.load(open(os.path.join(run, "dem", "sector.json")))["n_particles"]
+            n = read_json(os.path.join(run, "dem", "sector.json"))["n_particles"]
             lines = {ln.split(":")[1].strip(): ln for ln in out.splitlines()
                      if ln.startswith("view:") and ln.count(":") > 1}
             self.assertIn(f"particles: {n} points", out)
@@ -60,8 +60,7 @@ class SectorView(unittest.TestCase):
             shutil.copytree(run, moved)
             shutil.rmtree(run)
             loader = os.path.join(moved, "view", "load_state.py")     # pvbatch runs in the view folder
-            open(loader, "w").write(
-                "import os\nfrom paraview.simple import *\n"
+            write_text_atomic(loader, "import os\nfrom paraview.simple import *\n"
                 "LoadState('view.pvsm')\n"
                 "v = GetActiveViewOrCreate('RenderView')\nv.ViewSize = [1000, 800]\n"
                 "print('state sources:', len(GetSources()))\n"

@@ -26,6 +26,7 @@ from common import ROOT, liggghts
 
 from drycoat import hybridizer
 from drycoat import straight_pipe
+from drycoat.fileio import read_text
 
 TIER = "integration"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
 
@@ -47,7 +48,7 @@ def write_data(path, pts, vel, box=(-0.02, 0.12, -0.02, 0.12, -0.02, 0.12)):
 
 
 def read_last(path):
-    rows = open(path).read().split("ITEM: ATOMS")[-1].splitlines()[1:]
+    rows = read_text(path).split("ITEM: ATOMS")[-1].splitlines()[1:]
     return np.array([[float(x) for x in r.split()] for r in rows if r.strip()])
 
 
@@ -63,7 +64,7 @@ class PipeLoop(unittest.TestCase):
             write_data(data, pts, vel)
             script = os.path.join(tmp, "in.loop")      # the fix's words put in (a variable is one word)
             with open(script, "w") as f:
-                f.write(open(LOOP).read().replace("${loop}", words))
+                f.write(read_text(LOOP).replace("${loop}", words))
             r = liggghts(script, {"data": data, "dt": dt, "nsteps": nsteps, "out": out}, cwd=tmp, check=check)
             if not check:
                 return r, None, None

@@ -9,6 +9,7 @@ import common  # noqa: F401  (sets the import path)
 from drycoat import airflow
 import grid_convergence
 from drycoat import hybridizer
+from drycoat.fileio import write_json_atomic
 import pitot
 import scale_study
 
@@ -324,14 +325,13 @@ class ScaleStudy(unittest.TestCase):
     def test_normalised_profiles_of_a_synthetic_case(self):
         """Samples written as OpenFOAM's sets function object writes them: |U| = 2 U_tip,
         k = 1.5 (0.1 U_tip)^2 (intensity 0.1), p = 0.3 U_tip^2 -> 2, 0.1, 0.3 at s/L = d/L."""
-        import json
         import tempfile
         u_tip, L = 12.5, 0.04
         with tempfile.TemporaryDirectory() as case:
             d = os.path.join(case, "postProcessing", "radialLines", "700")
             os.makedirs(d)
             cuts = {c: [[0.0, 0.0, 0.01], [L, 0.0, 0.01]] for c in scale_study.CUTS}
-            json.dump({"regions": {"radial_cuts": cuts}}, open(os.path.join(case, "drycoat-case.json"), "w"))
+            write_json_atomic(os.path.join(case, "drycoat-case.json"), {"regions": {"radial_cuts": cuts}}, indent=None)
             for c in scale_study.CUTS:
                 with open(os.path.join(d, f"{c}_U.csv"), "w") as f:
                     f.write("distance,U_0,U_1,U_2\n0.004,0,20,15\n0.02,-15,20,0\n")

@@ -22,6 +22,7 @@ import tempfile
 import unittest
 
 from common import ROOT
+from drycoat.fileio import read_text
 
 TIER = "unit"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
 
@@ -42,7 +43,7 @@ def readme_commands(path=os.path.join(ROOT, "README.md")):
 
 
 def labels():
-    text = open(os.path.join(ROOT, "tests", "CMakeLists.txt")).read()
+    text = read_text(os.path.join(ROOT, "tests", "CMakeLists.txt"))
     found = set(re.findall(r"LABELS\s+(\w+)", text))
     found |= {"unit", "integration"}           # the Python tiers (tests/list_tests.py)
     return found

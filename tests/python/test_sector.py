@@ -14,6 +14,7 @@ import numpy as np
 from common import ROOT
 
 from drycoat import contacts, sector
+from drycoat.fileio import read_json
 import sector_diagnostics as sd
 
 TIER = "integration"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
@@ -255,7 +256,7 @@ class HeapMeasures(unittest.TestCase):
         # diagnostics use
         with tempfile.TemporaryDirectory() as tmp:
             s = self.make_run(tmp, 0.0)
-            rec = json.load(open(os.path.join(tmp, "sector.json")))
+            rec = read_json(os.path.join(tmp, "sector.json"))
             fr = sd.read_dump(os.path.join(tmp, "dump.sector"))[0][1]
         r = np.hypot(fr["x"], fr["y"])
         phi = np.arctan2(fr["x"], -fr["y"])               # at t = 0 container = lab

@@ -19,7 +19,6 @@ survived; exits 1 if one did not survive.
   lock     a second ./Allrun on a folder in use is refused, naming the holder
 """
 import argparse
-import json
 import os
 import shutil
 import signal
@@ -37,6 +36,7 @@ PY = "/usr/bin/python3"
 sys.path[:0] = [os.path.join(ROOT, "coupling", "python")]
 # the stage scripts it runs by hand import the drycoat package (./Allrun passes it itself)
 import drycoat  # noqa: E402
+from drycoat.fileio import read_bytes, read_json, read_text, write_json_atomic, write_text_atomic  # noqa: E402
 os.environ["PYTHONPATH"] = drycoat.pythonpath()
 
 results = []
@@ -127,7 +127,7 @@ def kill_when(proc, path, pattern, timeout):
     while time.time() - t0 < timeout:
         if proc.poll() is not None:
             return False
-        if os.path.exists(path) and test(open(path, errors="replace").read()):
+        if os.path.exists(path) and test(read_text(path, errors="replace")):
             os.killpg(proc.pid, signal.SIGKILL)
             proc.wait()
             return True
@@ -137,8 +137,8 @@ def kill_when(proc, path, pattern, timeout):
 
 
 def same_fields(a, b, time_dir, fields=("U", "p", "k", "epsilon")):
-    diff = [f for f in fields if open(os.path.join(a, time_dir, f), "rb").read().split(b"internalField", 1)[1]
-            != open(os.path.join(b, time_dir, f), "rb").read().split(b"internalField", 1)[1]]
+    diff = [f for f in fields if read_bytes(os.path.join(a, time_dir, f)).split(b"internalField", 1)[1]
+            != read_bytes(os.path.join(b, time_dir, f)).split(b"internalField", 1)[1]]
     return diff
 
 
@@ -152,7 +152,7 @@ def kill_cfd(work):
                        capture_output=True, text=True)
     # the uninterrupted reference must itself run its 60 iterations (it is stopped there unconverged, exit 3)
     ref = os.path.join(straight, "convergence.json")
-    ref_its = json.load(open(ref)).get("iterations") if os.path.exists(ref) else None
+    ref_its = read_json(ref).get("iterations") if os.path.exists(ref) else None
     case("kill   CFD uninterrupted reference runs its 60 iterations", ref_its == 60,
          f"exit {r.returncode}, iterations {ref_its}: {r.stderr.strip()[-300:]}")
     killed = os.path.join(work, "killed")
@@ -162,7 +162,7 @@ def kill_cfd(work):
     before = sorted(os.listdir(os.path.join(killed, "processor0"))) if hit else []
     r2 = subprocess.run([PY, os.path.join(ROOT, "openfoam-cases/airflow.py"), "--mesh", mesh, "--case", killed] + args,
                         capture_output=True, text=True)
-    conv = json.load(open(os.path.join(killed, "convergence.json"))) if os.path.exists(
+    conv = read_json(os.path.join(killed, "convergence.json")) if os.path.exists(
         os.path.join(killed, "convergence.json")) else {}
     ok = hit and conv.get("restarted_from") == "20" and conv.get("iterations") == 60
     case("kill   CFD killed at iteration 33, rerun continues from 20", ok,
@@ -189,7 +189,7 @@ def kill_sector(work):
     if r.returncode != 0:
         case("kill   sector uninterrupted run", False, r.stderr[-300:])
         return
-    dump_every = json.load(open(os.path.join(runs, "straight", "dem", "sector.json")))["dump_every"]
+    dump_every = read_json(os.path.join(runs, "straight", "dem", "sector.json"))["dump_every"]
     if every % dump_every:
         case("kill   sector restarts on dump frames", False, f"dump_every {dump_every} does not divide {every}: "
              f"the sector's time step changed; choose dumps_per_cycle again")
@@ -207,7 +207,7 @@ def kill_sector(work):
     time.sleep(0)
     t0 = time.time()
     r2 = allrun(args + ["name=killed"], runs, timeout=900)
-    rec = json.load(open(os.path.join(runs, "killed", "dem", "sector.json"))) if r2.returncode == 0 else {}
+    rec = read_json(os.path.join(runs, "killed", "dem", "sector.json")) if r2.returncode == 0 else {}
     ok = hit and r2.returncode == 0 and rec.get("restarted_from_step") is not None
     case("kill   sector DEM killed in the oscillation, rerun continues from its restart file", ok,
          f"killed={hit}, rerun exit {r2.returncode} in {time.time() - t0:.0f} s: {r2.stderr.strip()[-300:]}; "
@@ -252,7 +252,7 @@ def corrupt(work):
         return
     dem = os.path.join(runs, "c", "dem")
     dump = os.path.join(dem, "dump.sector")
-    text = open(dump).read()
+    text = read_text(dump)
     with open(dump, "w") as f:
         f.write(text[:len(text) // 2])
     r = subprocess.run([PY, os.path.join(ROOT, "postprocess/sector_diagnostics.py"), dem, "--out",
@@ -272,15 +272,15 @@ def corrupt(work):
                         os.path.join(work, "dem")], capture_output=True, text=True)
     ok = r.returncode == 2 and "convergence.json" in r.stderr and "Traceback" not in r.stderr
     case("corrupt  air field without convergence.json -> one line naming it", ok, r.stderr.strip()[-300:])
-    json.dump({"status": "converged"}, open(os.path.join(fake, "convergence.json"), "w"))
-    open(os.path.join(work, "geometry.json"), "w").write("{not json")
+    write_json_atomic(os.path.join(fake, "convergence.json"), {"status": "converged"}, indent=None)
+    write_text_atomic(os.path.join(work, "geometry.json"), "{not json")
     r = subprocess.run([PY, os.path.join(ROOT, "dem/chamber.py"), "--mesh", work, "--case", fake, "--out",
                         os.path.join(work, "dem")], capture_output=True, text=True)
     ok = r.returncode == 2 and "geometry.json" in r.stderr and "Traceback" not in r.stderr
     case("corrupt  garbled geometry.json -> one line naming it", ok, r.stderr.strip()[-300:])
     # a garbled run record: the stage is redone, not trusted
     rec = os.path.join(runs, "c", "records", "diagnostics.json")
-    open(rec, "w").write("{garbage")
+    write_text_atomic(rec, "{garbage")
     r = allrun(args + ["name=c"], runs, timeout=600)
     ok = r.returncode == 0 and "diagnostics  running (first run)" in r.stdout
     case("corrupt  garbled stage record -> the stage is redone", ok, r.stdout[-300:] + r.stderr[-300:])
