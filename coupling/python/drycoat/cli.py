@@ -10,6 +10,7 @@ import textwrap
 
 from drycoat import ROOT
 from drycoat.engine import run_scene
+from drycoat.fileio import WriteError
 from drycoat.params import format_value
 from drycoat.runfolder import UsageError
 from drycoat.scenes import all_scenes, find
@@ -118,6 +119,9 @@ def main(argv):
     except UsageError as e:
         print(f"drycoat: {e}", file=sys.stderr)
         return 2
+    except WriteError as e:            # the run folder's params or a stage record: a full disk
+        print(f"drycoat: {e}", file=sys.stderr)
+        return 1
     except BrokenPipeError:            # ./Allrun --list | head
         sys.stderr.close()
         return 0

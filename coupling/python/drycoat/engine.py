@@ -5,7 +5,9 @@ A rerun skips a stage whose record still matches its command, its inputs and its
 on disk; a missing or changed output redoes that stage and the stages after it. A stage
 killed half-way continues from its restart files when it is rerun with the same command
 and inputs (its `records/<stage>.started.json` says which). A stage is recorded only after
-it exited 0 and its output folder exists.
+it exited 0 and its outputs passed its check (Stage.check, by default
+drycoat.outputs.check_outputs: JSON that parses, LIGGGHTS dumps and logs complete); one
+that fails the check is not recorded and is redone from its start on the next run.
 """
 import difflib
 import math
@@ -18,7 +20,8 @@ import time
 
 from drycoat import pythonpath
 from drycoat.aircache import resolve_air
-from drycoat.fileio import read_json, write_json_atomic
+from drycoat.fileio import free_space, read_json, write_error, write_json_atomic
+from drycoat.outputs import check_outputs
 from drycoat.params import ParamError, format_value, split_pairs
 from drycoat.records import check_record, read_record, record_path, write_record
 from drycoat.runfolder import HELD_LOCKS, RunLock, UsageError, check_name, default_name, lock_holder, versions
@@ -29,11 +32,13 @@ class Stage:
     stage's name to its output folder (absolute; a reused stage's lies in another run).
     kind + identity: what the stage makes and from which parameters (the air-field cache).
     show: its output is a table the user reads (the pitot table): printed on the console too.
+    check(out) -> None or why the outputs in out are not complete (a sentence naming the file);
+    run before the stage is recorded. Default: drycoat.outputs.check_outputs.
     """
 
-    def __init__(self, name, out, cmd, deps=(), kind=None, identity=None, show=False):
+    def __init__(self, name, out, cmd, deps=(), kind=None, identity=None, show=False, check=check_outputs):
         self.name, self.out, self.cmd, self.deps = name, out, cmd, list(deps)
-        self.kind, self.identity, self.show = kind, identity, show
+        self.kind, self.identity, self.show, self.check = kind, identity, show, check
         self.external = None        # run folder holding this stage when it is reused
 
 
@@ -289,19 +294,30 @@ def execute(sc, p, run, external, force):
         rc, tail, warned = run_logged(cmd, run, log, st.name, fresh=fresh)
         warnings += [(st.name, w) for w in warned]
         wall = time.time() - t0
-        print(f"  {st.name:12s} {'ok' if rc == 0 else 'FAILED (exit %d)' % rc} in {wall:.0f} s"
-              + (f": {tail}" if tail else ""), flush=True)
+        # the outputs are checked before the stage counts as done: a full disk leaves files cut
+        # short that no writer reported (LIGGGHTS'), and a record would make them final
+        if rc == 0 and not os.path.isdir(paths[st.name]):
+            incomplete = f"it wrote no {paths[st.name]}"
+        else:
+            incomplete = st.check(paths[st.name]) if rc == 0 and st.check else None
+        if rc == 0 and not incomplete:
+            print(f"  {st.name:12s} ok in {wall:.0f} s" + (f": {tail}" if tail else ""), flush=True)
+        else:           # why: the one line on stderr below
+            why = f"exit {rc}" if rc else "outputs incomplete"
+            print(f"  {st.name:12s} FAILED ({why}) in {wall:.0f} s", flush=True)
         if rc != 0:
-            print(f"drycoat: stage {st.name} failed; see {log}", file=sys.stderr)
+            print(f"drycoat: stage {st.name} failed: {failure_line(tail, run)}; see {log}", file=sys.stderr)
             return rc
+        if incomplete:
+            os.remove(started)          # not continued from these outputs: the next run redoes it from its start
+            print(f"drycoat: stage {st.name} not recorded, its outputs are incomplete: {incomplete}; the next run "
+                  "redoes it", file=sys.stderr)
+            return 3
         if st.show:
             with open(log, errors="replace") as f:
                 for line in f:
                     if not line.startswith(("#", "progress:")):
                         print(f"  | {line.rstrip()}")
-        if not os.path.isdir(paths[st.name]):
-            print(f"drycoat: stage {st.name} wrote no {paths[st.name]}", file=sys.stderr)
-            return 3
         digests[st.name] = write_record(run, st, paths[st.name], cmd, deps, wall)["digest"]
         os.remove(started)
     print(f"drycoat: done in {time.time() - t_all:.0f} s. Results: {run}")
@@ -319,6 +335,18 @@ def execute(sc, p, run, external, force):
         for name, w in warnings:
             print(f"  log.{name}: {w}")
     return 0
+
+
+def failure_line(tail, run):
+    """A failed stage's last log line for the one-line message; when the run folder's disk is
+    nearly full (the stage may not have been able to write its own message), it says so."""
+    try:
+        free = free_space(run)
+    except OSError:
+        return tail
+    if free < 50e6 and "MB free" not in tail:
+        return f"{tail} ({free / 1e6:.1f} MB free on the run folder's disk)"
+    return tail
 
 
 def stage_env(fresh):
@@ -343,8 +371,11 @@ def run_logged(cmd, cwd, log, label, fresh=False):
     warned = []
     last = ""
     with open(log, "w") as logf:     # a stream the stage writes into: not atomic
-        logf.write("# " + " ".join(shlex.quote(c) for c in cmd) + "\n")
-        logf.flush()
+        try:
+            logf.write("# " + " ".join(shlex.quote(c) for c in cmd) + "\n")
+            logf.flush()
+        except OSError as e:
+            raise write_error(log, e)
         proc = subprocess.Popen(cmd, cwd=cwd, stdout=logf, stderr=subprocess.STDOUT, env=stage_env(fresh),
                                 pass_fds=tuple(HELD_LOCKS))
     with open(log, errors="replace") as follow:
