@@ -6,7 +6,8 @@ import re
 import signal
 import subprocess
 import time
-from drycoat.fileio import atomic_open, read_text
+
+from drycoat.fileio import OutputError, atomic_open, read_text
 
 PROGRESS_EVERY_S = 10.0
 
@@ -196,7 +197,11 @@ def run_phase(out, phase, make_input, dumps, nsteps, n_particles, dt, nprocs, ex
     restart file, writes `restart N restart.<phase>.*` and ends with `run nsteps upto`.
     dumps: the dump files of the run (the frames from the restart step on are dropped:
     the resumed run writes them again). Returns (exit code, wall s, restarted-from step or
-    None); the log is log.liggghts.<phase> (an interrupted one is kept as ...interruptedN)."""
+    None); the log is log.liggghts.<phase> (an interrupted one is kept as ...interruptedN).
+    A run that exited 0 but whose outputs are incomplete (run_problem: LIGGGHTS does not
+    check its writes; a full disk) raises OutputError, one line naming the file, after
+    removing the phase's dumps and restart files: the next run does the phase from its start
+    instead of continuing from files that may be cut short too."""
     stop_orphans(out)
     tries = restart_files(out, phase) if os.environ.get("DRYCOAT_FRESH") != "1" else []
     rc, wall = 1, 0.0
@@ -232,5 +237,32 @@ def run_phase(out, phase, make_input, dumps, nsteps, n_particles, dt, nprocs, ex
         if rc != 0 and step is not None and "Setting up run" not in text:
             continue                      # an unreadable restart file (killed while writing): the older one
         keep_last_restarts(out, phase)
+        why = run_problem(out, log, nsteps, dumps) if rc == 0 else None
+        if why:
+            from drycoat.outputs import with_free_space
+            why = with_free_space(why, out)
+            for f in [os.path.join(out, d) for d in dumps] + [f for _, f in restart_files(out, phase)]:
+                if os.path.exists(f):
+                    os.remove(f)
+            raise OutputError(f"{why}; the {phase} run is redone from its start on the next run")
         return rc, wall, step
     return rc, wall, None
+
+
+def run_problem(out, log, nsteps, dumps):
+    """None, or why a LIGGGHTS run in out that exited 0 did not leave complete outputs: a
+    dump with a frame cut short or missing, the log (log.liggghts.<phase>) short of step
+    nsteps or showing a write error, a write error in its screen output."""
+    from drycoat import outputs
+    for d in dumps:
+        path = os.path.join(out, d)
+        why = outputs.dump_problem(path) if os.path.exists(path) else f"{path} was not written"
+        if why:
+            return why
+    why = outputs.liggghts_log_problem(os.path.join(out, log), nsteps)
+    if why:
+        return why
+    screen = os.path.join(out, "liggghts.out")
+    bad = [ln.strip() for ln in read_text(screen, errors="replace").splitlines() if outputs.WRITE_ERROR.search(ln)] \
+        if os.path.exists(screen) else []
+    return f"{screen}: {bad[0][:200]}" if bad else None
