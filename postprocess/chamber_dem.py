@@ -21,7 +21,7 @@ import numpy as np
 
 from drycoat.liggghts_dump import DumpError, read_dump
 from drycoat.particle_series import ParticleSeries
-from drycoat.fileio import atomic_open, read_json, run_stage
+from drycoat.fileio import atomic_open, read_json, run_stage, save_figure
 
 
 def write_rotor_series(stl, omega, times, base):
@@ -103,7 +103,7 @@ def main(argv=None):
     ax[1].set_ylabel("mean particle velocity (m/s)")
     ax[1].legend()
     fig.tight_layout()
-    fig.savefig(os.path.join(a.out, "regions.png"), dpi=100)
+    save_figure(fig, os.path.join(a.out, "regions.png"), dpi=100)
     last = rows[-1]
     summary = dict(last, n_start=rows[0]["n"], lost=rows[0]["n"] - last["n"], rpm=rec["rpm"],
                    drag=rec["params"]["drag"], wall_s=rec["wall_s"], nsteps=rec["nsteps"])

@@ -51,7 +51,8 @@ from drycoat import concurrent_runs
 from drycoat import contacts
 from drycoat import reduced_chamber
 from drycoat.params import Param, ParamError, ParamSet
-from drycoat.fileio import atomic_open, read_json, read_text, run_stage, write_json_atomic, write_text_atomic
+from drycoat.fileio import (atomic_open, read_json, read_text, run_stage, save_figure, write_json_atomic,
+                            write_text_atomic)
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 
@@ -304,7 +305,7 @@ def write_outputs(out, rows, tr, o, q):
         a.legend(fontsize=7)
     fig.suptitle(f"reduced hybridizer, {q['particles']} particles: collisions and where the particles are")
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "study.png"), dpi=100)
+    save_figure(fig, os.path.join(out, "study.png"), dpi=100)
     plt.close(fig)
 
 

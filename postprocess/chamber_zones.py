@@ -58,7 +58,7 @@ import numpy as np
 
 from drycoat.liggghts_dump import DumpError, read_dump
 from drycoat.particle_series import ParticleSeries
-from drycoat.fileio import atomic_open, read_json, read_text, run_stage, write_json_atomic
+from drycoat.fileio import atomic_open, read_json, read_text, run_stage, save_figure, write_json_atomic
 
 
 def zone_radii(r_in, r_out, n):
@@ -378,7 +378,7 @@ def plots(zrows, rrows, crows, out, n_zones, p):
     fig.suptitle(f"reduced hybridizer, {p['n']} {p['particles']} particles, {p['rpm']:g} rpm: equal-volume zones "
                  "(1 = innermost)")
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "zones.png"), dpi=100)
+    save_figure(fig, os.path.join(out, "zones.png"), dpi=100)
     plt.close(fig)
     if crows:
         fig, ax = plt.subplots(figsize=(5.5, 4))
@@ -390,7 +390,7 @@ def plots(zrows, rrows, crows, out, n_zones, p):
         ax.set_ylabel("cumulative count")
         ax.legend(fontsize=7)
         fig.tight_layout()
-        fig.savefig(os.path.join(out, "collisions.png"), dpi=100)
+        save_figure(fig, os.path.join(out, "collisions.png"), dpi=100)
         plt.close(fig)
 
 

@@ -20,7 +20,7 @@ import time
 from drycoat import concurrent_runs
 from drycoat import sector
 from drycoat.params import Param, ParamError, ParamSet
-from drycoat.fileio import atomic_open, run_stage, write_json_atomic
+from drycoat.fileio import atomic_open, run_stage, save_figure, write_json_atomic
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 
@@ -190,7 +190,7 @@ def main(argv=None):
     ax.set_ylabel("heap asymmetry A (deg)")
     ax.set_title("critical-frequency search " + " ".join(sector_args), fontsize=8)
     fig.tight_layout()
-    fig.savefig(os.path.join(a.out, "fcrit_sweep.png"), dpi=110)
+    save_figure(fig, os.path.join(a.out, "fcrit_sweep.png"), dpi=110)
     return 0
 
 

@@ -22,7 +22,7 @@ import os
 import sys
 
 import pitot  # noqa: E402
-from drycoat.fileio import atomic_open, read_json, run_stage
+from drycoat.fileio import atomic_open, read_json, run_stage, save_figure
 
 
 def apparent_order(h, phi, max_iter=200):
@@ -115,7 +115,7 @@ def main(argv=None):
     ax.set_xlabel("solver wall time (s)")
     ax.set_ylabel("mean relative error vs Richardson extrapolation")
     fig.tight_layout()
-    fig.savefig(os.path.join(a.out, "error_vs_walltime.png"), dpi=110)
+    save_figure(fig, os.path.join(a.out, "error_vs_walltime.png"), dpi=110)
     return 0
 
 

@@ -26,7 +26,7 @@ import sys
 
 import mixture_study  # noqa: E402
 from scale_study import CUTS, departure  # noqa: E402
-from drycoat.fileio import run_stage, write_json_atomic, write_text_atomic
+from drycoat.fileio import run_stage, save_figure, write_json_atomic, write_text_atomic
 
 QUANTITIES = ("speed", "pressure", "intensity", "alpha")
 LABELS = {"speed": "|UMean| / U_tip", "pressure": "pMean / (ρ_m U_tip²)", "intensity": "√(2 kMean/3) / U_tip",
@@ -145,7 +145,7 @@ def plot(groups, path):
     axs[0][0].legend(fontsize=7)
     fig.suptitle("mixture at constant tip speed, normalised (time-averaged)")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)
     plt.close(fig)
 
 

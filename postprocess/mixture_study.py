@@ -32,7 +32,7 @@ import sys
 
 import pitot  # noqa: E402  (latest_line_dir, mag)
 from scale_study import read_csv_columns  # noqa: E402
-from drycoat.fileio import atomic_open, read_json, run_stage, write_json_atomic, write_text_atomic
+from drycoat.fileio import atomic_open, read_json, run_stage, save_figure, write_json_atomic, write_text_atomic
 
 CUTS = ("radial_mid_depth", "radial_front")
 THESIS = ("thesis (section 5.3): velocity contours almost unchanged between 3 % and 10 %; multiphase velocities "
@@ -256,7 +256,7 @@ def plot(cases, profs, out):
         ax[i][0].legend(fontsize=8)
     fig.suptitle("mixture cases: time-averaged radial profiles")
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "profiles.png"), dpi=110)
+    save_figure(fig, os.path.join(out, "profiles.png"), dpi=110)
     plt.close(fig)
     fig, ax = plt.subplots(1, 2, figsize=(12, 4))
     for c in cases:
@@ -272,7 +272,7 @@ def plot(cases, profs, out):
         a_.grid(alpha=0.3)
         a_.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "probes.png"), dpi=110)
+    save_figure(fig, os.path.join(out, "probes.png"), dpi=110)
     plt.close(fig)
 
 

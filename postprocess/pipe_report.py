@@ -36,7 +36,8 @@ import numpy as np
 
 from drycoat.liggghts_dump import DumpError, read_dump
 from drycoat.particle_series import ParticleSeries
-from drycoat.fileio import atomic_open, read_json, read_text, run_stage, write_json_atomic, write_text_atomic
+from drycoat.fileio import (atomic_open, read_json, read_text, run_stage, save_figure, write_json_atomic,
+                            write_text_atomic)
 from chamber_zones import contact_event_totals  # noqa: E402
 HERE = os.path.dirname(os.path.abspath(__file__))
 
@@ -245,7 +246,7 @@ def write(results, alongs, out):
     ax[0].legend(fontsize=8)
     ax[1].legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "pipe_along.png"), dpi=100)
+    save_figure(fig, os.path.join(out, "pipe_along.png"), dpi=100)
     plt.close(fig)
 
 

@@ -36,7 +36,7 @@ import json
 import math
 import os
 import sys
-from drycoat.fileio import atomic_open, read_json, run_stage
+from drycoat.fileio import atomic_open, read_json, run_stage, save_figure
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REFERENCE = os.path.join(HERE, "reference", "air_reference.csv")
@@ -244,7 +244,7 @@ def plot(results, path):
                 Line2D([], [], color="k", marker="x", ls="", mew=2, label="outside the band")]
     ax.legend(handles=handles, fontsize=10)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)
     plt.close(fig)
 
 
@@ -280,7 +280,7 @@ def plot_convergence(results, path):
         if U:
             ax_p.legend(fontsize=7, ncol=2)
     fig.tight_layout()
-    fig.savefig(path, dpi=100)
+    save_figure(fig, path, dpi=100)
     plt.close(fig)
 
 
@@ -362,7 +362,7 @@ def plot_profiles(results, path):
         ax.set_title(f"{name.replace('_', ' ')}: {CUT_WHERE.get(name, '')}", fontsize=10)
         ax.legend(fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)
     plt.close(fig)
 
 
@@ -438,7 +438,7 @@ def scaling(results, out):
     ax.set_ylabel("air speed (m/s)")
     ax.legend(fontsize=7)
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "rpm_scaling.png"), dpi=110)
+    save_figure(fig, os.path.join(out, "rpm_scaling.png"), dpi=110)
     plt.close(fig)
 
 

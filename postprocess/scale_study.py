@@ -31,7 +31,7 @@ import math
 import os
 import sys
 
-from drycoat.fileio import atomic_open, read_json, run_stage
+from drycoat.fileio import atomic_open, read_json, run_stage, save_figure
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 import pitot  # noqa: E402
@@ -164,7 +164,7 @@ def plot(cases, ref, path):
     axs[0][0].legend(fontsize=7)
     fig.suptitle("air field at constant tip speed, normalised (drycoat scale study)")
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)
     plt.close(fig)
 
 

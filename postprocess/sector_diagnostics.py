@@ -52,7 +52,7 @@ from drycoat.constants import GRAVITY
 
 from drycoat.liggghts_dump import DumpError, read_dump  # noqa: F401  (also used by the tests)
 from drycoat.particle_series import ParticleSeries
-from drycoat.fileio import atomic_open, read_json, run_stage, write_json_atomic
+from drycoat.fileio import atomic_open, read_json, run_stage, save_figure, write_json_atomic
 
 ALPHA = 5.0
 
@@ -403,7 +403,7 @@ def make_plots(rows, per, frames, rec, out, summary):
         ax[1, 1].set_ylabel("heap asymmetry A (deg)")
     fig.suptitle(f"{p['bed']} bed, f = {f} Hz")
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "diagnostics.png"), dpi=100)
+    save_figure(fig, os.path.join(out, "diagnostics.png"), dpi=100)
     plt.close(fig)
     # snapshots: end of the run and the quarter phases of the last cycle
     cyc = np.array([s * rec["dt"] * f for s, _ in frames])
@@ -431,7 +431,7 @@ def make_plots(rows, per, frames, rec, out, summary):
         ax.set_xlim(-bed["R2"] * 1e3, bed["R2"] * 1e3)
         ax.set_ylim(-bed["R2"] * 1.05e3, 0.2 * bed["R2"] * 1e3)
         ax.set_title(f"{p['bed']}, f={f} Hz, t={step * rec['dt']:.3f} s, theta={math.degrees(th):.1f} deg", fontsize=8)
-        fig.savefig(os.path.join(out, f"snapshot_{name}.png"), dpi=100)
+        save_figure(fig, os.path.join(out, f"snapshot_{name}.png"), dpi=100)
         plt.close(fig)
 
 

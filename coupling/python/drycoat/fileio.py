@@ -106,6 +106,12 @@ def atomic_open(path, mode="w", **kwargs):
         raise
 
 
+def save_figure(fig, path, **kwargs):
+    """fig.savefig(path, **kwargs) (matplotlib), atomically."""
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, **kwargs)
+
+
 def write_text_atomic(path, text):
     with atomic_open(path) as f:
         f.write(text)

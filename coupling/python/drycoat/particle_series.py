@@ -4,7 +4,7 @@ ParticleSeries: vertex cells, the particles' positions are the points (so they m
 ParaView); add_surface: triangles (moving walls)."""
 import os
 from xml.sax.saxutils import quoteattr
-from drycoat.fileio import atomic_open
+from drycoat.fileio import atomic_open, atomic_path
 
 
 class ParticleSeries:
@@ -28,8 +28,8 @@ class ParticleSeries:
         import meshio
         import numpy as np
         name = f"{os.path.basename(self.base)}_{len(self.entries):05d}.vtu"
-        meshio.write(os.path.join(self.dir, name), meshio.Mesh(np.asarray(points, float), cells,
-                                                                point_data=point_data))
+        with atomic_path(os.path.join(self.dir, name)) as tmp:
+            meshio.write(tmp, meshio.Mesh(np.asarray(points, float), cells, point_data=point_data))
         self.entries.append((t, os.path.join(os.path.basename(self.dir), name)))
 
     def close(self):
