@@ -58,7 +58,7 @@ import numpy as np
 
 from drycoat.liggghts_dump import DumpError, read_dump
 from drycoat.particle_series import ParticleSeries
-from drycoat.fileio import atomic_open, read_json, read_text, run_stage, save_figure, write_json_atomic
+from drycoat.fileio import WriteError, atomic_open, read_json, read_text, run_stage, save_figure, write_json_atomic
 
 
 def zone_radii(r_in, r_out, n):
@@ -405,6 +405,8 @@ def main(argv=None):
     except DumpError as e:
         print(f"chamber_zones: FAILED: {e}", file=sys.stderr)
         return 3
+    except WriteError:          # an output that could not be written: run_stage's one line names it
+        raise
     except (OSError, KeyError) as e:
         print(f"chamber_zones: FAILED: {os.path.join(a.run, 'chamber.json')}: {e}", file=sys.stderr)
         return 3

@@ -52,7 +52,7 @@ from drycoat.constants import GRAVITY
 
 from drycoat.liggghts_dump import DumpError, read_dump  # noqa: F401  (also used by the tests)
 from drycoat.particle_series import ParticleSeries
-from drycoat.fileio import atomic_open, read_json, run_stage, save_figure, write_json_atomic
+from drycoat.fileio import WriteError, atomic_open, read_json, run_stage, save_figure, write_json_atomic
 
 ALPHA = 5.0
 
@@ -446,6 +446,8 @@ def main(argv=None):
     except (SectorRunError, DumpError) as e:
         print(f"sector diagnostics: FAILED: {e}", file=sys.stderr)
         return 3
+    except WriteError:          # an output that could not be written: run_stage's one line names it
+        raise
     except (OSError, ValueError, KeyError) as e:      # sector.json missing or not the sector stage's
         print(f"sector diagnostics: FAILED: {os.path.join(a.run, 'sector.json')}: {e}", file=sys.stderr)
         return 3
