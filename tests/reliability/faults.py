@@ -1,9 +1,9 @@
 #!/usr/bin/python3
-"""Fault injection: drycoat must survive bad input, kills, corrupted outputs and two runs
-on one folder. Prints every case with its verdict and the count of cases tried and
-survived; exits 1 if one did not survive.
+"""Fault injection: drycoat must survive bad input, kills, corrupted outputs, a full disk
+and two runs on one folder. Prints every case with its verdict and the count of cases tried
+and survived; exits 1 if one did not survive.
 
-  faults.py [--only input,kill,corrupt,lock] [--keep DIR]
+  faults.py [--only input,kill,corrupt,disk,lock] [--keep DIR]
 
   input    every scene x every kind of bad value (unknown key, not a number, below and
            above the range, empty, repeated, shell text, NaN/inf, path names): refused with
@@ -16,6 +16,12 @@ survived; exits 1 if one did not survive.
            and the bed's final state matches an uninterrupted run's (tolerance below)
   corrupt  a truncated dump, a missing or garbled record: one line naming the file, exit
            non-zero, no traceback
+  disk     a full disk (a 3 MB tmpfs as the runs folder; needs root to mount it): the sector
+           DEM stage fails with one line naming the file and the free space, exit
+           non-zero, no traceback, no stage recorded with outputs cut short; after the
+           tmpfs is enlarged the same command redoes the stage and finishes. Then the
+           disk filled again to 0.2 MB before the report stage: the same, for a stage
+           whose outputs are JSON, CSV and PNG files written by Python
   lock     a second ./Allrun on a folder in use is refused, naming the holder
 """
 import argparse
@@ -286,6 +292,86 @@ def corrupt(work):
     case("corrupt  garbled stage record -> the stage is redone", ok, r.stdout[-300:] + r.stderr[-300:])
 
 
+FULL_DISK_MB = 3          # the tmpfs of the full-disk case (#20 defect 1: dump.sector needs ~3.3 MB)
+FULL_DISK_ARGS = ["sector", "cycles=1", "n_scale=0.05"]
+
+
+def records_hold(run):
+    """None, or the first stage recorded as done whose outputs are cut short or gone."""
+    from drycoat import outputs
+    from drycoat.records import check_record
+    rec_dir = os.path.join(run, "records")
+    for fn in sorted(os.listdir(rec_dir)) if os.path.isdir(rec_dir) else []:
+        if fn.endswith(".json") and not fn.endswith(".started.json"):
+            try:
+                rec = read_json(os.path.join(rec_dir, fn))
+            except ValueError as e:
+                return f"records/{fn}: {e}"
+            why = check_record(run, rec["stage"], rec["out"]) or outputs.check_outputs(rec["out"])
+            if why:
+                return f"stage {rec['stage']} recorded as done: {why}"
+    return None
+
+
+def one_line_naming_a_file(r, runs):
+    """The failure as the user sees it: exit non-zero, no traceback, one line on stderr that
+    names a file in the runs folder and the free space."""
+    err = r.stderr.strip()
+    return r.returncode != 0 and "Traceback" not in r.stdout + r.stderr and len(err.splitlines()) == 1 and \
+        runs + os.sep in err and "MB free" in err
+
+
+def full_disk(work):
+    if os.geteuid() != 0:
+        print("  skipped  disk (not root: cannot mount a tmpfs)", flush=True)
+        return
+    runs = os.path.join(work, "tmpfs")
+    os.makedirs(runs)
+    m = subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={FULL_DISK_MB}m", "tmpfs", runs], capture_output=True,
+                       text=True)
+    if m.returncode != 0:
+        case("disk   mount a tmpfs", False, m.stderr.strip())
+        return
+    env = dict(os.environ, DRYCOAT_RUNS=runs)
+    try:
+        def run():
+            return subprocess.run([ALLRUN, *FULL_DISK_ARGS], capture_output=True, text=True, timeout=900, env=env)
+        r = run()
+        folder = os.path.join(runs, "sector-cycles1-n_scale0.05")
+        case(f"disk   sector on a {FULL_DISK_MB} MB disk: exit non-zero, one line naming the file and the free space",
+             one_line_naming_a_file(r, runs), f"exit {r.returncode}: {r.stderr.strip()[-400:]}")
+        why = records_hold(folder)
+        case("disk   ... no stage recorded as done with outputs cut short", why is None, why)
+        subprocess.run(["mount", "-o", "remount,size=256m", runs], check=True)
+        r = run()
+        ok = r.returncode == 0 and "dem          running" in r.stdout and records_hold(folder) is None
+        case("disk   ... after the disk is enlarged the same command redoes the stage and finishes", ok,
+             f"exit {r.returncode}: {r.stdout.strip()[-300:]} {r.stderr.strip()[-300:]}")
+        if not ok:
+            return
+        # the report stage (Python's JSON, CSV and PNG writes) on a disk with 0.2 MB left
+        shutil.rmtree(os.path.join(folder, "report"))
+        subprocess.run(["mount", "-o", f"remount,size={FULL_DISK_MB + 3}m", runs], check=True)
+        fill = os.path.join(runs, "filler")
+        free = shutil.disk_usage(runs).free - 200_000
+        with open(fill, "wb") as f:
+            f.write(b"\0" * max(0, free))
+        r = run()
+        ok = one_line_naming_a_file(r, runs) and "dem          up to date" in r.stdout and \
+            not os.path.exists(os.path.join(folder, "records", "diagnostics.json"))
+        case("disk   report stage on a full disk: one line naming the file and the free space, not recorded", ok,
+             f"exit {r.returncode}: {r.stdout.strip()[-300:]} {r.stderr.strip()[-400:]}")
+        os.remove(fill)
+        r = run()
+        ok = r.returncode == 0 and "diagnostics  running" in r.stdout and records_hold(folder) is None
+        case("disk   ... after space is freed the rerun redoes it and finishes", ok,
+             f"exit {r.returncode}: {r.stdout.strip()[-300:]} {r.stderr.strip()[-300:]}")
+    finally:
+        subprocess.run(["umount", runs], capture_output=True)
+        if os.path.ismount(runs):
+            subprocess.run(["umount", "-l", runs], capture_output=True)
+
+
 def lock(work):
     runs = os.path.join(work, "runs")
     args = ["sector", "n_scale=0.3", "f=2", "cycles=2", "settle=0.05"]
@@ -320,7 +406,7 @@ def lock(work):
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--only", default="input,kill,corrupt,lock")
+    ap.add_argument("--only", default="input,kill,corrupt,disk,lock")
     ap.add_argument("--keep", help="work folder to keep (default: a temporary one)")
     a = ap.parse_args(argv)
     work = a.keep or tempfile.mkdtemp(prefix="drycoat-faults-")
@@ -334,6 +420,9 @@ def main(argv=None):
         if "corrupt" in groups:
             print("corrupted outputs:", flush=True)
             corrupt(os.path.join(work, "corrupt"))
+        if "disk" in groups:
+            print("a full disk:", flush=True)
+            full_disk(os.path.join(work, "disk"))
         if "lock" in groups:
             print("two runs on one folder:", flush=True)
             lock(os.path.join(work, "lock"))
