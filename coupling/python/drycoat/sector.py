@@ -520,9 +520,9 @@ def main(argv=None):
             print(f"sector: {why}", file=sys.stderr)
             return 3
     loops = []
-    for phase in ("settle", "oscillate"):
+    for phase in ("settle", "oscillate"):       # the phases run now (a kept settled bed's log is older)
         log = os.path.join(a.out, f"log.liggghts.{phase}")
-        if os.path.exists(log):
+        if os.path.exists(log) and not (phase == "settle" and settled_ok):
             with open(log, errors="replace") as f:
                 loops += liggghts_run.loop_times(f.read())
     rec.update(wall_s=walls, loop_s=loops, exit_code=0, restarted_from_step=restarted.get("oscillate"),
