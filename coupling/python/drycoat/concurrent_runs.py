@@ -39,12 +39,15 @@ def run_many(jobs, tasks, script, done=lambda out, args: False):
                 codes[out] = 0          # already computed with these parameters: reuse
                 continue
             log = open(out + ".log", "w")
-            # each concurrent run on a core of its own (a free slot's core, counted from
-            # $DRYCOAT_CORE when this runner was itself given a core)
+            # concurrent runs on a core each (a free slot's core, counted from $DRYCOAT_CORE
+            # when this runner was itself given a core); one run at a time is bound only if
+            # DRYCOAT_CORE asks for it (liggghts_run.mpirun)
             busy = {slot for _, _, slot in running.values()}
             slot = min(set(range(jobs)) - busy)
-            base = int(os.environ.get("DRYCOAT_CORE") or 0)
-            env = dict(os.environ, DRYCOAT_CORE=str((base + slot) % (os.cpu_count() or 1)))
+            env = dict(os.environ)
+            if jobs > 1 or os.environ.get("DRYCOAT_CORE"):
+                base = int(os.environ.get("DRYCOAT_CORE") or 0)
+                env["DRYCOAT_CORE"] = str((base + slot) % (os.cpu_count() or 1))
             running[out] = (subprocess.Popen([PY, script, "--out", out] + args, stdout=log,
                                              stderr=subprocess.STDOUT, env=env), log, slot)
         for out, (proc, log, _) in list(running.items()):

@@ -21,6 +21,7 @@ import time
 from drycoat import pythonpath
 from drycoat.aircache import resolve_air
 from drycoat.fileio import free_space, read_json, write_error, write_json_atomic
+from drycoat.liggghts_run import core_setting
 from drycoat.outputs import check_outputs
 from drycoat.params import ParamError, format_value, split_pairs
 from drycoat.records import check_record, read_record, record_path, write_record
@@ -140,6 +141,10 @@ def prepare(sc, pairs, force, runs_dir):
     """Everything a run decides before it writes anything: the typed parameters (checked), the
     run folder, the reused air field. Returns (p, run, external)."""
     p, given, name = parse_scene(sc, pairs)
+    try:
+        core_setting()              # $DRYCOAT_CORE, if set, names a core: checked before anything runs
+    except ValueError as e:
+        raise UsageError(str(e))
     run = os.path.join(os.path.abspath(runs_dir), name)
     external = None
     if sc.reuses_air and p["air"] not in ("auto", "new"):

@@ -20,14 +20,31 @@ def driver_path():
     return os.path.join(build, "coupling", "liggghts", "drycoat-liggghts")
 
 
+def core_setting(core=None):
+    """The first core LIGGGHTS is bound to: core, else $DRYCOAT_CORE; None when neither is set
+    (unbound). ValueError naming DRYCOAT_CORE if it is not a core number of this machine."""
+    core = os.environ.get("DRYCOAT_CORE", "") if core is None else str(core)
+    core = core.strip()
+    if not core:
+        return None
+    n = os.cpu_count() or 1
+    if not (core.isascii() and core.isdigit()) or int(core) >= n:
+        raise ValueError(f"DRYCOAT_CORE={core!r} is not a core number of this machine (0 to {n - 1}); unset it to "
+                         "leave LIGGGHTS unbound")
+    return int(core)
+
+
 def mpirun(nprocs, exe, script, log="log.liggghts", core=None):
-    """The command that runs LIGGGHTS. Ranks are bound to cores: unbound, a LIGGGHTS run
-    beside other jobs ran 4x slower here (29.2 vs 6.9 s, the same input; the scheduler
-    moves it between cores). core (or $DRYCOAT_CORE): the first core to use, so that
-    concurrent runs (fcrit's jobs) take one core each."""
-    core = os.environ.get("DRYCOAT_CORE") if core is None else core
-    bind = ["--bind-to", "core"] + (["--cpu-set", ",".join(str(int(core) + k) for k in range(nprocs))]
-                                    if core not in (None, "") else [])
+    """The command that runs LIGGGHTS. Its ranks are bound to cores only when asked: core
+    (or $DRYCOAT_CORE, a core number) is the first core, rank k runs on core + k (the
+    studies' concurrent runs take one core each that way). Otherwise `--bind-to none`, and
+    the scheduler places the ranks: Open MPI's default binding put every one-rank run on
+    core 0, so two ./Allrun at once shared one core while the other idled (#20 defect 7)."""
+    first = core_setting(core)
+    if first is None:
+        bind = ["--bind-to", "none"]
+    else:
+        bind = ["--bind-to", "core", "--cpu-set", ",".join(str(first + k) for k in range(nprocs))]
     return ["stdbuf", "-o0", "mpirun", "--allow-run-as-root"] + bind + ["-np", str(nprocs), exe, "-in", script,
                                                                         "-log", log]
 
