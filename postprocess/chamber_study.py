@@ -59,10 +59,22 @@ ROOT = os.path.dirname(HERE)
 CORES = os.cpu_count() or 1
 N_RANGE = reduced_chamber.PARAMS.params["n"].range
 RPM_RANGE = reduced_chamber.PARAMS.params["rpm"].range
+
+
+def kn_guidance(rpm=10000.0, particles="light"):
+    """The least kn the reduced chamber's check accepts at rpm (thesis contacts otherwise),
+    worded for --help: reduced_chamber.kn_needed, so that the help says what the check does."""
+    p = dict(reduced_chamber.DEFAULTS, rpm=rpm, particles=particles)
+    exact, mesh = reduced_chamber.kn_needed(p, contacts.DEFAULTS)
+    return (f"the {particles} set at {rpm:g} rpm needs kn >= {math.ceil(exact):.0f} N/m with walls=analytic, "
+            f">= {math.ceil(mesh):.0f} with mesh walls")
+
+
+KN_GUIDANCE = kn_guidance()
 PARAMS = ParamSet("chamber-study", [
     Param("loadings", [500.0, 1000.0], "-", "numbers of particles (thesis 500-1500)", N_RANGE, kind="floats"),
-    Param("rpms", [5000.0, 8000.0], "rpm", "rotor speeds (thesis 5000-10000; 10000 needs kn >= 2422 N/m for the "
-          "light set)", RPM_RANGE, kind="floats"),
+    Param("rpms", [5000.0, 8000.0], "rpm", "rotor speeds (thesis 5000-10000; " + KN_GUIDANCE + "; checked "
+          "before any run)", RPM_RANGE, kind="floats"),
     Param("jobs", min(2, CORES), "-", "runs at once (one core each; at most the cores)", (1, CORES)),
     Param("air_fields", "none", "-", "none (DEM only), or one air field per rpm (run folders of ./Allrun air, "
           "comma-separated in the order of rpms): every run is then made without and with air drag", kind=str),

@@ -92,7 +92,8 @@ class Checks(unittest.TestCase):
             rc.check(self.params("particles=heavy"))
         self.assertIn("pass through", str(cm.exception))
         self.assertIn("kn >= ", str(cm.exception))
-        rc.check(self.params("particles=heavy", "kn=20000"))
+        rc.check(self.params("particles=heavy", "kn=20000", "walls=analytic"))
+        rc.check(self.params("particles=heavy", "kn=20400"))     # mesh walls: the rebound needs 20375
 
     def test_rebound_impact_against_the_formula(self):
         # Walton-Braun loading: delta_max = v sqrt(m / k1) at v = (1 + e) W r_tip
@@ -107,19 +108,43 @@ class Checks(unittest.TestCase):
         self.assertAlmostEqual(kn_min, m * (v / (0.5 * d)) ** 2, delta=1e-6 * kn_min)
         self.assertGreater(ratio, 0.5)
 
-    def test_a_particle_lost_through_the_casing_stops_the_run_and_says_why(self):
+    def test_a_rebound_through_a_mesh_casing_is_refused_and_exact_walls_hold_it(self):
         # measured: 500 light particles at 8000 rpm with the thesis' kn = 2000 N/m lose one
-        # through the casing at ~1.1 ms (its radial speed 72 m/s, above the casing's 62.8)
+        # through the mesh casing at ~1.1 ms (its radial speed 72 m/s, above the casing's
+        # 62.8). The check refuses that with mesh walls, naming the kn (the rebound off a
+        # blade tip at (1 + e) x its speed) and walls=analytic; LIGGGHTS run on the refused
+        # input does lose the particle, and says so in the words of the stage; the same scene
+        # with exact walls (walls=analytic, accepted) loses none
+        import random
         import subprocess
+        args = ["n=500", "rpm=8000", "t_end=0.0013", "dumps=4"]
+        with self.assertRaises(ParamError) as cm:
+            rc.check(self.params(*args))
+        self.assertIn("kn >= 4890 N/m", str(cm.exception))
+        self.assertIn("walls=analytic", str(cm.exception))
+        rc.check(self.params(*args, "walls=analytic"))
+        p = rc.PARAMS.parse(args)
+        c = contacts.PARAMS.parse([])
         with tempfile.TemporaryDirectory() as tmp:
-            r = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "dem/reduced_chamber.py"), "--out", tmp,
-                                "n=500", "rpm=8000", "t_end=0.0013", "dumps=4"], capture_output=True, text=True,
-                               timeout=600)
-        self.assertIn("warning: a particle thrown off a blade tip", r.stdout)
-        self.assertEqual(r.returncode, 3, r.stdout + r.stderr)
-        self.assertIn("Lost atoms", r.stderr)
-        self.assertIn("passed through a wall", r.stderr)
-        self.assertIn("kn >= 4890 N/m", r.stderr)
+            dt = rc.time_step(p, c)
+            nsteps = int(round(p["t_end"] / dt))
+            rc.write_walls(tmp, p)
+            pts, v = rc.start_state(p, random.Random(p["seed"]))
+            rc.write_data(os.path.join(tmp, "initial.data"), p, pts, v)
+            with open(os.path.join(tmp, "in.chamber"), "w") as f:
+                f.write(rc.input_script(p, c, dt, nsteps, nsteps // 4))
+            r = liggghts(os.path.join(tmp, "in.chamber"), {}, cwd=tmp, check=False)
+        self.assertNotEqual(r.returncode, 0)
+        self.assertIn("Lost atoms", r.stdout)
+        msg = contacts.lost_particle_message(r.stdout, rc.rebound_impact(p, c)[2], c["kn"])
+        self.assertIn("passed through a wall", msg)
+        self.assertIn("kn >= 4890 N/m", msg)
+        with tempfile.TemporaryDirectory() as tmp:
+            r = subprocess.run(["/usr/bin/python3", os.path.join(ROOT, "dem/reduced_chamber.py"), "--out", tmp]
+                               + args + ["walls=analytic"], capture_output=True, text=True, timeout=600)
+            self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
+            self.assertIn("warning: a particle thrown off a blade tip", r.stdout)
+            self.assertEqual(read_json(os.path.join(tmp, "chamber.json"))["exit_code"], 0)
 
     def test_lost_particle_message_does_not_suggest_the_kn_in_use(self):
         log = "ERROR: Lost atoms: original 999 current 999"
@@ -392,7 +417,7 @@ class TimeStepStudy(unittest.TestCase):
         self.assertAlmostEqual(dt["spc40"] / dt["stiff10x"], math.sqrt(10), places=9)
         self.assertAlmostEqual(dt["spc40"] / dt["stiff100x"], 10.0, places=9)
         self.assertTrue(rows["rpm15000"]["status"].startswith("refused: kn=2000"), rows["rpm15000"]["status"])
-        self.assertIn("kn >= 5450 N/m", rows["rpm15000"]["status"])
+        self.assertIn("kn >= 5451 N/m", rows["rpm15000"]["status"])
         self.assertEqual(rows["rpm15000-stiff10x"]["status"], "ok")
 
 
@@ -411,7 +436,8 @@ class ChamberStudy(unittest.TestCase):
         import chamber_study as cs
         for bad, word in ((["n=100"], "give loadings"), (["loadings=500.5"], "whole number"),
                           (["loadings=0"], "loadings="), (["rpms=5000,30000"], "rpms="),
-                          (["rpms=5000,10000"], "kn >= 2422")):
+                          (["rpms=5000,10000"], "kn >= 2423"), (["rpms=5000,10000", "kn=5000"], "kn >= 7641"),
+                          (["rpms=5000,10000", "kn=2000", "walls=analytic"], "kn >= 2423")):
             with self.assertRaisesRegex(ParamError, word):
                 cs.parse(bad)
 

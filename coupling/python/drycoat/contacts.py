@@ -190,7 +190,7 @@ def check_wall_impact(c, wall, v, d, impact, wall_name, note=""):
         kn_min = wall.m_star * (v / (0.5 * d)) ** 2 if c["contact_model"] == "walton-braun" else None
         raise ParamError(f"kn={c['kn']:g}: a {d * 1e6:.0f} um particle {impact} would overlap it by {ratio:.2f} d, "
                          f"beyond d/2, and pass through the {wall_name}"
-                         + (f"; kn >= {kn_min:.0f} N/m keeps it below d/2" if kn_min else "") + note)
+                         + (f"; kn >= {math.ceil(kn_min):.0f} N/m keeps it below d/2" if kn_min else "") + note)
     return ratio
 
 

@@ -182,8 +182,28 @@ def check(p):
     contacts.check_wall_impact(c, [q for q in pairs if q.wall][0], v, d,
                                f"meeting the casing at {v:.1f} m/s (the rotor's speed there)", "wall",
                                " (the thesis' 2000 N/m is soft for heavy particles at tip speed)")
+    # a particle thrown off a blade tip meets the casing at up to (1 + e) x the tip speed: beyond
+    # d/2 its centre crosses a mesh wall and it is lost (measured: 500 light particles, 8000 rpm,
+    # kn 2000, at 1.1 ms; 10000 rpm, kn 5000, within 2.5 ms). Exact walls (walls=analytic) know
+    # their side and cannot be passed: there it is a warning (the overlap is recorded)
+    v_reb, ov_reb, kn_reb = rebound_impact(p, c)
+    if ov_reb > 0.5 and p["walls"] != "analytic":
+        raise ParamError(f"kn={c['kn']:g}: a particle thrown off a blade tip at (1 + e) x the tip speed = "
+                         f"{v_reb:.1f} m/s would overlap the casing by {ov_reb:.2f} d and can pass through a mesh "
+                         f"wall (walls={p['walls']}): kn >= {math.ceil(kn_reb):.0f} N/m keeps it below d/2, or walls=analytic "
+                         "(exact walls cannot be passed)")
     air_source(p)
     return p
+
+
+def kn_needed(p, c):
+    """(kn for walls=analytic, kn for mesh walls): the least kn check() accepts for the scene
+    p with contacts c, Walton-Braun (the direct impact at the casing's speed, and the rebound
+    off a blade tip at (1 + e) x the tip speed)."""
+    d = PARTICLE_SETS[p["particles"]][0]
+    wall = wall_pair(p, c)
+    direct = contacts.kn_for_speed(c, wall, omega(p) * p["outer_radius"], d)
+    return direct, max(direct, rebound_impact(p, c)[2])
 
 
 def wall_pair(p, c):
