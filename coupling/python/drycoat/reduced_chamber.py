@@ -190,8 +190,8 @@ def check(p):
     if ov_reb > 0.5 and p["walls"] != "analytic":
         raise ParamError(f"kn={c['kn']:g}: a particle thrown off a blade tip at (1 + e) x the tip speed = "
                          f"{v_reb:.1f} m/s would overlap the casing by {ov_reb:.2f} d and can pass through a mesh "
-                         f"wall (walls={p['walls']}): kn >= {math.ceil(kn_reb):.0f} N/m keeps it below d/2, or walls=analytic "
-                         "(exact walls cannot be passed)")
+                         f"wall (walls={p['walls']}): kn >= {math.ceil(kn_reb):.0f} N/m keeps it below d/2, or "
+                         "walls=analytic (exact walls cannot be passed)")
     air_source(p)
     return p
 
