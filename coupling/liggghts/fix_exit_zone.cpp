@@ -1,5 +1,7 @@
 #include "fix_exit_zone.h"
 
+#include "fix_wall_analytic.h"
+
 #include <liggghts/atom.h>
 #include <liggghts/comm.h>
 #include <liggghts/domain.h>
@@ -32,7 +34,7 @@ using drycoat_fix::fmt;
 namespace {
 const char *kUsage =
     "fix ID group exit/zone outer R_OUT arc PHI1_DEG PHI2_DEG inner R_IN zrange Z0 Z1 [frame_omega W] [seed N] "
-    "[skin S] [gap G] [attempts N]";
+    "[skin S] [gap G] [attempts N] [avoid WALL_ID]";
 
 double number(Error *error, const std::string &key, const char *text) {
   return drycoat_fix::number(error, "exit/zone", key, text);
@@ -110,6 +112,10 @@ FixExitZone::FixExitZone(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, narg, arg
       if (a < 1 || a > 100000000) fail("attempts must lie in [1, 1e8], got " + std::string(arg[iarg + 1]));
       attempts_ = static_cast<int>(a);
       iarg += 2;
+    } else if (k == "avoid") {
+      need(1, "the ID of a fix wall/analytic");
+      avoid_id_ = arg[iarg + 1];
+      iarg += 2;
     } else {
       fail("unknown keyword '" + k + "'. Usage: " + kUsage);
     }
@@ -163,6 +169,14 @@ int FixExitZone::setmask() { return POST_INTEGRATE; }
 
 void FixExitZone::init() {
   if (comm->nprocs > 1) error->all(FLERR, "fix exit/zone: runs on one MPI rank only");
+  if (!avoid_id_.empty()) {
+    const int iw = modify->find_fix(avoid_id_.c_str());
+    if (iw < 0 || std::strcmp(modify->fix[iw]->style, "wall/analytic") != 0)
+      error->all(FLERR, ("fix exit/zone: avoid " + avoid_id_ + ": no fix wall/analytic with this ID" +
+                         (iw >= 0 ? std::string(" (it is a ") + modify->fix[iw]->style + ")" : std::string()))
+                            .c_str());
+    avoid_ = static_cast<FixWallAnalytic *>(modify->fix[iw]);
+  }
   if (neighbor->neigh_once())
     error->all(FLERR, "fix exit/zone: moves particles and needs neighbour lists rebuilt (not neigh_modify once)");
   if (comm->me != 0) return;
@@ -186,6 +200,7 @@ void FixExitZone::init() {
 
 void FixExitZone::setup(int) {
   run_n0_ = n_cum_;
+  refused_by_walls_ = 0;
   run_first_step_ = update->ntimestep;
   fix_time_ = 0;
   run_start_ = MPI_Wtime();
@@ -196,12 +211,14 @@ void FixExitZone::setup(int) {
   std::snprintf(buf, sizeof buf,
                 "fix exit/zone: exit where a particle touches r = %g (centre beyond %g - r - %g) at lab angles "
                 "%g..%g deg (%g deg), lab angle = frame angle + %g rad/s * t (t = %.9g s now); re-entry on "
-                "r = %g + r + %s, %s, no overlap (gap %s), seed %lld, up to %d attempts; %.0f re-entries so far\n",
+                "r = %g + r + %s, %s, no overlap (gap %s)%s, seed %lld, up to %d attempts; %.0f re-entries so "
+                "far\n",
                 r_out_, r_out_, skin_, phi1_deg_, phi2_deg_, phi2_deg_ - phi1_deg_, omega_, update->get_cur_time(),
                 r_in_, gap.c_str(),
                 two_d_ ? "the particle's own z (2D)"
                        : ("z in [" + fmt(z0_) + " + r + " + gap + ", " + fmt(z1_) + " - r - " + gap + "]").c_str(),
-                gap.c_str(), seed_, attempts_, n_cum_);
+                gap.c_str(), avoid_ ? (" nor touching the walls of fix " + avoid_id_).c_str() : "", seed_, attempts_,
+                n_cum_);
   if (screen) fputs(buf, screen);
   if (logfile) fputs(buf, logfile);
 }
@@ -281,6 +298,10 @@ void FixExitZone::place(int i) {
       }
     }
     if (!free) continue;
+    if (avoid_ && avoid_->touches(p, r + g, update->get_cur_time())) {   // inside or against a wall
+      refused_by_walls_ += 1;
+      continue;
+    }
     for (int k = 0; k < 3; ++k) x[i][k] = p[k];
     // at rest in the lab: v_frame = v_lab - W e_z x x = (W y, -W x, 0), w_frame = w_lab - W e_z.
     // v here is the half-step velocity v(n-1/2) that nve/sphere's final half kick turns into
@@ -324,9 +345,13 @@ void FixExitZone::post_run() {
   std::snprintf(buf, sizeof buf,
                 "fix exit/zone summary: %.0f re-entries in %.0f steps (%.0f since the fix was defined), by %.0f "
                 "particles, at most %.0f by one; up to %.0f placement attempts for one; time in the fix %.4g s of "
-                "%.4g s (%.3g %%)\n",
+                "%.4g s (%.3g %%)%s\n",
                 n_cum_ - run_n0_, static_cast<double>(update->ntimestep - run_first_step_), n_cum_, distinct, most,
-                max_attempts_used_, fix_time_, elapsed, elapsed > 0 ? 100.0 * fix_time_ / elapsed : 0.0);
+                max_attempts_used_, fix_time_, elapsed, elapsed > 0 ? 100.0 * fix_time_ / elapsed : 0.0,
+                avoid_ ? ("; " + fmt(refused_by_walls_) + " re-entry points refused for touching a wall of fix " +
+                          avoid_id_)
+                             .c_str()
+                       : "");
   if (screen) fputs(buf, screen);
   if (logfile) fputs(buf, logfile);
 }

@@ -5,12 +5,14 @@
 // Documentation: coupling/liggghts/fix_exit_zone.md
 //
 //   fix ID group exit/zone outer R_OUT arc PHI1_DEG PHI2_DEG inner R_IN zrange Z0 Z1
-//       [frame_omega W] [seed N] [skin S] [gap G] [attempts N]
+//       [frame_omega W] [seed N] [skin S] [gap G] [attempts N] [avoid WALL_ID]
 //
 // Axis z through the origin. Touches: sqrt(x^2 + y^2) > R_OUT - r - S; lab angle
 // phi = atan2(y, x) + W t inside [PHI1, PHI2] (counter-clockwise). Re-entry at radius
 // R_IN + r + G, a uniform random angle and z in [Z0 + r + G, Z1 - r - G], not overlapping any
-// particle (distance > r + r_j + G), lab velocity and spin zero (v = -W e_z x x, w = -W e_z in
+// particle (distance > r + r_j + G) nor, with avoid, any wall of the fix wall/analytic WALL_ID
+// (a sphere of radius r + G there touches none of them: not inside or against a blade), lab
+// velocity and spin zero (v = -W e_z x x, w = -W e_z in
 // a frame turning at W, at the end of the step). Done in post_integrate, with a forced
 // reneighbouring the same step.
 #pragma once
@@ -18,6 +20,7 @@
 
 #include <cstdint>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace LAMMPS_NS {
@@ -46,6 +49,9 @@ class FixExitZone : public Fix {
   long long seed_ = 1;
   int attempts_ = 1000;
   bool two_d_ = false;
+  std::string avoid_id_;   // a fix wall/analytic whose walls re-entries avoid
+  class FixWallAnalytic *avoid_ = nullptr;
+  double refused_by_walls_ = 0;   // re-entry points refused for touching a wall (this run)
   std::mt19937_64 rng_;
   // per atom: re-entries (its vector_atom is this fix's); counts in a double, exact to 2^53
   class FixPropertyAtom *count_ = nullptr;

@@ -421,6 +421,18 @@ void FixWallAnalytic::compute(bool update_shear) {
   reduced_step_ = -1;
 }
 
+bool FixWallAnalytic::touches(const double *x, double r, double t) const {
+  drycoat::WallTouch touch;
+  for (const drycoat::AnalyticWall &w : walls_) {
+    try {
+      if (drycoat::touch(w.rotates ? w.turned(w.omega * t) : w, x, r, touch)) return true;
+    } catch (const std::exception &) {
+      return true;   // on a cylinder's axis: inside it
+    }
+  }
+  return false;
+}
+
 double FixWallAnalytic::compute_vector(int n) {
   if (reduced_step_ != update->ntimestep) {
     const double in[1] = {contacts_};

@@ -35,6 +35,9 @@ class FixWallAnalytic : public Fix {
   void post_force(int) override;
   void post_run() override;
   double compute_vector(int) override;
+  // whether a sphere at x of radius r touches any of the walls at the simulation time t (fix
+  // exit/zone's `avoid`: a re-entry point inside or against a blade is refused)
+  bool touches(const double *x, double r, double t) const;
   // restart files: the clock (the angle of the walls that turn rigidly)
   void write_restart(FILE *) override;
   void restart(char *) override;

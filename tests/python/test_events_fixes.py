@@ -369,6 +369,33 @@ class ExitZone(unittest.TestCase):
         self.assertIn("fix exit/zone summary: 4 re-entries in 2500 steps (4 since the fix was defined), by 4 "
                       "particles, at most 1 by one", r.stdout)
 
+    def test_avoid_the_walls_of_a_wall_analytic_fix(self):
+        # a plane y = 9.5 mm (normal +y) of a fix wall/analytic on no particle, given to avoid:
+        # of the re-entry circle r = R_IN + R + g only y >= 9.5 mm + R + g is free (72-108 deg),
+        # so most points drawn are refused; the four re-entries land there, the rest as before
+        g = 0.01 * R
+        block = [("fix             integr all nve/sphere",
+                  "region          r_nowhere block 1 2 1 2 1 2 units box\n"
+                  "group           nobody region r_nowhere\n"
+                  "fix             block nobody wall/analytic model hooke type 1 plane 0 0.0095 0 0 1 0\n"
+                  "fix             integr all nve/sphere"),
+                 ("skin ${skin}", "skin ${skin} avoid block")]
+        r, steps, frames = self.run_exit(extra=block)
+        first, _ = self.reentries(steps, frames)
+        at = steps.tolist().index(1900)
+        self.assertEqual(sorted(first), [1, 2, 3, 4])
+        self.check_placement(frames[at], sorted(first))
+        for i in first:
+            self.assertGreaterEqual(frames[at][i - 1, 2], 0.0095 + R + g - 1e-12)
+        m = re.search(r"; (\d+) re-entry points refused for touching a wall of fix block", r.stdout)
+        self.assertIsNotNone(m, r.stdout[-2000:])
+        log(f"\n  (b2) avoid: the 4 re-entries at y = "
+            f"{', '.join(f'{frames[at][i - 1, 2] * 1e3:.3f}' for i in sorted(first))} mm; {m.group(1)} points refused")
+        self.assertGreater(int(m.group(1)), 4)
+        # and a fix that is not a wall/analytic is refused, naming it
+        bad = self.run_exit(extra=[("skin ${skin}", "skin ${skin} avoid casing")], check=False)
+        self.assertIn("fix exit/zone: avoid casing: no fix wall/analytic with this ID (it is a wall/gran)", bad.stdout)
+
     def test_skin(self):
         # skin 1 mm: the touch is sqrt(x^2 + y^2) > R_OUT - r - 1 mm, 200 steps earlier
         _, steps, frames = self.run_exit(skin=0.001, nsteps=1800)
