@@ -35,19 +35,20 @@ def run(args):
 def main():
     args = sys.argv[1:] or ["n=1000", "particles=light", "t_end=0.0005"]
     res = {}
-    for frame, extra in (("lab", ["frame=lab"]), ("rotor mesh", ["frame=rotor", "walls=mesh"]),
+    for frame, extra in (("lab mesh", ["frame=lab", "walls=mesh"]), ("lab analytic", ["frame=lab", "walls=analytic"]),
+                         ("rotor mesh", ["frame=rotor", "walls=mesh"]),
                          ("rotor analytic", ["frame=rotor", "walls=analytic"])):
         res[frame] = run(args + extra)
-    rec = res["lab"][0]
+    rec = res["lab mesh"][0]
     print(f"reduced hybridizer, {rec['params']['n']} {rec['params']['particles']} particles, "
           f"{rec['params']['rpm']:g} rpm, {rec['nsteps']} steps of {rec['dt']:.3g} s, one core")
     for frame, (r, parts) in res.items():
         print(f"  {frame:14s}: {r['particle_steps_per_s'] / 1e6:6.2f} M particle-steps/s; time: "
               + ", ".join(f"{k} {float(v):.0f} %" for k, v in parts.items()))
     rate = {k: r["particle_steps_per_s"] for k, (r, _) in res.items()}
-    print(f"  rotor mesh / lab: {rate['rotor mesh'] / rate['lab']:.2f}; rotor analytic / rotor mesh: "
-          f"{rate['rotor analytic'] / rate['rotor mesh']:.2f}; rotor analytic / lab: "
-          f"{rate['rotor analytic'] / rate['lab']:.2f}  (goal: rotor analytic >= 30 M particle-steps/s)")
+    print(f"  rotor mesh / lab mesh: {rate['rotor mesh'] / rate['lab mesh']:.2f}; rotor analytic / rotor mesh: "
+          f"{rate['rotor analytic'] / rate['rotor mesh']:.2f}; rotor analytic / lab analytic: "
+          f"{rate['rotor analytic'] / rate['lab analytic']:.2f}  (goal: rotor analytic >= 30 M particle-steps/s)")
 
 
 if __name__ == "__main__":

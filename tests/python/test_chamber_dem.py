@@ -92,8 +92,8 @@ class Checks(unittest.TestCase):
             rc.check(self.params("particles=heavy"))
         self.assertIn("pass through", str(cm.exception))
         self.assertIn("kn >= ", str(cm.exception))
-        rc.check(self.params("particles=heavy", "kn=20000", "walls=analytic"))
-        rc.check(self.params("particles=heavy", "kn=20400"))     # mesh walls: the rebound needs 20375
+        rc.check(self.params("particles=heavy", "kn=20000"))     # exact walls (the default)
+        rc.check(self.params("particles=heavy", "kn=20400", "walls=mesh"))     # the rebound needs 20375
 
     def test_rebound_impact_against_the_formula(self):
         # Walton-Braun loading: delta_max = v sqrt(m / k1) at v = (1 + e) W r_tip
@@ -119,11 +119,11 @@ class Checks(unittest.TestCase):
         import subprocess
         args = ["n=500", "rpm=8000", "t_end=0.0013", "dumps=4"]
         with self.assertRaises(ParamError) as cm:
-            rc.check(self.params(*args))
+            rc.check(self.params(*args, "walls=mesh"))
         self.assertIn("kn >= 4890 N/m", str(cm.exception))
         self.assertIn("walls=analytic", str(cm.exception))
         rc.check(self.params(*args, "walls=analytic"))
-        p = rc.PARAMS.parse(args)
+        p = rc.PARAMS.parse(args + ["walls=mesh"])
         c = contacts.PARAMS.parse([])
         with tempfile.TemporaryDirectory() as tmp:
             dt = rc.time_step(p, c)
@@ -436,8 +436,8 @@ class ChamberStudy(unittest.TestCase):
         import chamber_study as cs
         for bad, word in ((["n=100"], "give loadings"), (["loadings=500.5"], "whole number"),
                           (["loadings=0"], "loadings="), (["rpms=5000,30000"], "rpms="),
-                          (["rpms=5000,10000"], "kn >= 2423"), (["rpms=5000,10000", "kn=5000"], "kn >= 7641"),
-                          (["rpms=5000,10000", "kn=2000", "walls=analytic"], "kn >= 2423")):
+                          (["rpms=5000,10000"], "kn >= 2423"),
+                          (["rpms=5000,10000", "kn=5000", "walls=mesh"], "kn >= 7641")):
             with self.assertRaisesRegex(ParamError, word):
                 cs.parse(bad)
 

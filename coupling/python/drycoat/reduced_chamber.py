@@ -42,7 +42,7 @@ PARAMS = ParamSet("dem", [
     Param("t_end", 0.005, "s", "simulated time (thesis 1-2 s)", (1e-6, 100.0)),
     Param("frame", "rotor", "-", "rotor: static walls in the rotor's frame (fix frame/rotating); lab: the rotor "
           "mesh turns", choices=("rotor", "lab")),
-    Param("walls", "mesh", "-", "analytic: casing, inner cylinder and blades as exact cylinders in one fix "
+    Param("walls", "analytic", "-", "analytic: casing, inner cylinder and blades as exact cylinders in one fix "
           "wall/analytic (rotor frame: still, the casing's surface turning at -W; lab: the rotor's turning "
           "rigidly); rotor frame only: primitive (blades and inner cylinder as wall/gran cylinders, the casing a "
           "mesh) or mesh (the lab frame's tessellated walls, static); the lab frame's default is the rotor mesh "
@@ -420,9 +420,18 @@ def input_script(p, c, dt, nsteps, every, resume=None):
                   f"period {2 * math.pi / W:.12g}"]
         lines += drag + ["fix             integr all nve/sphere"]
         walls += ["w_mesh"]
+    # the exit's re-entry points avoid the blades: the first blade cylinders meet the inner
+    # cylinder, and a particle put inside one was pushed out at up to 4.7 x the tip speed
+    # (exact walls) or sat inside the blade (mesh walls). The walls' shape is the fix
+    # wall/analytic's; with mesh walls an inactive one (an empty group) gives it
+    if p["walls"] != "analytic":
+        lines += ["region          r_nowhere block 1e3 1.1e3 1e3 1.1e3 1e3 1.1e3 units box",   # outside the box
+                  "group           no_particles region r_nowhere",
+                  contacts.analytic_wall_fix(c, "w_shape", analytic_walls(p), group="no_particles")]
+    shape = "w_walls" if p["walls"] == "analytic" else "w_shape"
     lines += [f"fix             exit all exit/zone outer {p['outer_radius']:.12g} arc {p['exit_from_deg']:.9g} "
               f"{p['exit_to_deg']:.9g} inner {p['inner_radius']:.12g} zrange 0 {p['depth']:.12g} "
-              f"frame_omega {W if rotor_frame else 0.0:.12g} seed {p['seed']}",
+              f"frame_omega {W if rotor_frame else 0.0:.12g} seed {p['seed']} avoid {shape}",
               f"fix             events all contact/events walls {' '.join(walls)}",
               # the turning walls: the rotor in the lab, the casing (at -W) in the rotor frame
               contacts.speed_watch_line(wall_pair(p, c), d, -W if rotor_frame else W,
@@ -470,6 +479,15 @@ def contact_sampling(p, nsteps, resume=None):
                       "dump_modify     cpw thresh v_w_touch > 0" + (" append yes" if resume else "")]
         return lines
     return contact_sampling_lines(every, p["frame"] == "lab" or p["walls"] == "mesh", resume)
+
+
+def contact_dumps(p, nsteps):
+    """The contact sample files a run writes (contact_sampling): none without samples; the
+    wall contacts' too except with primitive walls in the rotor frame."""
+    if not contact_every(p, nsteps):
+        return []
+    pw = p["walls"] != "primitive" or p["frame"] == "lab"
+    return [CONTACT_DUMPS[0]] + ([CONTACT_DUMPS[1]] if pw else [])
 
 
 def contact_sampling_lines(every, mesh_walls, resume=None):
@@ -534,8 +552,7 @@ def main(argv=None):
         print("reduced_chamber: " + contacts.rebound_warning(c, v_reb, ov_reb, kn_reb), flush=True)
     rc, wall, restarted = liggghts_run.run_phase(a.out, "run", lambda resume: input_script(p, c, dt, nsteps, every,
                                                                                         resume),
-                                                 ["dump.chamber"] + [f for f in CONTACT_DUMPS
-                                                                     if contact_every(p, nsteps)],
+                                                 ["dump.chamber"] + contact_dumps(p, nsteps),
                                                  nsteps, p["n"], dt, 1, DRIVER)
     log = read_text(os.path.join(a.out, "log.liggghts.run"), errors="replace")
     loops = liggghts_run.loop_times(log)
