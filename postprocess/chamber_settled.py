@@ -177,9 +177,10 @@ def time_to_cover(frames, dt, t_settle):
     rad = by_id(f1, "radius")[np.searchsorted(ids1, common)]
     rate = (a1 - a0) / ((s1 - s0) * dt)
     need = 4 * math.pi * rad ** 2 * math.log(1.0 / (1.0 - COVERED))
-    with np.errstate(divide="ignore"):
-        t_i = np.where(rate > 0, s1 * dt + np.maximum(need - a1, 0.0) / np.where(rate > 0, rate, 1.0), np.inf)
-    t = float(np.percentile(t_i, 100 * HOSTS)) if np.isfinite(np.percentile(t_i, 100 * HOSTS)) else None
+    never = 1e300          # a host without spots is never covered (inf would make the quantile nan)
+    t_i = np.where(rate > 0, s1 * dt + np.maximum(need - a1, 0.0) / np.where(rate > 0, rate, 1.0), never)
+    t = float(np.percentile(t_i, 100 * HOSTS))
+    t = None if t >= 1e299 else t
     mean = float(rate.mean())
     return {"t_cover_s": t, "t_cover_extrapolated": True, "spot_rate_mean_m2_per_s": mean,
             "spot_rate_cv": float(rate.std() / mean) if mean > 0 else None,

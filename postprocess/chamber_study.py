@@ -153,12 +153,32 @@ def trends(rows, rpms):
         for n in sorted({r["n"] for r in rows}):
             a = next(r for r in rows if r["n"] == n and r["rpm"] == lo)
             b = next(r for r in rows if r["n"] == n and r["rpm"] == hi)
-            if a["events_per_particle_per_s"] and b["events_per_particle_per_s"]:
-                fac = doubling_factor(a["events_per_particle_per_s"], b["events_per_particle_per_s"], lo, hi)
+            ra, rb, which = event_rate(a), event_rate(b), "settled"
+            if ra is None or rb is None:
+                ra, rb, which = a["events_per_particle_per_s"], b["events_per_particle_per_s"], "whole run"
+            if ra and rb:
+                fac = doubling_factor(ra, rb, lo, hi)
                 ok = THESIS_RPM_DOUBLING[0] - 0.05 <= fac <= THESIS_RPM_DOUBLING[1] + 0.05
-                out.append(("T2", f"total event rate per rpm doubling, {n} particles ({lo:g} -> {hi:g} rpm)",
-                            f"x{fac:.3f}", f"x{THESIS_RPM_DOUBLING[0]:.2f} .. x{THESIS_RPM_DOUBLING[1]:.2f}",
-                            "consistent" if ok else "DIFFERS"))
+                out.append(("T2", f"total event rate per rpm doubling, {n} particles ({lo:g} -> {hi:g} rpm; "
+                            f"{which})", f"x{fac:.3f}",
+                            f"x{THESIS_RPM_DOUBLING[0]:.2f} .. x{THESIS_RPM_DOUBLING[1]:.2f}",
+                            ("consistent" if ok else "DIFFERS") + ("" if which == "settled" else
+                                                                   " (start-up: not settled)")))
+    loads = sorted({r["n"] for r in rows})
+    if len(loads) > 1:
+        for rpm in sorted(set(rpms)):
+            a = next((r for r in rows if r["n"] == loads[0] and r["rpm"] == rpm), None)
+            b = next((r for r in rows if r["n"] == loads[-1] and r["rpm"] == rpm), None)
+            if not (a and b):
+                continue
+            ra, rb = event_rate(a), event_rate(b)
+            if ra and rb:
+                out.append(("T6", f"settled event rate per particle, {loads[-1]} against {loads[0]} particles "
+                            f"({rpm:g} rpm)", f"x{rb / ra:.3f}", "rises with loading", "consistent" if rb > ra
+                            else "DIFFERS"))
+            else:
+                out.append(("T6", f"event rate per particle against loading ({rpm:g} rpm)", "-",
+                            "rises with loading", "not judged (not settled)"))
     fn = [r["mean_normal_force_N"] for r in rows if r["mean_normal_force_N"]]
     ft = [r["mean_tangential_force_N"] for r in rows if r["mean_tangential_force_N"]]
     if fn:
@@ -185,13 +205,41 @@ def trends(rows, rpms):
                     "~1e-3 N, rising with loading and rpm",
                     "consistent" if 3e-4 <= min(ft) and max(ft) <= 3e-3 and rising is not False and by_load is not False
                     else "DIFFERS"))
-    shares = [r["outer_zone_share_end"] for r in rows]
-    t_end = max(r["t_end"] for r in rows)
-    out.append(("T3", f"share in the outermost zone (tip gap) at t = {t_end:g} s",
-                f"{min(shares):.2f} .. {max(shares):.2f}",
-                "heavy: settled there within 0.2-0.5 s; light: spread",
-                "not judged (run shorter than 0.2 s)" if t_end < 0.2 else "see the particle set"))
+    out.append(settling_trend(rows))
     return out
+
+
+def event_rate(r):
+    """The settled total event rate per particle and second of a run row, None if not settled."""
+    if not r.get("settled") or r.get("pp_rate_settled") is None:
+        return None
+    return r["pp_rate_settled"] + r["pw_rate_settled"]
+
+
+def settling_trend(rows):
+    """T3 (thesis ch. 3): heavy particles settle into the gap between the blade tips and the
+    casing within 0.2-0.5 s, light ones stay spread. Judged on runs of at least 0.2 s that
+    reached a settled state (chamber_settled.py): heavy: settled by 0.5 s with most of them
+    (> 50 %) in the outermost equal-volume zone; light: less than half there."""
+    t_end = max(r["t_end"] for r in rows)
+    sets = sorted({r["particles"] for r in rows})
+    if t_end < 0.2:
+        shares = [r["outer_zone_share_end"] for r in rows]
+        return ("T3", f"share in the outermost zone (tip gap) at t = {t_end:g} s", f"{min(shares):.2f} .. "
+                f"{max(shares):.2f}", "heavy: settled there within 0.2-0.5 s; light: spread",
+                "not judged (run shorter than 0.2 s)")
+    said, ok = [], True
+    for r in rows:
+        if not r.get("settled"):
+            said.append(f"{r['particles']} n={r['n']} {r['rpm']:g} rpm: not settled by {r['t_end']:g} s")
+            ok = False
+            continue
+        share, ts = r["outer_share_settled"], r["t_settle_s"]
+        said.append(f"{r['particles']} n={r['n']} {r['rpm']:g} rpm: {share:.2f} in the tip gap, settled from "
+                    f"{ts:.2g} s")
+        ok = ok and (share > 0.5 and ts <= 0.5 if r["particles"] == "heavy" else share < 0.5)
+    return ("T3", f"settled share in the outermost zone (tip gap), {'/'.join(sets)} particles", "; ".join(said),
+            "heavy: settled there within 0.2-0.5 s; light: spread", "consistent" if ok else "DIFFERS")
 
 
 def air_trends(rows):
@@ -214,10 +262,19 @@ def air_trends(rows):
     if fn:
         out.append(("A2", "mean normal contact force with / without air", f"x{min(fn):.2f} .. x{max(fn):.2f}",
                     "about x10", "consistent" if min(fn) >= 3 else "DIFFERS"))
-    share = [b["blade_region_share_end"] for _, b in pairs]
-    out.append(("A3", "Blade-region share with air at the end", f"{min(share):.2f} .. {max(share):.2f}",
-                "about 0.90, independent of loading and rpm",
-                "consistent" if min(share) >= 0.8 and max(share) - min(share) <= 0.1 else "DIFFERS"))
+
+    def blade(r):
+        return r["blade_share_settled"] if r.get("settled") else r["blade_region_share_end"]
+    share = [blade(b) for _, b in pairs]
+    without = [blade(a) for a, _ in pairs]
+    ok = min(share) >= 0.8 and max(share) - min(share) <= 0.1
+    # the thesis' number is for its runs with air; if the runs without air have it too, the air
+    # is not what makes it (the check then says so rather than crediting the air)
+    moved = max(abs(x - y) for x, y in zip(share, without))
+    out.append(("A3", "Blade-region share with air (without air)", f"{min(share):.2f} .. {max(share):.2f} "
+                f"({min(without):.2f} .. {max(without):.2f})", "about 0.90, independent of loading and rpm",
+                ("consistent" if ok else "DIFFERS") + ("" if moved > 0.05 else
+                                                       "; the same without air: not an effect of the air")))
     return out
 
 
@@ -227,6 +284,28 @@ def air_outside_pct(rec):
     line = (rec.get("air") or {}).get("summary") or ""
     m = re.search(r"outside the field \(([0-9.eE+-]+) %\)", line)
     return float(m.group(1)) if m else None
+
+
+def settled_fields(out, windows=10):
+    """The run's settled state and coverage (chamber_settled.py): {settled, t_settle_s,
+    pp/pw rates settled, Blade and outer-zone shares settled, t_cover_s (95 % of hosts 90 %
+    covered), its extrapolated flag, the hosts' spot-rate spread}; the fields None if the
+    run is not settled or has too few dumps."""
+    import chamber_settled
+    keys = ("t_settle_s", "pp_rate_settled", "pw_rate_settled", "blade_share_settled", "outer_share_settled",
+            "t_cover_s", "t_cover_extrapolated", "spot_rate_cv")
+    try:
+        s = chamber_settled.analyse(out, windows=windows)
+    except ValueError:          # fewer dumps than windows: no judgement
+        return dict({k: None for k in keys}, settled=False)
+    j, c = s["settled"], s["coverage"]
+    write_json_atomic(os.path.join(out, "report", "settled.json"), s, indent=1)
+    mean = (lambda q: j[q]["mean"]) if j["settled"] else (lambda q: None)
+    return {"settled": j["settled"], "t_settle_s": j["t_settle"],
+            "pp_rate_settled": mean("pp_rate"), "pw_rate_settled": mean("pw_rate"),
+            "blade_share_settled": mean("blade_share"), "outer_share_settled": mean("outer_share"),
+            "t_cover_s": c.get("t_cover_s"), "t_cover_extrapolated": c.get("t_cover_extrapolated"),
+            "spot_rate_cv": c.get("spot_rate_cv")}
 
 
 def analyse_run(out):
@@ -251,7 +330,8 @@ def analyse_run(out):
             "max_overlap_pw_d": s.get("max_overlap_pw_d"), "rebound_overlap_d": rec.get("rebound_overlap_over_d"),
             "outside_field_pct": air_outside_pct(rec),
             "tip_overlap_d": rec.get("tip_speed_overlap_over_d"),
-            "particle_steps_per_s": s["particle_steps_per_s"], "wall_s": rec.get("wall_s"), "lost": s["lost"]}
+            "particle_steps_per_s": s["particle_steps_per_s"], "wall_s": rec.get("wall_s"), "lost": s["lost"],
+            "coating_time_s": s.get("coating_time_s"), **settled_fields(out)}
 
 
 COLUMNS = [("n", "{:d}", "n"), ("rpm", "{:g}", "rpm"), ("air", "{}", "air"),
@@ -262,7 +342,12 @@ COLUMNS = [("n", "{:d}", "n"), ("rpm", "{:g}", "rpm"), ("air", "{}", "air"),
            ("reentries_per_s", "{:.4g}", "exits/s"), ("mean_normal_force_N", "{:.3g}", "<F_n> (N)"),
            ("mean_tangential_force_N", "{:.3g}", "<F_t> (N)"), ("max_overlap_pw_d", "{:.2f}", "max pw overlap/d"),
            ("outside_field_pct", "{:.2f}", "no air (% p-steps)"), ("particle_steps_per_s", "{:.3g}", "p-steps/s"),
-           ("wall_s", "{:.0f}", "wall s")]
+           ("wall_s", "{:.0f}", "wall s"), ("t_settle_s", "{:.3g}", "settled from (s)"),
+           ("pp_rate_settled", "{:.4g}", "pp ev/(p s) settled"), ("pw_rate_settled", "{:.4g}", "pw ev/(p s) settled"),
+           ("blade_share_settled", "{:.2f}", "Blade share settled"),
+           ("outer_share_settled", "{:.2f}", "zone 7 share settled"),
+           ("coating_time_s", "{:.3g}", "coating time (s, thesis)"),
+           ("t_cover_s", "{:.3g}", "95 % hosts 90 % covered (s)"), ("spot_rate_cv", "{:.2f}", "coverage spread (cv)")]
 
 
 def fmt(v, f):
