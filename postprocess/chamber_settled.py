@@ -17,7 +17,9 @@ settled    a quantity is settled from window k on if every window from k to the 
            standard deviations of the window's count (sqrt(count)); 0.03 for a share; 10 %
            for the mean speed. The run is settled from the latest such k over the judged
            quantities (event rates and shares), if at least `min_settled` windows remain; the
-           settled values are the means over those windows. Otherwise: "not settled".
+           settled values are the means over those windows. Otherwise: "not settled". The
+           drift the tolerance lets through is reported: the change from the first to the
+           second half of the settled windows.
 coverage   each particle-particle contact leaves a spot of its contact circle's area pi a^2
            on both partners (a^2 = 2 delta_max R*, fix contact/events; each partner's column
            holds half of it, so the spots on a host sum to 2 x its column). Spots placed at
@@ -133,6 +135,14 @@ def judge(rows, min_settled):
     res["settled"] = len(rows) - k >= min_settled
     res["t_settle"] = rows[k]["t_lo"] if res["settled"] else None
     res["settled_windows"] = len(rows) - k if res["settled"] else 0
+    # what the tolerance lets through: the change between the first and the second half of
+    # the settled windows (relative for rates, absolute for shares)
+    if res["settled"]:
+        half = (len(rows) - k) // 2
+        for q in ("pp_rate", "pw_rate", "blade_share", "outer_share", "mean_speed"):
+            a = np.mean([r[q] for r in rows[k:k + half]])
+            b = np.mean([r[q] for r in rows[len(rows) - half:]])
+            res[q]["drift"] = float(b - a) if q.endswith("share") else (float(b / a - 1) if a else None)
     return res
 
 
@@ -146,13 +156,38 @@ def coverage_rows(frames, dt):
     return out
 
 
+def settled_spot_rates(frames, dt, t_settle):
+    """Per host (ids in both frames), from the settled start to the last dump: (its spot area
+    then, its spot-area rate, its radius, the last dump's time); None without a settled span."""
+    if t_settle is None:
+        return None
+    k0 = next(i for i, (s, _) in enumerate(frames) if s * dt >= t_settle - 1e-12)
+    (s0, f0), (s1, f1) = frames[k0], frames[-1]
+    if s1 <= s0:
+        return None
+    ids0, ids1 = np.sort(f0["id"]), np.sort(f1["id"])
+    common = np.intersect1d(ids0, ids1)
+    a0 = by_id_area(f0)[np.searchsorted(ids0, common)]
+    a1 = by_id_area(f1)[np.searchsorted(ids1, common)]
+    rad = by_id(f1, "radius")[np.searchsorted(ids1, common)]
+    return a1, (a1 - a0) / ((s1 - s0) * dt), rad, s1 * dt
+
+
 def time_to_cover(frames, dt, t_settle):
     """The time until HOSTS of the hosts are COVERED covered: measured (the first dump where
     the HOSTS-quantile of the coverage reaches COVERED, interpolated from the dump before),
-    else extrapolated from the settled spot-area rates (module docstring). Also the hosts'
-    settled spot-area rates' mean and coefficient of variation. {} without area columns."""
+    else extrapolated from the settled spot-area rates (module docstring); and the hosts'
+    settled spot-area rates' mean and coefficient of variation (the coating's uniformity).
+    {} without area columns."""
     if "f_events[3]" not in frames[-1][1]:
         return {}
+    out = {}
+    rates = settled_spot_rates(frames, dt, t_settle)
+    if rates is not None:
+        a1, rate, rad, t1 = rates
+        mean = float(rate.mean())
+        out.update(spot_rate_mean_m2_per_s=mean, spot_rate_cv=float(rate.std() / mean) if mean > 0 else None,
+                   hosts_without_spots_share=float((rate <= 0).mean()))
     q = 100 * (1 - HOSTS)
     prev = None
     for step, fr in frames:
@@ -161,30 +196,15 @@ def time_to_cover(frames, dt, t_settle):
             t = step * dt
             if prev is not None and prev[1] < COVERED:
                 t = prev[0] + (COVERED - prev[1]) / (c - prev[1]) * (t - prev[0])
-            return {"t_cover_s": t, "t_cover_extrapolated": False}
+            return dict(out, t_cover_s=t, t_cover_extrapolated=False)
         prev = (step * dt, c)
-    if t_settle is None:
-        return {"t_cover_s": None, "t_cover_extrapolated": None, "why": "not settled: no rate to extrapolate"}
-    k0 = next(i for i, (s, _) in enumerate(frames) if s * dt >= t_settle - 1e-12)
-    (s0, f0), (s1, f1) = frames[k0], frames[-1]
-    if s1 <= s0:
-        return {"t_cover_s": None, "t_cover_extrapolated": None, "why": "no settled span"}
-    a0, a1 = by_id_area(f0), by_id_area(f1)
-    ids0, ids1 = np.sort(f0["id"]), np.sort(f1["id"])
-    common = np.intersect1d(ids0, ids1)
-    a0 = a0[np.searchsorted(ids0, common)]
-    a1 = a1[np.searchsorted(ids1, common)]
-    rad = by_id(f1, "radius")[np.searchsorted(ids1, common)]
-    rate = (a1 - a0) / ((s1 - s0) * dt)
+    if rates is None:
+        return dict(out, t_cover_s=None, t_cover_extrapolated=None, why="not settled: no rate to extrapolate")
     need = 4 * math.pi * rad ** 2 * math.log(1.0 / (1.0 - COVERED))
     never = 1e300          # a host without spots is never covered (inf would make the quantile nan)
-    t_i = np.where(rate > 0, s1 * dt + np.maximum(need - a1, 0.0) / np.where(rate > 0, rate, 1.0), never)
+    t_i = np.where(rate > 0, t1 + np.maximum(need - a1, 0.0) / np.where(rate > 0, rate, 1.0), never)
     t = float(np.percentile(t_i, 100 * HOSTS))
-    t = None if t >= 1e299 else t
-    mean = float(rate.mean())
-    return {"t_cover_s": t, "t_cover_extrapolated": True, "spot_rate_mean_m2_per_s": mean,
-            "spot_rate_cv": float(rate.std() / mean) if mean > 0 else None,
-            "hosts_without_spots_share": float((rate <= 0).mean())}
+    return dict(out, t_cover_s=None if t >= 1e299 else t, t_cover_extrapolated=True)
 
 
 def by_id_area(frame):

@@ -81,6 +81,7 @@ PARAMS = ParamSet("chamber-study", [
 ])
 CHAMBER_PARAMS = reduced_chamber.PARAMS.without("n", "rpm", "air_field")
 THESIS_RPM_DOUBLING = (1.16, 1.19)      # thesis section 3.5: collisions +16-19 % from 5000 to 10000 rpm
+CONCENTRATED = 2 / 7     # T3: twice the outermost equal-volume zone's share of the volume
 
 
 def air_fields(o):
@@ -219,8 +220,9 @@ def event_rate(r):
 def settling_trend(rows):
     """T3 (thesis ch. 3): heavy particles settle into the gap between the blade tips and the
     casing within 0.2-0.5 s, light ones stay spread. Judged on runs of at least 0.2 s that
-    reached a settled state (chamber_settled.py): heavy: settled by 0.5 s with most of them
-    (> 50 %) in the outermost equal-volume zone; light: less than half there."""
+    reached a settled state (chamber_settled.py): heavy: settled by 0.5 s and concentrated in
+    the outermost of the 7 equal-volume zones (the tip gap), i.e. its share at least twice
+    the zone's volume share (2/7); light: below that."""
     t_end = max(r["t_end"] for r in rows)
     sets = sorted({r["particles"] for r in rows})
     if t_end < 0.2:
@@ -237,9 +239,10 @@ def settling_trend(rows):
         share, ts = r["outer_share_settled"], r["t_settle_s"]
         said.append(f"{r['particles']} n={r['n']} {r['rpm']:g} rpm: {share:.2f} in the tip gap, settled from "
                     f"{ts:.2g} s")
-        ok = ok and (share > 0.5 and ts <= 0.5 if r["particles"] == "heavy" else share < 0.5)
+        ok = ok and (share >= CONCENTRATED and ts <= 0.5 if r["particles"] == "heavy" else share < CONCENTRATED)
     return ("T3", f"settled share in the outermost zone (tip gap), {'/'.join(sets)} particles", "; ".join(said),
-            "heavy: settled there within 0.2-0.5 s; light: spread", "consistent" if ok else "DIFFERS")
+            "heavy: settled there within 0.2-0.5 s; light: spread (judged: share >= 2/7, twice the zone's "
+            "volume)", "consistent" if ok else "DIFFERS")
 
 
 def air_trends(rows):

@@ -150,10 +150,10 @@ class Trends(unittest.TestCase):
     def test_settling(self):
         import chamber_study as st
         self.assertEqual(st.settling_trend([self.row(particles="heavy", outer_share_settled=0.7)])[4], "consistent")
-        self.assertEqual(st.settling_trend([self.row(particles="heavy", outer_share_settled=0.3)])[4], "DIFFERS")
+        self.assertEqual(st.settling_trend([self.row(particles="heavy", outer_share_settled=0.25)])[4], "DIFFERS")
         self.assertEqual(st.settling_trend([self.row(particles="heavy", outer_share_settled=0.7,
                                                      t_settle_s=0.6)])[4], "DIFFERS")
-        self.assertEqual(st.settling_trend([self.row(outer_share_settled=0.7)])[4], "DIFFERS")      # light
+        self.assertEqual(st.settling_trend([self.row(outer_share_settled=0.3)])[4], "DIFFERS")      # light
         self.assertEqual(st.settling_trend([self.row(settled=False)])[4], "DIFFERS")
         self.assertIn("not judged", st.settling_trend([self.row(t_end=0.1)])[4])
 
