@@ -88,6 +88,9 @@ PARAMS = ParamSet("dem", [
           choices=("thesis", "presettle")),
     Param("frame", "lab", "-", "lab: the walls turn (move/mesh riggle); container: the walls stand still and the "
           "particles feel the frame's forces (fix frame/rotating)", choices=("lab", "container")),
+    Param("walls", "mesh", "-", "mesh: the container's walls as a triangle mesh (wall/gran); analytic: exact arcs and "
+          "radial walls (fix wall/analytic; frame=container only: there they stand still)",
+          choices=("mesh", "analytic")),
     Param("contacts", "printed", "-", "table 7.1's contact values as printed, or derived consistently the way "
           "appendix C derives them (one e = 0.5; only the binary bed differs)", choices=("printed", "consistent")),
     Param("restart_every", 100000, "-", "steps between LIGGGHTS restart files (a rerun after a kill continues "
@@ -103,6 +106,9 @@ def parse_params(pairs):
 def check(p):
     """Every check that needs no run: the bed fits the container, the contacts rebound
     (not overdamped) and give a time step."""
+    if p["walls"] == "analytic" and p["frame"] != "container":
+        raise ParamError("walls=analytic: exact walls stand still, so the oscillation needs frame=container "
+                         "(in the lab the walls turn: walls=mesh)")
     b = bed_setup(p)
     time_step(b, p["steps_per_contact"])
     initial_particles(p, b, random.Random(1))
@@ -317,9 +323,22 @@ fix m_gt  all property/global gammat_abs peratomtypepair {W} {matrix([[0.0] * W 
 fix m_mu  all property/global coefficientFriction peratomtypepair {W} {matrix(mu)}
 pair_style      gran model hooke/stiffness tangential history absolute_damping on tangential_damping off
 pair_coeff      * *
-fix             box all mesh/surface file walls.stl type {W}
+""" + (analytic_walls_line(b, W) if p["walls"] == "analytic" else f"""fix             box all mesh/surface file walls.stl type {W}
 fix             walls all wall/gran model hooke/stiffness tangential history mesh n_meshes 1 meshes box absolute_damping on tangential_damping off
-"""  # noqa: E501  (a LIGGGHTS input line: wrapping it would change the input)
+""")  # noqa: E501  (a LIGGGHTS input line: wrapping it would change the input)
+
+
+def analytic_walls_line(b, wall_type):
+    """The container's walls as one fix wall/analytic (coupling/liggghts/fix_wall_analytic.md),
+    the same law as the mesh walls' (hooke, the property/global values above): the inner arc
+    R1 (particles beyond it), the outer arc R2 (particles within), and the radial walls at
+    phi = +-psi/2 (from the downward vertical) as planes through the axis, their normals into
+    the sector. Still: for the container frame."""
+    h = math.radians(b["psi_deg"]) / 2
+    c, s = math.cos(h), math.sin(h)
+    return (f"fix             walls all wall/analytic model hooke type {wall_type} "
+            f"zcylinder {b['R1']:.12g} 0 0 outside zcylinder {b['R2']:.12g} 0 0 inside "
+            f"plane 0 0 0 {-c:.15g} {-s:.15g} 0 plane 0 0 0 {c:.15g} {-s:.15g} 0\n")
 
 
 HEADER = """atom_style      granular
