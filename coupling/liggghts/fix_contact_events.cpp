@@ -232,7 +232,6 @@ void FixContactEvents::count(bool is_step) {
   double **st = state_->array_atom;
   if (cur_n_.size() < static_cast<size_t>(nlocal)) {
     cur_n_.resize(nlocal);
-    wall_on_.resize(nlocal);
     cur_tag_.resize(static_cast<size_t>(nlocal) * kcap_);
     cur_area_.resize(static_cast<size_t>(nlocal) * kcap_);
   }
@@ -273,49 +272,59 @@ void FixContactEvents::count(bool is_step) {
       }
     }
   }
-  // walls: one pass per wall over its force array (streamed), then the bits per atom. A force
-  // is "non-zero" if any component has a bit set other than the sign (-0.0 is zero)
+  // the partner blocks must hold the most partners of a particle on any rank before they are
+  // written (on every rank: the fix list is the same on all)
+  int need = 0, all = 0;
+  for (int i = 0; i < nlocal; ++i) need = std::max(need, cur_n_[i]);
+  MPI_Allreduce(&need, &all, 1, MPI_INT, MPI_MAX, world);
+  while (static_cast<int>(partners_.size()) * kSlots < all) add_block();
+  // then one pass over the atoms: the walls in contact (a force is "non-zero" if any component
+  // has a bit set other than the sign: -0.0 is zero), the pp contacts that ended at this step (a
+  // partner of the previous step that is not one now: its largest area is final), the wall
+  // events, and this step's partners kept as the previous step's. Values are written only where
+  // they change (in a dilute bed most particles touch nothing, step after step)
   const int nwalls = static_cast<int>(wall_force_fix_.size());
-  if (nwalls > 0) {
-    std::fill(wall_on_.begin(), wall_on_.begin() + nlocal, 0u);
-    for (int k = 0; k < nwalls; ++k) {
-      double **f = modify->fix[wall_force_fix_[k]]->array_atom;
-      const std::uint32_t bit = 1u << k;
-      for (int i = 0; i < nlocal; ++i) {
-        std::uint64_t b[3];
-        std::memcpy(b, f[i], sizeof b);
-        if ((b[0] | b[1] | b[2]) & ~(std::uint64_t{1} << 63)) wall_on_[i] |= bit;
-      }
-    }
-  }
-  // pp contacts that ended at this step (a partner of the previous step that is not one now):
-  // their largest area is final
+  double **wall_f[32];
+  for (int k = 0; k < nwalls; ++k) wall_f[k] = modify->fix[wall_force_fix_[k]]->array_atom;
   double ended_area = 0;
-  if (list && counting_) {
-    for (int i = 0; i < nlocal; ++i) {
-      if (!(mask[i] & groupbit)) continue;
-      const int *ct = &cur_tag_[static_cast<size_t>(i) * kcap_];
-      const int np = static_cast<int>(st[i][kPartners]);
-      for (int k = 0; k < np; ++k) {
-        const double *b = partners_[k / kSlots]->array_atom[i];
-        if (std::find(ct, ct + cur_n_[i], static_cast<int>(b[k % kSlots])) != ct + cur_n_[i]) continue;
-        const double a = b[kSlots + k % kSlots];
-        ended_area += a;
-        st[i][kArea] += a;
-      }
-    }
-  }
   int most = max_partners_;
   for (int i = 0; i < nlocal; ++i) {
-    if (!(mask[i] & groupbit)) {
-      st[i][kWalls] = 0;
+    double *sti = st[i];
+    if (!(mask[i] & groupbit)) {   // no contact of its own is kept (it may have left the group)
+      if (sti[kWalls] != 0) sti[kWalls] = 0;
+      if (sti[kPartners] != 0) sti[kPartners] = 0;
       continue;
     }
-    most = std::max(most, cur_n_[i]);
+    const int n_now = cur_n_[i];
+    const int np = static_cast<int>(sti[kPartners]);
+    most = std::max(most, n_now);
+    if (list && counting_ && np > 0) {
+      const int *ct = &cur_tag_[static_cast<size_t>(i) * kcap_];
+      for (int k = 0; k < np; ++k) {
+        const double *b = partners_[k / kSlots]->array_atom[i];
+        if (std::find(ct, ct + n_now, static_cast<int>(b[k % kSlots])) != ct + n_now) continue;
+        const double a = b[kSlots + k % kSlots];
+        ended_area += a;
+        sti[kArea] += a;
+      }
+    }
+    if (np != n_now) sti[kPartners] = n_now;
+    for (int k = 0; k < n_now; ++k) {
+      double *b = partners_[k / kSlots]->array_atom[i];
+      b[k % kSlots] = cur_tag_[static_cast<size_t>(i) * kcap_ + k];
+      b[kSlots + k % kSlots] = cur_area_[static_cast<size_t>(i) * kcap_ + k];
+    }
     if (nwalls == 0) continue;
-    const std::uint32_t on = wall_on_[i];
-    const std::uint32_t fresh = counting_ ? on & ~static_cast<std::uint32_t>(st[i][kWalls]) : 0u;
-    st[i][kWalls] = on;
+    std::uint32_t on = 0;
+    for (int k = 0; k < nwalls; ++k) {
+      std::uint64_t b[3];
+      std::memcpy(b, wall_f[k][i], sizeof b);
+      if ((b[0] | b[1] | b[2]) & ~(std::uint64_t{1} << 63)) on |= 1u << k;
+    }
+    const std::uint32_t before = static_cast<std::uint32_t>(sti[kWalls]);
+    if (!on && !before) continue;
+    const std::uint32_t fresh = counting_ ? on & ~before : 0u;
+    if (on != before) sti[kWalls] = on;
     if (!on) continue;
     int n_on = 0, n_new = 0;
     for (int k = 0; k < nwalls; ++k) {
@@ -324,10 +333,9 @@ void FixContactEvents::count(bool is_step) {
     }
     pw_now += n_on;
     pw_new += n_new;
-    st[i][kPwEvents] += n_new;
+    sti[kPwEvents] += n_new;
   }
   max_partners_ = most;
-  keep_partners();
   local_[8] += ended_area;
   local_[0] = pp_new;
   local_[1] = pw_new;
@@ -340,25 +348,6 @@ void FixContactEvents::count(bool is_step) {
   local_[6] = pp_now;
   local_[7] = pw_now;
   reduced_ = false;
-}
-
-// This step's partners become the previous step's: into the properties, with blocks added (on
-// every rank: the fix list is the same on all) until they hold the most partners of a particle.
-void FixContactEvents::keep_partners() {
-  const int nlocal = atom->nlocal;
-  int need = 0, all = 0;
-  for (int i = 0; i < nlocal; ++i) need = std::max(need, cur_n_[i]);
-  MPI_Allreduce(&need, &all, 1, MPI_INT, MPI_MAX, world);
-  while (static_cast<int>(partners_.size()) * kSlots < all) add_block();
-  double **st = state_->array_atom;
-  for (int i = 0; i < nlocal; ++i) {
-    st[i][kPartners] = cur_n_[i];
-    for (int k = 0; k < cur_n_[i]; ++k) {
-      double *b = partners_[k / kSlots]->array_atom[i];
-      b[k % kSlots] = cur_tag_[static_cast<size_t>(i) * kcap_ + k];
-      b[kSlots + k % kSlots] = cur_area_[static_cast<size_t>(i) * kcap_ + k];
-    }
-  }
 }
 
 // Each rank counts the contacts of the atoms it owns (a contact with an atom of another rank

@@ -58,12 +58,11 @@ class FixContactEvents : public Fix {
   enum { kPpEvents, kPwEvents, kArea, kWalls, kPartners, kStateValues };
   class FixPropertyAtom *state_ = nullptr;
   std::vector<class FixPropertyAtom *> partners_;
-  // this step's partners (kcap_ slots per local atom) and walls in contact: count()'s scratch,
+  // this step's partners (kcap_ slots per local atom): count()'s scratch,
   // the partners copied into the properties at its end
   int kcap_ = 16;
   std::vector<int> cur_tag_, cur_n_;
   std::vector<double> cur_area_;
-  std::vector<std::uint32_t> wall_on_;
 
   // the output vector's values on this rank (pp/pw events this step, cumulative events,
   // cumulative contact-steps, contacts now, the contact area of the pp contacts that ended)
@@ -86,7 +85,6 @@ class FixContactEvents : public Fix {
   void add_partner(int a, int other_tag, bool other_in_group, double area, double &now, double &fresh);
   void widen(int kcap);
   void add_block();
-  void keep_partners();
 };
 
 }   // namespace LAMMPS_NS
