@@ -9,9 +9,11 @@ PHYSICS.md section 4 states the definitions below.
 windows    the run cut into `windows` equal spans of the dumps; per window: the
            particle-particle and particle-wall event rates per particle and second, the
            exit-zone re-entries per second, the shares of the particles in the Blade region
-           (outer third of the blade span) and in the outermost equal-volume zone (the tip
-           gap), the mean speed, each from the cumulative counts at the window's first and
-           last dump (rates) or averaged over its dumps (shares, speed).
+           (with air: beyond the air profile's Blade edge, as chamber_zones; without: the
+           outer third of the blade span), in the outermost of 7 equal-volume zones and in
+           the tip gap (r > R_out - gap: beyond the blade tips), the mean speed, each from the
+           cumulative counts at the window's first and last dump (rates) or averaged over its
+           dumps (shares, speed).
 settled    a quantity is settled from window k on if every window from k to the last lies
            within its tolerance of their mean: 10 % for a rate, or, if larger, three Poisson
            standard deviations of the window's count (sqrt(count)); 0.03 for a share; 10 %
@@ -70,14 +72,17 @@ def by_id(frame, key):
     return frame[key][order]
 
 
-def window_rows(frames, dt, p, windows):
+def window_rows(frames, dt, p, windows, region_edges=None):
     """Per window (module docstring): rows of t_lo, t_hi, pp_rate, pw_rate, exits_per_s,
-    blade_share, outer_share, mean_speed, pp_count, pw_count."""
+    blade_share, outer_share, gap_share, mean_speed, pp_count, pw_count. The Blade region
+    begins at region_edges[1] (a run with air: its air speed profile's, chamber_zones and
+    air_regions.py), else at two thirds of the blade span; the tip gap is r > R_out - gap."""
     if len(frames) < windows + 1:
         raise ValueError(f"windows={windows}: the run has {len(frames)} dumps; at least windows + 1 are needed")
     r_in, r_out, gap = p["inner_radius"], p["outer_radius"], p["blade_tip_gap"]
     span = r_out - gap - r_in
-    blade_edge = r_in + 2 * span / 3
+    blade_edge = region_edges[1] if region_edges else r_in + 2 * span / 3
+    gap_edge = r_out - gap
     # the outermost of 7 equal-volume zones (chamber_zones.zone_radii)
     outer_edge = math.sqrt(r_out ** 2 - (r_out ** 2 - r_in ** 2) / 7)
     edges = np.linspace(0, len(frames) - 1, windows + 1).round().astype(int)
@@ -90,15 +95,17 @@ def window_rows(frames, dt, p, windows):
         pp = (fb["f_events[1]"].sum() - fa["f_events[1]"].sum()) / 2      # each pp event counts at both
         pw = fb["f_events[2]"].sum() - fa["f_events[2]"].sum()
         ex = (fb["f_exit"].sum() - fa["f_exit"].sum()) if "f_exit" in fb else 0.0
-        blade, outer, speed = [], [], []
+        blade, outer, in_gap, speed = [], [], [], []
         for _, fr in frames[a:b + 1]:
             rc = np.hypot(fr["x"], fr["y"])
             blade.append(float((rc > blade_edge).mean()))
             outer.append(float((rc > outer_edge).mean()))
+            in_gap.append(float((rc > gap_edge).mean()))
             speed.append(float(np.sqrt(fr["vx"] ** 2 + fr["vy"] ** 2 + fr["vz"] ** 2).mean()))
         rows.append({"window": w + 1, "t_lo": sa * dt, "t_hi": sb * dt, "pp_count": float(pp), "pw_count": float(pw),
                      "pp_rate": 2 * pp / n / T, "pw_rate": pw / n / T, "exits_per_s": ex / T,
                      "blade_share": float(np.mean(blade)), "outer_share": float(np.mean(outer)),
+                     "gap_share": float(np.mean(in_gap)),
                      "mean_speed": float(np.mean(speed))})
     return rows
 
@@ -123,10 +130,10 @@ def judge(rows, min_settled):
         tol = [max(RATE_TOL * abs(r[key]), 3 * math.sqrt(max(r[count], 1.0)) * (r[key] / r[count] if r[count] else 0))
                for r in rows]
         out[key] = settled_from(v, tol)
-    for key in ("blade_share", "outer_share"):
+    for key in ("blade_share", "outer_share", "gap_share"):
         out[key] = settled_from([r[key] for r in rows], [SHARE_TOL] * len(rows))
     out["mean_speed"] = settled_from([r["mean_speed"] for r in rows], [RATE_TOL * r["mean_speed"] for r in rows])
-    judged = ("pp_rate", "pw_rate", "blade_share", "outer_share")
+    judged = ("pp_rate", "pw_rate", "blade_share", "outer_share", "gap_share")
     k = max(out[q] for q in judged)
     res = {"judged": list(judged), "windows": len(rows)}
     for q, kq in out.items():
@@ -139,7 +146,7 @@ def judge(rows, min_settled):
     # the settled windows (relative for rates, absolute for shares)
     if res["settled"]:
         half = (len(rows) - k) // 2
-        for q in ("pp_rate", "pw_rate", "blade_share", "outer_share", "mean_speed"):
+        for q in ("pp_rate", "pw_rate", "blade_share", "outer_share", "gap_share", "mean_speed"):
             a = np.mean([r[q] for r in rows[k:k + half]])
             b = np.mean([r[q] for r in rows[len(rows) - half:]])
             res[q]["drift"] = float(b - a) if q.endswith("share") else (float(b / a - 1) if a else None)
@@ -203,7 +210,9 @@ def time_to_cover(frames, dt, t_settle):
     need = 4 * math.pi * rad ** 2 * math.log(1.0 / (1.0 - COVERED))
     never = 1e300          # a host without spots is never covered (inf would make the quantile nan)
     t_i = np.where(rate > 0, t1 + np.maximum(need - a1, 0.0) / np.where(rate > 0, rate, 1.0), never)
-    t = float(np.percentile(t_i, 100 * HOSTS))
+    # the first time by which HOSTS of the hosts are covered (the empirical quantile: a host's
+    # own time, not an interpolation between it and a never-covered one)
+    t = float(np.percentile(t_i, 100 * HOSTS, method="inverted_cdf"))
     return dict(out, t_cover_s=None if t >= 1e299 else t, t_cover_extrapolated=True)
 
 
@@ -215,7 +224,8 @@ def analyse(run, windows=10, min_settled=3):
     rec = read_json(os.path.join(run, "chamber.json"))
     p, dt = rec["params"], rec["dt"]
     frames = read_dump(os.path.join(run, "dump.chamber"))
-    rows = window_rows(frames, dt, p, windows)
+    edges = (rec.get("radial_regions") or {}).get("edges")
+    rows = window_rows(frames, dt, p, windows, edges)
     j = judge(rows, min_settled)
     cov = time_to_cover(frames, dt, j["t_settle"])
     crow = coverage_rows(frames, dt) if "f_events[3]" in frames[-1][1] else []

@@ -81,7 +81,6 @@ PARAMS = ParamSet("chamber-study", [
 ])
 CHAMBER_PARAMS = reduced_chamber.PARAMS.without("n", "rpm", "air_field")
 THESIS_RPM_DOUBLING = (1.16, 1.19)      # thesis section 3.5: collisions +16-19 % from 5000 to 10000 rpm
-CONCENTRATED = 2 / 7     # T3: twice the outermost equal-volume zone's share of the volume
 
 
 def air_fields(o):
@@ -175,8 +174,8 @@ def trends(rows, rpms):
             ra, rb = event_rate(a), event_rate(b)
             if ra and rb:
                 out.append(("T6", f"settled event rate per particle, {loads[-1]} against {loads[0]} particles "
-                            f"({rpm:g} rpm)", f"x{rb / ra:.3f}", "rises with loading", "consistent" if rb > ra
-                            else "DIFFERS"))
+                            f"({rpm:g} rpm)", f"x{rb / ra:.3f}", "rises with loading (issue 21's reading of ch. 3; "
+                            "not among SPEC's reported results)", "consistent" if rb > ra else "DIFFERS"))
             else:
                 out.append(("T6", f"event rate per particle against loading ({rpm:g} rpm)", "-",
                             "rises with loading", "not judged (not settled)"))
@@ -221,8 +220,8 @@ def settling_trend(rows):
     """T3 (thesis ch. 3): heavy particles settle into the gap between the blade tips and the
     casing within 0.2-0.5 s, light ones stay spread. Judged on runs of at least 0.2 s that
     reached a settled state (chamber_settled.py): heavy: settled by 0.5 s and concentrated in
-    the outermost of the 7 equal-volume zones (the tip gap), i.e. its share at least twice
-    the zone's volume share (2/7); light: below that."""
+    the gap (r > R_out - gap, beyond the blade tips), i.e. its share at least twice the gap's
+    share of the chamber's volume; light: below that."""
     t_end = max(r["t_end"] for r in rows)
     sets = sorted({r["particles"] for r in rows})
     if t_end < 0.2:
@@ -236,13 +235,13 @@ def settling_trend(rows):
             said.append(f"{r['particles']} n={r['n']} {r['rpm']:g} rpm: not settled by {r['t_end']:g} s")
             ok = False
             continue
-        share, ts = r["outer_share_settled"], r["t_settle_s"]
-        said.append(f"{r['particles']} n={r['n']} {r['rpm']:g} rpm: {share:.2f} in the tip gap, settled from "
-                    f"{ts:.2g} s")
-        ok = ok and (share >= CONCENTRATED and ts <= 0.5 if r["particles"] == "heavy" else share < CONCENTRATED)
-    return ("T3", f"settled share in the outermost zone (tip gap), {'/'.join(sets)} particles", "; ".join(said),
-            "heavy: settled there within 0.2-0.5 s; light: spread (judged: share >= 2/7, twice the zone's "
-            "volume)", "consistent" if ok else "DIFFERS")
+        share, ts, lim = r["gap_share_settled"], r["t_settle_s"], 2 * r["gap_volume_share"]
+        said.append(f"{r['particles']} n={r['n']} {r['rpm']:g} rpm: {share:.2f} in the tip gap (twice its volume: "
+                    f"{lim:.2f}), settled from {ts:.2g} s")
+        ok = ok and (share >= lim and ts <= 0.5 if r["particles"] == "heavy" else share < lim)
+    return ("T3", f"settled share in the tip gap (beyond the blade tips), {'/'.join(sets)} particles",
+            "; ".join(said), "heavy: settled there within 0.2-0.5 s; light: spread (judged: twice the gap's volume "
+            "share)", "consistent" if ok else "DIFFERS")
 
 
 def air_trends(rows):
@@ -290,25 +289,32 @@ def air_outside_pct(rec):
 
 
 def settled_fields(out, windows=10):
-    """The run's settled state and coverage (chamber_settled.py): {settled, t_settle_s,
-    pp/pw rates settled, Blade and outer-zone shares settled, t_cover_s (95 % of hosts 90 %
-    covered), its extrapolated flag, the hosts' spot-rate spread}; the fields None if the
-    run is not settled or has too few dumps."""
+    """The run's settled state and coverage (chamber_settled.py): {settled, t_settle_s, the
+    pp/pw rates settled and their drift, the Blade, outer-zone and tip-gap shares settled (and
+    the gap's share of the volume), t_cover_s (95 % of hosts 90 % covered), its extrapolated
+    flag, the hosts' spot-rate spread}; None where the run is not settled or has too few
+    dumps."""
     import chamber_settled
-    keys = ("t_settle_s", "pp_rate_settled", "pw_rate_settled", "blade_share_settled", "outer_share_settled",
-            "t_cover_s", "t_cover_extrapolated", "spot_rate_cv")
+    rec = read_json(os.path.join(out, "chamber.json"))["params"]
+    r_in, r_out, gap = rec["inner_radius"], rec["outer_radius"], rec["blade_tip_gap"]
+    base = {"gap_volume_share": (r_out ** 2 - (r_out - gap) ** 2) / (r_out ** 2 - r_in ** 2)}
+    keys = ("t_settle_s", "pp_rate_drift", "pw_rate_drift", "pp_rate_settled", "pw_rate_settled",
+            "blade_share_settled", "outer_share_settled", "gap_share_settled", "t_cover_s", "t_cover_extrapolated",
+            "spot_rate_cv")
     try:
         s = chamber_settled.analyse(out, windows=windows)
     except ValueError:          # fewer dumps than windows: no judgement
-        return dict({k: None for k in keys}, settled=False)
+        return dict(base, settled=False, **{k: None for k in keys})
     j, c = s["settled"], s["coverage"]
     write_json_atomic(os.path.join(out, "report", "settled.json"), s, indent=1)
     mean = (lambda q: j[q]["mean"]) if j["settled"] else (lambda q: None)
-    return {"settled": j["settled"], "t_settle_s": j["t_settle"],
-            "pp_rate_settled": mean("pp_rate"), "pw_rate_settled": mean("pw_rate"),
-            "blade_share_settled": mean("blade_share"), "outer_share_settled": mean("outer_share"),
-            "t_cover_s": c.get("t_cover_s"), "t_cover_extrapolated": c.get("t_cover_extrapolated"),
-            "spot_rate_cv": c.get("spot_rate_cv")}
+    drift = (lambda q: j[q].get("drift")) if j["settled"] else (lambda q: None)
+    return dict(base, settled=j["settled"], t_settle_s=j["t_settle"],
+                pp_rate_drift=drift("pp_rate"), pw_rate_drift=drift("pw_rate"),
+                pp_rate_settled=mean("pp_rate"), pw_rate_settled=mean("pw_rate"),
+                blade_share_settled=mean("blade_share"), outer_share_settled=mean("outer_share"),
+                gap_share_settled=mean("gap_share"), t_cover_s=c.get("t_cover_s"),
+                t_cover_extrapolated=c.get("t_cover_extrapolated"), spot_rate_cv=c.get("spot_rate_cv"))
 
 
 def analyse_run(out):
@@ -347,8 +353,10 @@ COLUMNS = [("n", "{:d}", "n"), ("rpm", "{:g}", "rpm"), ("air", "{}", "air"),
            ("outside_field_pct", "{:.2f}", "no air (% p-steps)"), ("particle_steps_per_s", "{:.3g}", "p-steps/s"),
            ("wall_s", "{:.0f}", "wall s"), ("t_settle_s", "{:.3g}", "settled from (s)"),
            ("pp_rate_settled", "{:.4g}", "pp ev/(p s) settled"), ("pw_rate_settled", "{:.4g}", "pw ev/(p s) settled"),
+           ("pp_rate_drift", "{:+.1%}", "pp drift (2nd/1st half)"), ("pw_rate_drift", "{:+.1%}", "pw drift"),
            ("blade_share_settled", "{:.2f}", "Blade share settled"),
            ("outer_share_settled", "{:.2f}", "zone 7 share settled"),
+           ("gap_share_settled", "{:.2f}", "tip-gap share settled"),
            ("coating_time_s", "{:.3g}", "coating time (s, thesis)"),
            ("t_cover_s", "{:.3g}", "95 % hosts 90 % covered (s)"), ("spot_rate_cv", "{:.2f}", "coverage spread (cv)")]
 
@@ -409,6 +417,51 @@ def write_outputs(out, rows, tr, o, q):
     plt.close(fig)
 
 
+def settled_plot(out, runs, q):
+    """study_settled.png: per run, the event rates per particle and second over the time
+    windows (particle-particle, particle-wall), the shares in the Blade region and the
+    outermost zone, and the hosts' coating coverage (5th and 50th percentiles) against time,
+    the settled start marked (chamber_settled.py; the runs' report/settled.json)."""
+    data = []
+    for run in runs:
+        path = os.path.join(run, "report", "settled.json")
+        if os.path.exists(path):
+            data.append((os.path.basename(run), read_json(path)))
+    if not data:
+        return
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(1, 4, figsize=(18, 4))
+    for k, (name, s) in enumerate(data):
+        col = f"C{k % 10}"
+        w = s["windows"]
+        t = [0.5 * (r["t_lo"] + r["t_hi"]) for r in w]
+        ax[0].plot(t, [r["pp_rate"] for r in w], "o-", color=col, label=name)
+        ax[1].plot(t, [r["pw_rate"] for r in w], "o-", color=col, label=name)
+        ax[2].plot(t, [r["blade_share"] for r in w], "o-", color=col, label=f"{name}: Blade region")
+        ax[2].plot(t, [r["outer_share"] for r in w], "s--", color=col, label=f"{name}: outermost zone")
+        c = s.get("coverage_series") or []
+        ax[3].plot([r["t"] for r in c], [r["p5"] for r in c], "--", color=col, label=f"{name}: 5th percentile")
+        ax[3].plot([r["t"] for r in c], [r["p50"] for r in c], "-", color=col, label=f"{name}: median")
+        ts = s["settled"].get("t_settle")
+        for a in ax[:3]:
+            if ts is not None:
+                a.axvline(ts, color=col, lw=0.6, ls=":")
+    ax[0].set_ylabel("particle-particle events per particle per s")
+    ax[1].set_ylabel("particle-wall events per particle per s")
+    ax[2].set_ylabel("share of the particles")
+    ax[3].set_ylabel("host surface covered (1 - exp(-A/S))")
+    for a in ax:
+        a.set_xlabel("t (s)")
+        a.legend(fontsize=6)
+    fig.suptitle(f"reduced hybridizer, {q['particles']} particles: settling (dotted: settled from) and "
+                 "coating coverage")
+    fig.tight_layout()
+    save_figure(fig, os.path.join(out, "study_settled.png"), dpi=100)
+    plt.close(fig)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", required=True)
@@ -454,6 +507,7 @@ def main(argv=None):
         return 3
     tr = trends([r for r in rows if not r["air"]], o["rpms"]) + air_trends(rows)
     write_outputs(a.out, rows, tr, o, q)
+    settled_plot(a.out, [out for out, _ in tasks], q)
     print(read_text(os.path.join(a.out, "study.md")))
     print(f"chamber-study: {len(rows)} runs; table and trends in {os.path.join(a.out, 'study.md')}")
     return 0

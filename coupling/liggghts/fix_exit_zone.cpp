@@ -298,7 +298,10 @@ void FixExitZone::place(int i) {
       }
     }
     if (!free) continue;
-    if (avoid_ && avoid_->touches(p, r + g, update->get_cur_time())) {   // inside or against a wall
+    // inside or against a wall: a sphere of r + g/2 (one of r + g would touch the inner
+    // cylinder itself, on which the point lies at r + g: rounding decides, and refused 9 % of
+    // the light particles' points and 42 % of the heavy ones' for no wall)
+    if (avoid_ && avoid_->touches(p, r + 0.5 * g, update->get_cur_time())) {
       refused_by_walls_ += 1;
       continue;
     }

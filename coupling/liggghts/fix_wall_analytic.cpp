@@ -184,12 +184,11 @@ double pair_value(LAMMPS *lmp, const char *name, int i, int j, int ntypes, const
   Fix *f = lmp->modify->find_fix_property(name, "property/global", "peratomtypepair", ntypes, ntypes, style);
   return static_cast<FixPropertyGlobal *>(f)->compute_array(i - 1, j - 1);
 }
-bool has_property(LAMMPS *lmp, const char *name) {
-  for (int i = 0; i < lmp->modify->nfix; ++i) {
-    Fix *f = lmp->modify->fix[i];
-    if (std::strcmp(f->style, "property/global") == 0 && f->id && std::strcmp(f->id, name) == 0) return true;
-  }
-  return false;
+// whether a fix property/global holds the per-type-pair value `name` (its variable name, not
+// its fix ID: drycoat's inputs call them c_kc, c_e, ...)
+bool has_property(LAMMPS *lmp, const char *name, const char *style, int ntypes) {
+  return lmp->modify->find_fix_property(name, "property/global", "peratomtypepair", ntypes, ntypes, style, false) !=
+         nullptr;
 }
 }   // namespace
 
@@ -212,10 +211,16 @@ void FixWallAnalytic::read_laws() {
         if (!(L.k2 > L.k1))
           error->all(FLERR, "fix wall/analytic: model walton-braun needs UnloadingStiffness > 1 (k2 = k1/e^2 > k1)");
         // what the mapping of contacts.py sets and this fix does not model
-        if (has_property(lmp, "coefficientAdhesionStiffness") &&
+        if (has_property(lmp, "coefficientAdhesionStiffness", style, ntypes_) &&
             pair_value(lmp, "coefficientAdhesionStiffness", it, jt, ntypes_, style) != 0)
           error->all(FLERR, "fix wall/analytic: model walton-braun has no adhesion (coefficientAdhesionStiffness 0)");
-        if (has_property(lmp, "coefficientRestitution") &&
+        if (has_property(lmp, "pullOffForce", style, ntypes_) &&
+            pair_value(lmp, "pullOffForce", it, jt, ntypes_, style) != 0)
+          error->all(FLERR, "fix wall/analytic: model walton-braun has no pull-off force (pullOffForce 0)");
+        Fix *dex = modify->find_fix_property("overlapExponent", "property/global", "scalar", 0, 0, style, false);
+        if (dex && static_cast<FixPropertyGlobal *>(dex)->compute_scalar() != 1)
+          error->all(FLERR, "fix wall/analytic: model walton-braun is linear (overlapExponent 1)");
+        if (has_property(lmp, "coefficientRestitution", style, ntypes_) &&
             pair_value(lmp, "coefficientRestitution", it, jt, ntypes_, style) != 1)
           error->all(FLERR,
                      "fix wall/analytic: model walton-braun has no viscous damping (coefficientRestitution 1; "
@@ -338,7 +343,9 @@ void FixWallAnalytic::compute(bool update_shear) {
     fwi[0] = fwi[1] = fwi[2] = 0;
     for (int e = 0; e < kSampleValues; ++e) smp[e] = 0;
     double *tags = h + 1, *state = h + 1 + N;
-    unsigned used = 0;   // slots touched this step
+    // the walls touched now, first: the slots of walls no longer touched are freed before a new
+    // contact takes one (a particle leaving one wall as it meets another in the same step)
+    hits_.clear();
     for (int c = 0; c < nc; ++c) {
       const int k = cand ? cand[c] : c;
       drycoat::WallTouch t;
@@ -348,7 +355,21 @@ void FixWallAnalytic::compute(bool update_shear) {
       } catch (const std::exception &e) {
         error->one(FLERR, (std::string("fix wall/analytic: ") + e.what()).c_str());
       }
-      if (!hit) continue;
+      if (hit) hits_.push_back({k, t});
+    }
+    // the walls no longer touched: their history ends (as wall/gran's, zeroed out of contact)
+    for (int q = 0; q < N; ++q) {
+      if (tags[q] == 0) continue;
+      bool still = false;
+      for (const Hit &hit : hits_) still = still || tags[q] == hit.wall + 1;
+      if (still) continue;
+      tags[q] = 0;
+      double *sl = state + 4 * q;
+      sl[0] = sl[1] = sl[2] = sl[3] = 0;
+    }
+    for (const Hit &hit : hits_) {
+      const int k = hit.wall;
+      const drycoat::WallTouch &t = hit.touch;
       // this wall's slot: the one holding it, else a free one
       int s = -1, free_slot = -1;
       for (int q = 0; q < N; ++q) {
@@ -368,7 +389,6 @@ void FixWallAnalytic::compute(bool update_shear) {
         double *sl = state + 4 * s;
         sl[0] = sl[1] = sl[2] = sl[3] = 0;
       }
-      used |= 1u << s;
       double *sl = state + 4 * s;
       drycoat::WallContactState st;
       st.delta_max = sl[0];
@@ -402,17 +422,7 @@ void FixWallAnalytic::compute(bool update_shear) {
       ++contacts;
       worst = std::max(worst, t.delta / r);
     }
-    // the walls no longer touched: their history ends (as wall/gran's, zeroed out of contact)
-    int in_contact = 0;
-    for (int q = 0; q < N; ++q) {
-      if (used & (1u << q)) {
-        ++in_contact;
-      } else if (tags[q] != 0) {
-        tags[q] = 0;
-        double *sl = state + 4 * q;
-        sl[0] = sl[1] = sl[2] = sl[3] = 0;
-      }
-    }
+    const int in_contact = static_cast<int>(hits_.size());
     h[0] = in_contact;
   }
   contacts_ = contacts;

@@ -48,6 +48,11 @@ class FixWallAnalytic : public Fix {
   std::vector<drycoat::AnalyticWall> now_;     // at this step (the rigidly turning ones turned)
   std::vector<int> moving_;                    // the rigidly turning walls: tried for every particle
   std::vector<int> scratch_;
+  struct Hit {
+    int wall;
+    drycoat::WallTouch touch;
+  };
+  std::vector<Hit> hits_;   // one particle's walls in contact at this step (compute's scratch)
   int slots_ = 4;
   double cell_ = -1;   // grid cell (m); < 0: chosen from the particles and the box
   // laws_[k * (ntypes + 1) + itype]: wall k, particle type itype (1..ntypes)

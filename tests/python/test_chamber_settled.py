@@ -71,7 +71,7 @@ class Coverage(unittest.TestCase):
         rng = np.random.default_rng(1)
         a = 4 * math.pi / 200
         self.assertAlmostEqual(caps_covered(100, a, rng, same_spot=True), 1 / 200, delta=0.002)
-        self.assertGreater(float(cs.coverage_fraction(100 * a, 1.0)), 0.3)
+        self.assertAlmostEqual(float(cs.coverage_fraction(100 * a, 1.0)), 1 - math.exp(-0.5), places=12)
 
     def test_time_to_cover_measured_and_extrapolated(self):
         r = 37.5e-6
@@ -93,6 +93,13 @@ class Coverage(unittest.TestCase):
         # a host that never gets a spot cannot be covered: the 95 % time is then none if > 5 % are such
         frames, dt = frames_linear(np.r_[rates, np.zeros(20)], 0.5, 50, r)
         self.assertIsNone(cs.time_to_cover(frames, dt, 0.1)["t_cover_s"])
+        # exactly 5 % of 1000 without spots: the 95 % host is the last one covered, not an
+        # interpolation towards never (the review's 5e298 s)
+        many = np.r_[np.full(950, need), np.zeros(50)]
+        frames, dt = frames_linear(many, 0.5, 50, r)
+        got = cs.time_to_cover(frames, dt, 0.1)["t_cover_s"]
+        self.assertIsNotNone(got)
+        self.assertAlmostEqual(got, 1.0, places=6)
 
 
 class Settled(unittest.TestCase):
@@ -141,6 +148,7 @@ class Trends(unittest.TestCase):
     def row(self, **kw):
         r = {"n": 500, "rpm": 5000.0, "air": False, "particles": "light", "t_end": 0.5, "settled": True,
              "t_settle_s": 0.2, "pp_rate_settled": 10.0, "pw_rate_settled": 100.0, "outer_share_settled": 0.2,
+             "gap_share_settled": 0.05, "gap_volume_share": 0.08,
              "blade_share_settled": 0.9, "outer_zone_share_end": 0.2, "blade_region_share_end": 0.9,
              "pw_over_pp": 10.0, "events_per_particle_per_s": 110.0, "pw_events_per_particle_per_s": 100.0,
              "mean_normal_force_N": None, "mean_tangential_force_N": None}
@@ -149,11 +157,13 @@ class Trends(unittest.TestCase):
 
     def test_settling(self):
         import chamber_study as st
-        self.assertEqual(st.settling_trend([self.row(particles="heavy", outer_share_settled=0.7)])[4], "consistent")
-        self.assertEqual(st.settling_trend([self.row(particles="heavy", outer_share_settled=0.25)])[4], "DIFFERS")
-        self.assertEqual(st.settling_trend([self.row(particles="heavy", outer_share_settled=0.7,
+        # judged on the tip gap's share against twice its volume share (0.16 here)
+        self.assertEqual(st.settling_trend([self.row(particles="heavy", gap_share_settled=0.3)])[4], "consistent")
+        self.assertEqual(st.settling_trend([self.row(particles="heavy", gap_share_settled=0.12,
+                                                     outer_share_settled=0.7)])[4], "DIFFERS")
+        self.assertEqual(st.settling_trend([self.row(particles="heavy", gap_share_settled=0.3,
                                                      t_settle_s=0.6)])[4], "DIFFERS")
-        self.assertEqual(st.settling_trend([self.row(outer_share_settled=0.3)])[4], "DIFFERS")      # light
+        self.assertEqual(st.settling_trend([self.row(gap_share_settled=0.2)])[4], "DIFFERS")      # light
         self.assertEqual(st.settling_trend([self.row(settled=False)])[4], "DIFFERS")
         self.assertIn("not judged", st.settling_trend([self.row(t_end=0.1)])[4])
 

@@ -115,6 +115,65 @@ def run(p, particle, case, impl, v=10.0, steps_per_contact=60, extra="", states=
         return read_dump(files["out"]), r.stdout, dt
 
 
+def refused(p, walls_line, contact_edit=None, states=None):
+    """LIGGGHTS' output for a batch that must stop: the wall line given whole, the contacts'
+    lines edited by contact_edit(lines) -> lines."""
+    d, rho = LIGHT
+    states = states or [(0.001, 0.0, 0.0, 0.0, 0.0, 0.0)]
+    with tempfile.TemporaryDirectory() as tmp:
+        files = {n: os.path.join(tmp, n) for n in ("contacts", "atoms", "walls", "out")}
+        lines = contacts.input_lines(p, [LIGHT])
+        with open(files["contacts"], "w") as f:
+            f.write("\n".join(contact_edit(lines) if contact_edit else lines) + "\n")
+        with open(files["atoms"], "w") as f:
+            for x, y, z, *_ in states:
+                f.write(f"create_atoms 1 single {x:.17g} {y:.17g} {z:.17g} units box\n")
+            f.write(f"set group all diameter {d:.17g} density {rho:.17g}\n")
+        with open(files["walls"], "w") as f:
+            f.write(walls_line + "\n")
+        r = liggghts(SCRIPT, {"L": 0.02, "skin": d, "dt": 1e-8, "nsteps": 10, "every": 10, **files}, check=False)
+    return r.returncode, r.stdout
+
+
+class BadInput(unittest.TestCase):
+    """What the fix does not model is refused, naming it (the checks read the property/global
+    values by their names); too few contact slots stop the run, naming the keyword."""
+
+    def test_refused(self):
+        p = dict(contacts.DEFAULTS)
+        wall = contacts.analytic_wall_fix(p, "wall", "plane 0 0 0 1 0 0")
+        for old, new, word in (("Restitution peratomtypepair 2 1 1 1 1", "Restitution peratomtypepair 2 1 1 1 0.9",
+                                "no viscous damping"),
+                               ("AdhesionStiffness peratomtypepair 2 0 0 0 0",
+                                "AdhesionStiffness peratomtypepair 2 0 0.1 0.1 0", "no adhesion"),
+                               ("pullOffForce peratomtypepair 2 0 0 0 0", "pullOffForce peratomtypepair 2 0 1 1 0",
+                                "no pull-off force"),
+                               ("overlapExponent scalar 1", "overlapExponent scalar 1.5", "is linear")):
+            def edit(lines):
+                out = [ln.replace(old, new) if old in ln else ln for ln in lines]
+                self.assertNotEqual(out, lines, old)
+                return out
+            rc, out = refused(p, wall, edit)
+            with self.subTest(word=word):
+                self.assertNotEqual(rc, 0)
+                self.assertIn(f"fix wall/analytic: model walton-braun {'has' if 'linear' not in word else ''}", out)
+                self.assertIn(word, out)
+        # a particle in the corner of two planes with one slot
+        corner = contacts.analytic_wall_fix(p, "wall", "slots 1 plane 0 0 0 1 0 0 plane 0 0 0 0 1 0")
+        rc, out = refused(p, corner, states=[(30e-6, 30e-6, 0.0, 0.0, 0.0, 0.0)])
+        self.assertNotEqual(rc, 0)
+        self.assertIn("touches more than 1 walls at once; raise 'slots'", out)
+        rc, out = refused(p, corner.replace("slots 1", "slots 2"), states=[(30e-6, 30e-6, 0.0, 0.0, 0.0, 0.0)])
+        self.assertEqual(rc, 0, out[-2000:])
+        for bad, word in (("zcylinder -1 0 0 inside", "zcylinder R must be > 0"),
+                          ("zcylinder 0.01 0 0 upside", "accepted values are inside"),
+                          ("plane 0 0 0 0 0 0", "plane normal must be a non-zero vector"), ("", "no wall given")):
+            rc, out = refused(p, contacts.analytic_wall_fix(p, "wall", bad))
+            with self.subTest(bad=bad):
+                self.assertNotEqual(rc, 0)
+                self.assertIn(word, out)
+
+
 def largest_difference(a, b, scale):
     """The largest difference of each column group between two dumps (same ids and steps),
     relative to scale {group: value}."""
