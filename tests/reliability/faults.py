@@ -299,7 +299,7 @@ FULL_DISK_ARGS = ["sector", "cycles=1", "n_scale=0.05"]
 def records_hold(run):
     """None, or the first stage recorded as done whose outputs are cut short or gone."""
     from drycoat import outputs
-    from drycoat.records import check_record
+    from drycoat.records import check_record, record_out
     rec_dir = os.path.join(run, "records")
     for fn in sorted(os.listdir(rec_dir)) if os.path.isdir(rec_dir) else []:
         if fn.endswith(".json") and not fn.endswith(".started.json"):
@@ -307,7 +307,10 @@ def records_hold(run):
                 rec = read_json(os.path.join(rec_dir, fn))
             except ValueError as e:
                 return f"records/{fn}: {e}"
-            why = check_record(run, rec["stage"], rec["out"]) or outputs.check_outputs(rec["out"])
+            out = record_out(run, rec)          # relative to the run folder
+            if out is None:
+                return f"records/{fn} names {rec.get('out')}, outside the run folder"
+            why = check_record(run, rec["stage"], out) or outputs.check_outputs(out)
             if why:
                 return f"stage {rec['stage']} recorded as done: {why}"
     return None

@@ -24,7 +24,7 @@ from drycoat.fileio import free_space, read_json, write_error, write_json_atomic
 from drycoat.liggghts_run import core_setting
 from drycoat.outputs import check_outputs
 from drycoat.params import ParamError, format_value, split_pairs
-from drycoat.records import check_record, read_record, record_path, write_record
+from drycoat.records import check_record, portable, read_record, record_path, write_record
 from drycoat.runfolder import HELD_LOCKS, RunLock, UsageError, check_name, default_name, lock_holder, versions
 
 
@@ -232,12 +232,23 @@ def plan(sc, p, run, external, force):
         digests[st.name] = rec["digest"] if rec else None
         if why is None:
             state = "up to date"
-        elif why == "not run yet" and os.path.exists(record_path(run, st.name + ".started")):
+        elif why == "not run yet" and continues(run, st.name, cmd, deps):
             state = "would resume (interrupted)"
         else:
             state = "would run" + ("" if why == "not run yet" else f" ({why})")
         print(f"  {st.name:14s} {state}")
     return 0
+
+
+def continues(run, name, cmd, deps):
+    """True if the stage was interrupted with this command and these inputs (its started
+    record says so: the command compared as recorded, `portable`, so also in a moved or
+    copied run folder): a rerun continues it from its restart files."""
+    try:
+        was = read_json(record_path(run, name + ".started"))
+    except (OSError, ValueError):
+        return False
+    return isinstance(was, dict) and was.get("deps") == deps and portable(was.get("command"), run) == portable(cmd, run)
 
 
 def warning_line(line):
@@ -249,7 +260,7 @@ def execute(sc, p, run, external, force):
     stages, paths = stage_paths(sc, p, run, external)
     write_json_atomic(os.path.join(run, "params"),
                       {"scene": sc.name, "params": p, "command": " ".join(shlex.quote(a) for a in sys.argv),
-                       "air_field": external[0] if external else None, "versions": versions(),
+                       "air_field": os.path.basename(external[0]) if external else None, "versions": versions(),
                        "date": time.strftime("%Y-%m-%d %H:%M:%S")})
     if external:
         print(f"drycoat: reusing the air field {external[2]['out']} (same geometry and air parameters; air=new "
@@ -285,13 +296,9 @@ def execute(sc, p, run, external, force):
         # an interrupted stage may continue only with the same command and inputs it started
         # with (its started record says which); else, or if an output changed, afresh
         started = record_path(run, st.name + ".started")
-        try:
-            same_start = read_json(started) == {"command": cmd, "deps": deps}
-        except (OSError, ValueError):
-            same_start = False
-        fresh = force or why != "not run yet" or not same_start
+        fresh = force or why != "not run yet" or not continues(run, st.name, cmd, deps)
         os.makedirs(os.path.dirname(started), exist_ok=True)
-        write_json_atomic(started, {"command": cmd, "deps": deps}, indent=None)
+        write_json_atomic(started, {"command": portable(cmd, run), "deps": deps}, indent=None)
         t0 = time.time()
         reason = {"not run yet": "first run" if fresh else "continuing an interrupted run"}.get(why, why)
         print(f"  {st.name:12s} running ({reason}) ... (log.{st.name})", flush=True)

@@ -75,11 +75,12 @@ def air_input_stages(names, key):
     DEM stage depends on, so that a recomputed field redoes it (the full chamber's air= does
     the same through the field's records). A field is found as the stage finds it
     (reduced_chamber.air_source: a path, or a run folder name under the runs folder; its
-    cfd/ converged); its digest is that of its convergence record, which every solve
-    rewrites. names: comma-separated ("none": no air)."""
+    cfd/ converged, and whole where its stage records say so); its digest is that of its
+    convergence record, which every solve rewrites. names: comma-separated ("none": no air)."""
     import hashlib
     from drycoat.params import ParamError
     from drycoat.aircache import air_run_folder
+    from drycoat.records import check_record, record_path
     out = []
     for i, nm in enumerate(n for n in names.split(",") if n and n != "none"):
         run = air_run_folder(nm)
@@ -90,6 +91,13 @@ def air_input_stages(names, key):
         except OSError:
             raise ParamError(f"{key}={nm}: {run} holds no finished air field (no cfd/convergence.json; ./Allrun air "
                              f"... name={nm} makes one)")
+        # a field made by ./Allrun: its records say whether cfd/ and mesh/ are whole (a copy
+        # with a file deleted is refused, not run on what is left)
+        why = next((w for w in (check_record(run, stage, os.path.join(run, stage)) for stage in ("cfd", "mesh")
+                                if os.path.exists(record_path(run, stage))) if w), None)
+        if why:
+            raise ParamError(f"{key}={nm}: the air field in {run} is incomplete: {why} (./Allrun air ... name={nm} "
+                             "redoes it)")
         st = Stage(f"air-field-{i + 1}", "cfd", None, kind="cfd")
         st.external = (run, {"stage": "cfd", "out": os.path.join(run, "cfd"), "digest": digest, "input_only": True})
         out.append(st)
