@@ -303,7 +303,9 @@ def main(argv=None):
     rec = {"params": p, "contacts": c, "dt": dt, "nsteps": nsteps, "dump_every": every, "wall_s": wall,
            "exit_code": rc, "restarted_from_step": restarted, "length_m": L, "radius_m": rp,
            "wall_triangles": n_tri, "drag_case": drag_case, "bent_case": os.path.abspath(a.case),
-           "field": os.path.abspath(a.field), "geometry_id": geo["geometry_id"],
+           # the field the report reads back: relative to this folder (a moved run folder finds its own)
+           "field": os.path.relpath(os.path.abspath(a.field), os.path.abspath(a.out)),
+           "geometry_id": geo["geometry_id"],
            "bulk_air_speed_m_per_s": field["bulk_axial_speed_m_per_s"],
            "head_on_overlap_over_d": ov,
            "particle_steps_per_s": p["n"] * (nsteps - (restarted or 0)) / sum(loops) if loops and sum(loops) > 0

@@ -85,7 +85,7 @@ def contact_forces(run):
 
 def analyse(run, skip=None, series=None):
     rec = read_json(os.path.join(run, "pipe_dem.json"))
-    field = read_json(os.path.join(rec["field"], "pipe.json"))
+    field = read_json(os.path.join(run, rec["field"], "pipe.json"))      # relative to run (absolute before #20)
     p = rec["params"]
     straight = p["pipe"] == "straight"
     path, L = field["path"], rec["length_m"]
