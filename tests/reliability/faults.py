@@ -3,7 +3,7 @@
 and two runs on one folder. Prints every case with its verdict and the count of cases tried
 and survived; exits 1 if one did not survive.
 
-  faults.py [--only input,kill,corrupt,disk,lock] [--keep DIR]
+  faults.py [--only input,kill,corrupt,disk,lock,move] [--keep DIR]
 
   input    every scene x every kind of bad value (unknown key, not a number, below and
            above the range, empty, repeated, shell text, NaN/inf, path names): refused with
@@ -23,8 +23,16 @@ and survived; exits 1 if one did not survive.
            disk filled again to 0.2 MB before the report stage: the same, for a stage
            whose outputs are JSON, CSV and PNG files written by Python
   lock     a second ./Allrun on a folder in use is refused, naming the holder
+  move     a finished sector run folder copied (cp -a, cp -r) into its runs folder and into
+           another, and moved (mv): the same command there says every stage up to date and
+           runs nothing; a run killed in its DEM stage, copied to another runs folder: the
+           copy continues from its restart file and finishes, the original left as it was;
+           an air run copied and its cfd/ deleted: full-chamber air=COPY (--dry-run) is
+           refused in one line naming COPY's cfd/ (it ran on the original's field)
 """
 import argparse
+import contextlib
+import io
 import os
 import shutil
 import signal
@@ -407,9 +415,105 @@ def lock(work):
          r.stderr[-300:])
 
 
+MOVE_ARGS = ["sector", "n_scale=0.01", "f=10", "cycles=1", "settle=0.005", "steps_per_contact=5", "dumps_per_cycle=4"]
+# long enough to be killed in its oscillation after a restart file (about 7 s of DEM here)
+MOVE_KILL_ARGS = ["sector", "n_scale=0.02", "f=8", "cycles=2", "settle=0.01", "steps_per_contact=5",
+                  "dumps_per_cycle=8", "restart_every=500"]
+
+
+def stage_lines(out):
+    """{stage: its state} from ./Allrun's stage lines ("  dem          up to date (log.dem)")."""
+    return {ln.split()[0]: " ".join(ln.split()[1:]) for ln in out.splitlines() if ln.startswith("  ") and
+            len(ln.split()) > 1 and not ln.split()[0].endswith(":")}
+
+
+def fake_air_run(run):
+    """A finished air run folder as ./Allrun air records it (mesh and cfd records, a converged
+    cfd/), its files stand-ins: what full-chamber air=RUN checks before it runs anything."""
+    from drycoat.aircache import air_identity
+    from drycoat.engine import Stage
+    from drycoat.records import write_record
+    from drycoat.scenes import find
+    p = find("full-chamber").defaults()
+    mesh, cfd = os.path.join(run, "mesh"), os.path.join(run, "cfd")
+    for d in (mesh, cfd):
+        os.makedirs(d)
+    write_text_atomic(os.path.join(mesh, "hybridizer.msh"), "a mesh\n")
+    write_text_atomic(os.path.join(cfd, "U"), "a field\n")
+    write_json_atomic(os.path.join(cfd, "convergence.json"), {"status": "converged"}, indent=None)
+    mrec = write_record(run, Stage("mesh", "mesh", None, kind="mesh", identity={}), mesh, ["mesh"], {}, 1.0)
+    write_record(run, Stage("cfd", "cfd", None, deps=["mesh"], kind="cfd", identity=air_identity(p)), cfd, ["cfd"],
+                 {"mesh": mrec["digest"]}, 1.0)
+
+
+def moved(work):
+    runs, other = os.path.join(work, "runs"), os.path.join(work, "other")
+    os.makedirs(other)
+    r = allrun(MOVE_ARGS + ["name=orig"], runs, timeout=600)
+    if r.returncode != 0:
+        case("move   base run", False, r.stderr[-300:])
+        return
+    subprocess.run(["cp", "-a", os.path.join(runs, "orig"), os.path.join(runs, "copy")], check=True)
+    subprocess.run(["cp", "-r", os.path.join(runs, "orig"), os.path.join(other, "orig")], check=True)
+    shutil.move(os.path.join(runs, "orig"), os.path.join(runs, "moved"))
+    for where, how, name in ((runs, "cp -a in its runs folder", "copy"), (other, "cp -r to another runs folder",
+                                                                           "orig"), (runs, "mv", "moved")):
+        t0 = time.time()
+        r = allrun(MOVE_ARGS + [f"name={name}"], where)
+        states = stage_lines(r.stdout)
+        ok = r.returncode == 0 and sorted(states) == ["dem", "diagnostics", "view"] and \
+            all(v.startswith("up to date") for v in states.values())
+        case(f"move   sector run folder, {how}: every stage up to date", ok,
+             f"exit {r.returncode} in {time.time() - t0:.1f} s: {states} {r.stderr.strip()[-300:]}")
+    # killed in its DEM stage, then copied: the copy continues
+    proc = subprocess.Popen([ALLRUN, *MOVE_KILL_ARGS, "name=killed", "--runs", runs], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True)
+    dem = os.path.join(runs, "killed", "dem")
+
+    def mid_oscillation(text):
+        steps = [int(ln.split()[0]) for ln in text.splitlines() if ln.strip() and ln.split()[0].isdigit()]
+        return steps and steps[-1] > 2000 and any(f.startswith("restart.oscillate.") for f in os.listdir(dem))
+    hit = kill_when(proc, os.path.join(dem, "log.liggghts.oscillate"), mid_oscillation, 300)
+    # the LIGGGHTS rank outlives the killed group (its own process group) and goes on writing
+    # restart files there until a rerun in that folder stops it: stopped first, as that rerun
+    # would, so that what is copied is the killed run's folder
+    from drycoat.liggghts_run import stop_orphans
+    with contextlib.redirect_stdout(io.StringIO()):
+        stop_orphans(dem)
+    before = sorted(os.listdir(dem))
+    subprocess.run(["cp", "-a", os.path.join(runs, "killed"), os.path.join(other, "killed")], check=True)
+    r = allrun(MOVE_KILL_ARGS + ["name=killed"], other, timeout=600)
+    rec = read_json(os.path.join(other, "killed", "dem", "sector.json")) if r.returncode == 0 else {}
+    after = sorted(os.listdir(dem))
+    untouched = after == before
+    ok = hit and r.returncode == 0 and "dem          running (continuing an interrupted run)" in r.stdout \
+        and rec.get("restarted_from_step") is not None and untouched
+    case("move   sector run killed in its DEM stage, copied to another runs folder: the copy continues from its "
+         "restart file, the original untouched", ok,
+         f"killed={hit}, exit {r.returncode}, restarted from {rec.get('restarted_from_step')}, the original's dem/ "
+         f"{'untouched' if untouched else f'changed: {sorted(set(before) ^ set(after))}'}: "
+         f"{r.stdout.strip()[-300:]} {r.stderr.strip()[-300:]}")
+    # an air field's copy is its own: with its cfd/ deleted it is refused
+    fake_air_run(os.path.join(runs, "air-orig"))
+    subprocess.run(["cp", "-a", os.path.join(runs, "air-orig"), os.path.join(runs, "air-copy")], check=True)
+    r = allrun(["full-chamber", "air=air-copy", "--dry-run"], runs)
+    ok = r.returncode == 0 and f"reused from {os.path.join(runs, 'air-copy', 'cfd')}" in r.stdout
+    case("move   full-chamber air=COPY (an air run copied): COPY's field is the one reused", ok,
+         f"exit {r.returncode}: {r.stdout.strip()[-300:]} {r.stderr.strip()[-300:]}")
+    shutil.rmtree(os.path.join(runs, "air-copy", "cfd"))
+    listed = sorted(os.listdir(runs))
+    t0 = time.time()
+    r = allrun(["full-chamber", "air=air-copy", "name=on-copy", "--dry-run"], runs)     # a refusal: never for real
+    err = r.stderr.strip()
+    ok = r.returncode == 2 and len(err.splitlines()) == 1 and "Traceback" not in err and \
+        os.path.join(runs, "air-copy") in err and "cfd/ is missing" in err and sorted(os.listdir(runs)) == listed
+    case("move   ... its cfd/ deleted: refused in one line naming it", ok,
+         f"exit {r.returncode} in {time.time() - t0:.1f} s: {err[-300:]}")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--only", default="input,kill,corrupt,disk,lock")
+    ap.add_argument("--only", default="input,kill,corrupt,disk,lock,move")
     ap.add_argument("--keep", help="work folder to keep (default: a temporary one)")
     a = ap.parse_args(argv)
     work = a.keep or tempfile.mkdtemp(prefix="drycoat-faults-")
@@ -429,6 +533,9 @@ def main(argv=None):
         if "lock" in groups:
             print("two runs on one folder:", flush=True)
             lock(os.path.join(work, "lock"))
+        if "move" in groups:
+            print("run folders moved and copied:", flush=True)
+            moved(os.path.join(work, "move"))
         if "kill" in groups:
             print("kill -9 and resume:", flush=True)
             kill_cfd(os.path.join(work, "cfd"))
