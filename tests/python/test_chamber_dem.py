@@ -312,7 +312,7 @@ class ContactSampling(unittest.TestCase):
         d, rho, kn = 1e-3, 2500.0, 2000.0
         m = rho * math.pi * d ** 3 / 6
         nsteps, dt = 40000, 2e-6
-        p = dict(rc.DEFAULTS, contact_samples=20, frame="lab")
+        p = dict(rc.DEFAULTS, contact_samples=20, frame="lab", walls="mesh")   # wall/gran/local on a mesh floor
         lines = rc.contact_sampling(p, nsteps)
         self.assertEqual(len(lines), 4)                   # pairs and walls, a compute and a dump each
         with tempfile.TemporaryDirectory() as tmp:
