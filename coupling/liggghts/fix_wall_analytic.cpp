@@ -56,17 +56,16 @@ FixWallAnalytic::FixWallAnalytic(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
   if (model != "walton-braun" && model != "hooke")
     fail("model '" + model + "': accepted values are walton-braun, hooke");
   walton_braun_ = model == "walton-braun";
-  // defaults of the walls that follow: type, omega, friction
-  int type_default = -1;
-  double omega_default = 0, friction_default = -1;
-  bool rotate_default = false;
+  // what the walls that follow start from: type, omega / rotate and friction given before them
+  drycoat::AnalyticWall defaults;
+  defaults.type = -1;
   int iarg = 5;
   while (iarg < narg) {
     const std::string k = arg[iarg];
     drycoat::AnalyticWall *w = walls_.empty() ? nullptr : &walls_.back();
     if (k == "zcylinder") {
       if (iarg + 4 >= narg) fail("zcylinder needs R CX CY inside|outside");
-      drycoat::AnalyticWall c;
+      drycoat::AnalyticWall c = defaults;
       c.R = num("zcylinder R", iarg + 1);
       c.cx = num("zcylinder CX", iarg + 2);
       c.cy = num("zcylinder CY", iarg + 3);
@@ -75,15 +74,12 @@ FixWallAnalytic::FixWallAnalytic(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
         fail("zcylinder side '" + side + "': accepted values are inside (particles within R), outside");
       if (!(c.R > 0)) fail("zcylinder R must be > 0 (m), got " + std::string(arg[iarg + 1]));
       c.shape = side == "inside" ? drycoat::WallShape::CylinderInside : drycoat::WallShape::CylinderOutside;
-      c.type = type_default;
-      c.omega = omega_default;
-      c.rotates = rotate_default;
-      c.friction = friction_default;
       walls_.push_back(c);
       iarg += 5;
     } else if (k == "plane") {
       if (iarg + 6 >= narg) fail("plane needs PX PY PZ NX NY NZ");
-      drycoat::AnalyticWall pl;
+      drycoat::AnalyticWall pl = defaults;
+      pl.shape = drycoat::WallShape::Plane;
       for (int d = 0; d < 3; ++d) pl.p[d] = num("plane point", iarg + 1 + d);
       double n2 = 0;
       for (int d = 0; d < 3; ++d) {
@@ -92,26 +88,22 @@ FixWallAnalytic::FixWallAnalytic(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
       }
       if (!(n2 > 0)) fail("plane normal must be a non-zero vector");
       for (int d = 0; d < 3; ++d) pl.n[d] /= std::sqrt(n2);
-      pl.type = type_default;
-      pl.omega = omega_default;
-      pl.rotates = rotate_default;
-      pl.friction = friction_default;
       walls_.push_back(pl);
       iarg += 7;
     } else if (k == "type") {
       const long long t = drycoat_fix::integer(error, "wall/analytic", "type", iarg + 1 < narg ? arg[iarg + 1] : "");
       if (t < 1 || t > atom->ntypes)
         fail("type must be an atom type 1.." + std::to_string(atom->ntypes) + ", got " + arg[iarg + 1]);
-      (w ? w->type : type_default) = static_cast<int>(t);
+      (w ? w->type : defaults.type) = static_cast<int>(t);
       iarg += 2;
     } else if (k == "omega" || k == "rotate") {   // the surface turns; with rotate the geometry too
-      (w ? w->omega : omega_default) = num(k, iarg + 1);
-      (w ? w->rotates : rotate_default) = k == "rotate";
+      (w ? w->omega : defaults.omega) = num(k, iarg + 1);
+      (w ? w->rotates : defaults.rotates) = k == "rotate";
       iarg += 2;
     } else if (k == "friction") {
       const double mu = num("friction", iarg + 1);
       if (mu < 0) fail("friction must be >= 0, got " + std::string(arg[iarg + 1]));
-      (w ? w->friction : friction_default) = mu;
+      (w ? w->friction : defaults.friction) = mu;
       iarg += 2;
     } else if (k == "slots" && !w) {
       slots_ = static_cast<int>(
@@ -144,8 +136,6 @@ FixWallAnalytic::FixWallAnalytic(LAMMPS *lmp, int narg, char **arg) : Fix(lmp, n
   time_depend = 1;      // the turning walls' angle follows the simulation clock
   restart_global = 1;   // which the restart files keep for it
 }
-
-FixWallAnalytic::~FixWallAnalytic() {}
 
 int FixWallAnalytic::setmask() { return POST_FORCE; }
 

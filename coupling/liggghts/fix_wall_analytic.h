@@ -25,7 +25,6 @@ namespace LAMMPS_NS {
 class FixWallAnalytic : public Fix {
  public:
   FixWallAnalytic(class LAMMPS *, int, char **);
-  ~FixWallAnalytic() override;
   int setmask() override;
   void post_create() override;
   void grow_arrays(int) override;
