@@ -91,19 +91,8 @@ def atomic_open(path, mode="w", **kwargs):
     """open(path, mode) for writing, atomically: the file object of a temporary name beside
     path; on leaving the block it is flushed, fsync'ed, closed and renamed to path. A write
     error (or an exception in the block) leaves path as it was. OSError -> WriteError."""
-    tmp = _tmp_name(path)
-    try:
-        with open(tmp, mode, **kwargs) as f:
-            yield f
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except OSError as e:
-        _remove(tmp)
-        raise write_error(path, e) from e
-    except BaseException:
-        _remove(tmp)
-        raise
+    with atomic_path(path) as tmp, open(tmp, mode, **kwargs) as f:
+        yield f
 
 
 def save_figure(fig, path, **kwargs):
