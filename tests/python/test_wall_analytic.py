@@ -18,7 +18,7 @@ import unittest
 
 from common import ROOT, liggghts
 
-from drycoat import contacts
+from drycoat import contacts, liggghts_dump
 
 TIER = "integration"  # tests/list_tests.py: unit runs no Gmsh, OpenFOAM or LIGGGHTS
 
@@ -26,6 +26,7 @@ SCRIPT = os.path.join(ROOT, "tests/liggghts/in.wall_compare")
 LIGHT = (75e-6, 2500.0)
 HEAVY = (400e-6, 5000.0)
 COLUMNS = "x y z vx vy vz wx wy wz fx fy fz".split()
+DUMP_COLUMNS = "x y z vx vy vz omegax omegay omegaz fx fy fz".split()   # in.wall_compare's dump
 
 # the walls of the comparison, (wall/gran primitive words, wall/analytic words); a cylinder
 # off the origin so that the axis' position is used
@@ -39,23 +40,12 @@ SPIN = (0.0, 3000.0, -3000.0, 1.0e4)  # rad/s about z, one per angle (rolling wi
 
 
 def read_dump(path):
-    """{id: [(step, {column: value})]} of a dump of `in.wall_compare`."""
+    """{id: [(step, {column: value})]} of a dump of `in.wall_compare` (read by
+    drycoat.liggghts_dump; the spin columns named wx wy wz)."""
     out = {}
-    with open(path) as f:
-        lines = f.read().splitlines()
-    i = 0
-    while i < len(lines):
-        if lines[i].startswith("ITEM: TIMESTEP"):
-            step = int(lines[i + 1])
-        if lines[i].startswith("ITEM: NUMBER OF ATOMS"):
-            n = int(lines[i + 1])
-            while not lines[i].startswith("ITEM: ATOMS"):
-                i += 1
-            for row in lines[i + 1:i + 1 + n]:
-                w = row.split()
-                out.setdefault(int(w[0]), []).append((step, dict(zip(COLUMNS, map(float, w[1:])))))
-            i += n
-        i += 1
+    for step, fr in liggghts_dump.read_dump(path):
+        for k, i in enumerate(fr["id"]):
+            out.setdefault(int(i), []).append((step, {c: float(fr[h][k]) for c, h in zip(COLUMNS, DUMP_COLUMNS)}))
     return out
 
 
