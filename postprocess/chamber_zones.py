@@ -56,6 +56,7 @@ import sys
 
 import numpy as np
 
+from drycoat import reduced_chamber
 from drycoat.liggghts_dump import DumpError, read_dump
 from drycoat.particle_series import ParticleSeries
 from drycoat.fileio import WriteError, atomic_open, read_json, read_text, run_stage, save_figure, write_json_atomic
@@ -280,11 +281,11 @@ def contact_statistics(run, d, radii, vol, depth=None, contact_law=None, windows
             continue
         frames = read_dump(path)
         cols = [f"c_c{kind}[{k}]" for k in range(1, 17)]
-        if kind == "pw" and frames and "f_w_walls[1]" in frames[0][1]:
-            # walls=analytic: fix wall/analytic's per-particle sample (id, x y z, normal and
-            # tangential force, overlap) laid out as the 16 columns (contact point: unknown)
-            a = [f"f_w_walls[{k}]" for k in range(1, 8)]
-            cols = ["x", "y", "z", "x", "y", "z", "id", "id", "id"] + a
+        sample = reduced_chamber.ANALYTIC_PW_COLUMNS[4:]     # walls=analytic's wall contact dump
+        if kind == "pw" and frames and sample[0] in frames[0][1]:
+            # fix wall/analytic's per-particle sample (id, x y z, normal and tangential force,
+            # overlap) laid out as the 16 columns (contact point: unknown)
+            cols = ["x", "y", "z", "x", "y", "z", "id", "id", "id"] + sample
         rows = [np.column_stack([fr[c] for c in cols]) for _, fr in frames if len(fr[cols[0]])]
         data = np.vstack(rows) if rows else np.zeros((0, 16))
         fn = np.linalg.norm(data[:, 9:12], axis=1)

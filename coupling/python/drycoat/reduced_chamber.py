@@ -474,8 +474,7 @@ def contact_sampling(p, nsteps, resume=None):
         lines = contact_sampling_lines(every, False, resume)
         if every:
             lines += ["variable        w_touch atom f_w_walls_sample[7]",
-                      f"dump            cpw all custom {every} {CONTACT_DUMPS[1]} id x y z "
-                      + " ".join(f"f_w_walls[{k}]" for k in range(1, 8)),
+                      f"dump            cpw all custom {every} {CONTACT_DUMPS[1]} " + " ".join(ANALYTIC_PW_COLUMNS),
                       "dump_modify     cpw thresh v_w_touch > 0" + (" append yes" if resume else "")]
         return lines
     return contact_sampling_lines(every, p["frame"] == "lab" or p["walls"] == "mesh", resume)
