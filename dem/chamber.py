@@ -247,6 +247,7 @@ def input_script(p, box, skin, rotor_period, case, rotor_stl, chamber_stl, nstep
                 f"frame {p['frame']}{extra}\n")
         thermo = ("thermo_style    custom step time atoms f_drag[1] f_drag[2] f_drag[3] f_drag[4] "
                   "f_fast[1] f_fast[5] cpu")
+    restart_lines = "\n".join(liggghts_run.restart_lines(p["restart_every"], "run"))
     return f"""# drycoat: particles in the hybridizer chamber (written by dem/chamber.py)
 atom_style      granular
 atom_modify     map array sort 0 0
@@ -272,7 +273,7 @@ thermo          {every}
 thermo_modify   lost error flush yes
 dump            out all custom {every} dump.chamber id x y z vx vy vz
 dump_modify     out sort id{" append yes" if resume else ""}
-restart         {p["restart_every"]} restart.run.*
+{restart_lines}
 run             {nsteps} upto
 """
 

@@ -221,7 +221,7 @@ def input_script(p, c, dt, nsteps, every, drag_case, field, resume=None):
               "omegax omegay omegaz f_events[1] f_events[2] f_loop[1]",
               "dump_modify     out sort id" + (" append yes" if resume else "")]
     lines += reduced_chamber.contact_sampling_lines(every_c, True, resume)
-    lines += [f"restart         {p['restart_every']} restart.run.*", f"run             {nsteps} upto"]
+    lines += [*liggghts_run.restart_lines(p['restart_every'], "run"), f"run             {nsteps} upto"]
     return "\n".join(lines) + "\n"
 
 

@@ -13,8 +13,11 @@ from 0 to N.
 (b) the same bed with normal damping and fix air/drag: LIGGGHTS evaluates the forces of
     the restart step again at read_restart's setup with the full-step velocities (the run
     had the half-step ones), so velocity-dependent forces differ there by O(dt) and the
-    trajectories part; over 500 steps they stay within 1e-4 d and every count is equal;
-    fix air/drag's cumulative statistics continue (particle-steps sampled);
+    trajectories part; and a restart file written during a run holds the pair contact
+    history of the step before. With fix restart/exact the continuation of the file the
+    uninterrupted run wrote at step S is bitwise that run; without it (rf=0) the positions
+    differ; the fix does not change an uninterrupted run; fix air/drag's cumulative
+    statistics continue (particle-steps sampled);
 (c) tests/liggghts/in.exit_zone in a frame turning at 165 rad/s (fix frame/rotating with
     velocities lab, exit/zone with frame_omega), restart at step 1000, re-entries at 1900:
     bitwise equal from the restart to the end -- the frame's clock continues (LIGGGHTS
@@ -76,9 +79,9 @@ def thermo_at(out, step):
 class BedRestart(unittest.TestCase):
     N, S = 4000, 2000          # steps of the run; the restart file's step
 
-    def bed(self, tmp, resume, nsteps, every, gn, drag=0, out="final", script=BED, ranks=1, exit=1):
+    def bed(self, tmp, resume, nsteps, every, gn, drag=0, out="final", script=BED, ranks=1, exit=1, rf=1):
         return liggghts(script, {"resume": resume, "nsteps": nsteps, "every": every, "gn": gn, "drag": drag,
-                                 "out": out, "exit": exit, "px": ranks}, nprocs=ranks, cwd=tmp).stdout
+                                 "out": out, "exit": exit, "px": ranks, "rf": rf}, nprocs=ranks, cwd=tmp).stdout
 
     def three(self, tmp, gn, drag, end):
         """The uninterrupted run to `end`, the run to S writing restart.bed.S, the continuation."""
@@ -146,30 +149,43 @@ class BedRestart(unittest.TestCase):
         self.assertEqual(lost_s[6], 0)
         self.assertGreater(dx, 1e-4)
 
-    def test_damped_bed_with_drag_counts_equal(self):
+    def test_damped_bed_with_drag_continues_bitwise(self):
+        # the restart file written during the uninterrupted run itself (at step S of S + 500),
+        # with fix restart/exact (rf=1) and without it (rf=0)
         end = self.S + 500
+        dumps = {}
         with tempfile.TemporaryDirectory() as tmp:
-            a, _, c, da, dc = self.three(tmp, 0.003, 1, end)
+            for rf in (1, 0):
+                a = self.bed(tmp, 0, end, self.S, 0.003, 1, f"dump.A{rf}", rf=rf)
+                c = self.bed(tmp, self.S, end, 0, 0.003, 1, f"dump.C{rf}", rf=rf)
+                dumps[rf] = (a, c, read_dump(os.path.join(tmp, f"dump.A{rf}"))[end],
+                             read_dump(os.path.join(tmp, f"dump.C{rf}"))[end])
+        a, c, da, dc = dumps[1]
+        a0, c0, da0, dc0 = dumps[0]
         ga, gc = final_line(a), final_line(c)
-        dx = np.abs(da[:, 1:4] - dc[:, 1:4]).max()
-        dv = np.abs(da[:, 4:7] - dc[:, 4:7]).max()
+        dxn = np.abs(da[:, 1:4] - dc0[:, 1:4]).max()
+        dvn = np.abs(da[:, 4:7] - dc0[:, 4:7]).max()
         sampled = [re.search(r"fix air/drag summary: (\d+) particle-steps sampled, (\d+) outside", t) for t in (a, c)]
         self.assertTrue(all(sampled), c[-3000:])
         re_mean = [float(re.search(r"mean Re ([0-9.eE+-]+),", t).group(1)) for t in (a, c)]
-        log(f"\n  (b) damped bed with air drag, restart at step {self.S}, to {end}: positions off by up to "
-            f"{dx / 1e-3:.2g} d, velocities by {dv:.2g} m/s (the restart step's forces again at the setup); pp/pw "
-            f"events {ga[0][2]:.0f}/{ga[0][3]:.0f} and {gc[0][2]:.0f}/{gc[0][3]:.0f}, re-entries {ga[1][1]:.0f} "
-            f"and {gc[1][1]:.0f}; air/drag: {sampled[0].group(1)} and {sampled[1].group(1)} particle-steps "
-            f"sampled, mean Re {re_mean[0]:.6g} and {re_mean[1]:.6g}")
+        log(f"\n  (b) damped bed with air drag, restart file of step {self.S} written by the run to {end}: continued "
+            f"{'bitwise equal' if np.array_equal(da, dc) else 'DIFFERENT'}; the uninterrupted run with and without "
+            f"fix restart/exact {'bitwise equal' if np.array_equal(da, da0) else 'DIFFERENT'}; continued without it: "
+            f"positions off by up to {dxn / 1e-3:.2g} d, velocities by {dvn:.2g} m/s; pp/pw events "
+            f"{ga[0][2]:.0f}/{ga[0][3]:.0f} and {gc[0][2]:.0f}/{gc[0][3]:.0f}, re-entries {ga[1][1]:.0f} and "
+            f"{gc[1][1]:.0f}; air/drag: {sampled[0].group(1)} and {sampled[1].group(1)} particle-steps sampled, "
+            f"mean Re {re_mean[0]:.6g} and {re_mean[1]:.6g}")
         self.assertIn("Resetting global state of Fix drag Style air/drag from restart file info", c)
         self.assertIn("Resetting per-atom state of Fix drag_cells Style property/atom from restart file info", c)
-        self.assertLess(dx, 1e-7)
-        self.assertGreater(dx, 0)           # not bitwise: LIGGGHTS' setup, see the module's text
+        self.assertIn(f"forces and torques of step {self.S} put back", c)
+        self.assertNotIn("put back", c0)
+        self.assertTrue(np.array_equal(da, da0))      # the fix does not change a run that is not resumed
+        self.assertTrue(np.array_equal(da, dc))
         self.assertEqual(ga, gc)
-        self.assertTrue(np.array_equal(da[:, 10:], dc[:, 10:]))
+        self.assertGreater(dxn, 0)                    # without it the continued run parts from it
         self.assertEqual(sampled[0].group(1), str(len(da) * (end + 1)))   # step 0 (the setup) to end
         self.assertEqual(sampled[0].groups(), sampled[1].groups())
-        self.assertAlmostEqual(re_mean[1] / re_mean[0], 1, delta=1e-5)
+        self.assertEqual(re_mean[1], re_mean[0])
 
     def test_two_ranks_continued_on_one(self):
         # contact/events alone (exit/zone runs on one rank): written on two ranks (particles

@@ -54,12 +54,6 @@ from drycoat.fileio import read_bytes, read_json, read_text, write_json_atomic, 
 os.environ["PYTHONPATH"] = drycoat.pythonpath()
 
 results = []
-# the first frame after a LIGGGHTS restart (100 steps on): largest position difference against
-# the uninterrupted run, in particle diameters. Measured 6e-4 and 9.8e-4 d (two kills); a
-# restart recomputes the step's damping with the full-step velocities, a one-step O(dt)
-# difference that the chaotic bed then grows (0.05 d after 1000 steps). A restart that lost
-# velocities or spins would be off by ~0.5 d there (0.3 m/s over 100 steps of 4.3 us).
-RESUMED_DEV_D = 1e-2
 
 
 def case(name, ok, detail=""):
@@ -231,29 +225,29 @@ def kill_sector(work):
 
 
 def compare_resumed_sector(runs, restart_step):
-    """The resumed run against the uninterrupted one, frame by frame. Before the restart step
-    the frames must be the same bytes (the dump was truncated to the restart, nothing
-    rewritten). After it, LIGGGHTS' restart recomputes the forces at the restart step from the
-    full-step velocities (a continued run used the half-step ones in the damping), so the
-    states part at round-off and, the bed being chaotic, grow apart; the first frame after the
-    restart must still agree to a small fraction of a particle diameter (RESUMED_DEV_D)."""
+    """The resumed run against the uninterrupted one, frame by frame: the same bytes, before
+    the restart step (the dump was truncated to the restart, nothing rewritten) and after it
+    (fix restart/exact puts back the forces of the restart step, which LIGGGHTS' setup
+    computes again from the full-step velocities; coupling/liggghts/fix_restart_exact.md),
+    and the same records (asymmetry, swing)."""
     from drycoat.liggghts_dump import read_dump
     a = read_dump(os.path.join(runs, "straight", "dem", "dump.sector"))
     b = read_dump(os.path.join(runs, "killed", "dem", "dump.sector"))
-    before = [(fa, fb) for fa, fb in zip(a, b) if fa[0] <= restart_step]
-    same = len(a) == len(b) and all(fa[0] == fb[0] for fa, fb in zip(a, b)) and before and \
-        all(all(np.array_equal(fa[1][c], fb[1][c]) for c in fa[1]) for fa, fb in before)
-    case("kill   sector frames up to the restart step equal the uninterrupted run's, bit for bit", same,
-         f"{len(a)} / {len(b)} frames, {len(before)} up to step {restart_step}")
-    after = [(fa, fb) for fa, fb in zip(a, b) if fa[0] > restart_step]
-    if not (same and after):
-        return
-    (sa, fa), (_, fb) = after[0]
-    d = 2 * float(np.min(fa["radius"]))
-    dev = float(np.max(np.hypot(fa["x"] - fb["x"], fa["y"] - fb["y"]))) / d
-    case(f"kill   sector first frame after the restart ({sa - restart_step} steps on) within {RESUMED_DEV_D:g} d "
-         f"of the uninterrupted run's", dev < RESUMED_DEV_D and sa - restart_step <= 200,
-         f"largest position difference {dev:.3g} d, {sa - restart_step} steps after the restart")
+    steps = len(a) == len(b) and all(fa[0] == fb[0] for fa, fb in zip(a, b))
+    differ = [fa[0] for fa, fb in zip(a, b) if not all(np.array_equal(fa[1][c], fb[1][c]) for c in fa[1])]
+    before = [fa[0] for fa in a if fa[0] <= restart_step]
+    after = [fa[0] for fa in a if fa[0] > restart_step]
+    case("kill   sector frames before and after the restart step equal the uninterrupted run's, bit for bit",
+         steps and before and after and not differ,
+         f"{len(a)} / {len(b)} frames ({len(before)} up to step {restart_step}, {len(after)} after), "
+         f"first differing frame: step {differ[0] if differ else None}")
+    ra = read_json(os.path.join(runs, "straight", "report", "summary.json"))
+    rb = read_json(os.path.join(runs, "killed", "report", "summary.json"))
+    keys = sorted(k for k, v in ra.items() if isinstance(v, (int, float)) and not k.endswith("_s"))
+    differ = [k for k in keys if ra[k] != rb.get(k)]
+    case(f"kill   sector diagnostics of the resumed run ({len(keys)} figures: heap asymmetry, swing, ...) equal the "
+         f"uninterrupted run's", keys and not differ,
+         "; ".join(f"{k} {ra[k]} / {rb.get(k)}" for k in differ[:4]))
 
 
 # ----------------------------------------------------------------------------------

@@ -125,6 +125,15 @@ def run(cmd, cwd, segments, n_particles, dt, label="liggghts", log="log.liggghts
 # ----------------------------------------------------------------------------------
 # restart files: a run that is killed continues from the latest one
 # ----------------------------------------------------------------------------------
+def restart_lines(every, phase):
+    """The input lines that write restart files restart.<phase>.<step> every `every` steps,
+    after fix restart/exact (coupling/liggghts/fix_restart_exact.md): it keeps each step's
+    forces and torques so that a run continued from the file starts with the uninterrupted
+    run's, instead of forces computed again from the full-step velocities. It must follow
+    every fix that acts on the forces (it checks), so these lines go after the last fix."""
+    return ["fix             restart_exact all restart/exact", f"restart         {every} restart.{phase}.*"]
+
+
 def restart_files(out, phase):
     """The phase's restart files, newest first: [(step, path)]."""
     pre = f"restart.{phase}."

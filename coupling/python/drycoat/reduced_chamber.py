@@ -444,7 +444,7 @@ def input_script(p, c, dt, nsteps, every, resume=None):
               "omegax omegay omegaz f_events[1] f_events[2] f_events[3] f_exit",
               "dump_modify     out sort id" + (" append yes" if resume else ""),
               ] + contact_sampling(p, nsteps, resume) + [
-              f"restart         {p['restart_every']} restart.run.*", f"run             {nsteps} upto"]
+              *liggghts_run.restart_lines(p['restart_every'], "run"), f"run             {nsteps} upto"]
     return "\n".join(lines) + "\n"
 
 

@@ -390,7 +390,7 @@ def phase_input(p, b, dt, phase, nsteps, dump_every, theta0, restart_every, star
                     f"dump_modify     traj sort id format \"{FMT}\"{append}\n")
         if lab:
             body.append(f"dump            walls all mesh/stl {dump_every} walls_*.stl box\n")
-    body.append(f"restart         {restart_every} restart.{phase}.*\n")
+    body.append("".join(ln + "\n" for ln in liggghts_run.restart_lines(restart_every, phase)))
     body.append(f"run             {nsteps} upto\n")
     return "".join(body)
 
@@ -514,7 +514,7 @@ def main(argv=None):
     if a.dry_run:
         write_json_atomic(os.path.join(a.out, "sector.json"), rec, indent=1)
         return 0
-    exe = "liggghts" if p["frame"] == "lab" else DRIVER
+    exe = DRIVER     # our fixes: frame/rotating, restart/exact (both frames)
     walls, restarted = 0.0, {}
     settled_ok = liggghts_run.dump_frames_steps(os.path.join(a.out, "settled.dump"))[-1:] == [n_settle] and \
         os.environ.get("DRYCOAT_FRESH") != "1" and n_settle > 0
