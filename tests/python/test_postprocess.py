@@ -236,6 +236,30 @@ ExecutionTime = 0.9 s  ClockTime = 1 s
         self.assertIsNone(airflow.settled_at([[10 * (1 + 1e-4 * i)] for i in range(2000)], res, 0.005))
         self.assertIsNone(airflow.settled_at(stopped, res, 0.0, stopped_at=400))
 
+    def test_the_stop_iteration_is_a_function_of_the_history(self):
+        # #20 defect 10: the stop must not depend on when the runner looked. first_settled
+        # scans every iteration: the same first iteration whether the history is judged at
+        # once, in chunks of any size (the monitor's polls), or resumed from 0 (a rerun);
+        # and it is the first m at which probes_settled holds on the data up to m.
+        res = {"Ux": [1.0] * 5 + [1e-3] * 995}
+        hist = [[20.0 - 0.04 * i] if i < 200 else [10.049 if i % 2 == 0 else 10.0] for i in range(600)]
+        once = airflow.first_settled(hist, res, 0.005)
+        self.assertEqual(once, next(m for m in range(1, 601)
+                                    if airflow.probes_settled(hist[:m], {"Ux": res["Ux"][:m]}, 0.005)))
+        self.assertGreater(once, 350)
+        for chunk in (1, 7, 50, 333):
+            checked, found = 0, None
+            for n in range(chunk, 600 + chunk, chunk):
+                n = min(n, 600)
+                found = airflow.first_settled(hist[:n], {"Ux": res["Ux"][:n]}, 0.005, checked)
+                if found:
+                    break
+                checked = n - 1
+            self.assertEqual(found, once, f"chunks of {chunk}")
+        # residual rows ahead of the probe rows (the solver writes them first): judged on both
+        self.assertEqual(airflow.first_settled(hist[:once - 1], res, 0.005), None)
+        self.assertIsNone(airflow.first_settled(hist, res, 0.0))
+
     def test_the_air_of_a_two_phase_transport_dictionary(self):
         # drift-flux layout: the continuous phase's (second) sub-dictionary, nested ones inside it
         # skipped, the particles' rho (first in the file) not taken

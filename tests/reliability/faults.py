@@ -182,6 +182,60 @@ def kill_cfd(work):
              f"differ: {diff}")
 
 
+def kill_cfd_stop(work):
+    """A run that the probe-stop rule ends (residual targets out of reach), killed after the
+    runner asked for the stop and before the solver reached it, then rerun: it must stop at
+    the iteration the uninterrupted run stopped at, with the same fields and the same two
+    written times (#20 defect 10: it stopped at 605 instead of 611 and left 200 and 300)."""
+    mesh = os.path.join(work, "mesh")
+    if not os.path.isdir(mesh):
+        subprocess.run([PY, os.path.join(ROOT, "meshes/hybridizer.py"), "--out", mesh, "mesh=coarse"], check=True,
+                       capture_output=True)
+    args = ["rpm=5000", "nprocs=2", "max_iter=1500", "write_every=100", "tol_p=1e-9", "tol_U=1e-9",
+            "probe_stop=0.005"]
+    straight = os.path.join(work, "stop-straight")
+    r = subprocess.run([PY, os.path.join(ROOT, "openfoam-cases/airflow.py"), "--mesh", mesh, "--case", straight] + args,
+                       capture_output=True, text=True)
+    ref = read_json(os.path.join(straight, "convergence.json")) if os.path.exists(
+        os.path.join(straight, "convergence.json")) else {}
+    rec = read_json(os.path.join(straight, "probe_stop.json")) if os.path.exists(
+        os.path.join(straight, "probe_stop.json")) else {}
+    ok = r.returncode == 0 and rec.get("stop_at") == ref.get("iterations") and not rec.get("late")
+    case("kill   CFD probe-stopped reference stops where the rule asked", ok,
+         f"exit {r.returncode}, iterations {ref.get('iterations')}, record {rec}: {r.stderr.strip()[-300:]}")
+    if not ok:
+        return
+    killed = os.path.join(work, "stop-killed")
+    proc = subprocess.Popen([PY, os.path.join(ROOT, "openfoam-cases/airflow.py"), "--mesh", mesh, "--case", killed]
+                            + args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    at = rec["iteration"] + 10       # the stop asked (record written), the solver short of it
+    hit = kill_when(proc, os.path.join(killed, "log.simpleFoam"),
+                    lambda text: os.path.exists(os.path.join(killed, "probe_stop.json")) and f"\nTime = {at}\n" in text,
+                    900)
+    r2 = subprocess.run([PY, os.path.join(ROOT, "openfoam-cases/airflow.py"), "--mesh", mesh, "--case", killed] + args,
+                        capture_output=True, text=True)
+    conv = read_json(os.path.join(killed, "convergence.json")) if os.path.exists(
+        os.path.join(killed, "convergence.json")) else {}
+    ok = hit and r2.returncode == 0 and conv.get("restarted_from") is not None and \
+        conv.get("iterations") == ref["iterations"]
+    case(f"kill   CFD killed after the stop was asked (iteration {at}), rerun stops at the same iteration", ok,
+         f"killed={hit}, rerun exit {r2.returncode}: restarted from {conv.get('restarted_from')}, iterations "
+         f"{conv.get('iterations')} against {ref['iterations']}; {r2.stderr.strip()[-300:]}")
+    if not ok:
+        return
+    from drycoat import caserunner
+    ta, tb = caserunner.written_times(straight), caserunner.written_times(killed)
+    case("kill   CFD resumed run leaves the same written times (the last two)", ta == tb and len(ta) <= 3,
+         f"{ta} against {tb}")
+    diff = same_fields(straight, killed, str(ref["iterations"]))
+    case("kill   CFD probe-stopped fields after the resumed run equal the uninterrupted run's, bit for bit", not diff,
+         f"differ: {diff}")
+    keys = ("status", "probes_settled_at", "probe_speeds", "final_residuals")
+    case("kill   CFD verdict of the resumed run equals the uninterrupted run's",
+         all(conv.get(k) == ref.get(k) for k in keys),
+         "; ".join(f"{k} {ref.get(k)} / {conv.get(k)}" for k in keys if conv.get(k) != ref.get(k)))
+
+
 def kill_sector(work):
     # one cycle dumped every 100 steps, so that the first frame after a restart is close to it
     # (the resumed state parts from the uninterrupted one at round-off and the bed is chaotic:
@@ -533,6 +587,7 @@ def main(argv=None):
         if "kill" in groups:
             print("kill -9 and resume:", flush=True)
             kill_cfd(os.path.join(work, "cfd"))
+            kill_cfd_stop(os.path.join(work, "cfd"))
             kill_sector(os.path.join(work, "sector"))
     finally:
         if not a.keep:

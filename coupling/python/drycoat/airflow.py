@@ -9,8 +9,10 @@ reached with the probe speeds steady (largest change of a probe speed over the l
 20 % of the iterations, relative to the fastest probe, below `probe_tol`), or the probes
 must have settled (the probe-stop rule, `probe_stop`: their range over the last max(150,
 30 %) iterations below probe_stop x the fastest, every initial residual 2.5 decades down;
-the runner stops the solver when it holds: stopAt writeNow, and records the iteration in
-probe_stop.json; the verdict judges the rule there and the few iterations after it by their
+the runner judges it at every iteration of the whole history, over restarts, and has the
+solver write and stop STOP_LAG iterations after the first at which it holds, so that a run
+resumed after a kill stops where the uninterrupted one does; it records both iterations in
+probe_stop.json; the verdict judges the rule there and the iterations after it by their
 drift), or, failing both, every
 initial residual must have fallen by 2.5 decades with the probes steady to a fifth of
 `probe_tol`. A NaN, a floating-point exception or a residual blow-up is
@@ -51,8 +53,8 @@ PARAMS = ParamSet("cfd", [
     Param("rpm", 5000.0, "rpm", "rotor speed (positive: rotation about +z)", (100.0, 30000.0)),
     Param("nprocs", min(2, CORES), "-", "MPI ranks of the CFD solver (at most the cores)", (1, CORES)),
     Param("max_iter", 2000, "-", "SIMPLE iteration limit", (10, 100000)),
-    Param("write_every", 100, "-", "iterations between written times (the last two kept; a rerun after a kill "
-          "continues from the latest)", (1, 100000)),
+    Param("write_every", 100, "-", "iterations between written times (the last two kept, over restarts; a rerun "
+          "after a kill continues from the latest)", (1, 100000)),
     Param("tol_p", 2e-3, "-", "initial-residual target of p (residualControl)", (1e-12, 1e-1)),
     Param("tol_U", 2e-4, "-", "initial-residual target of U, k and epsilon", (1e-12, 1e-1)),
     Param("probe_tol", 0.01, "-", "allowed relative probe drift over the last 20 % of iterations", (1e-6, 0.5)),
@@ -249,15 +251,33 @@ def probes_settled(speeds, res, tol):
     return spread < tol and all(v[-1] < 10 ** -STOP_DECADES * max(v[:5]) for v in res.values() if v)
 
 
-STOP_TAIL_MAX = 50      # iterations a stop request may take to reach the solver (~10 s polls, 2-3 it/s)
+# The probe-stop rule is judged at every iteration of the run's whole history (over restarts),
+# and the solver asked to stop STOP_LAG iterations after the first at which it holds: the stop
+# iteration is then a function of the history alone, the same in a run resumed after a kill
+# as in the uninterrupted run (#20 defect 10: asked "now", a resumed run stopped at 605
+# instead of 611). The monitor looks every STOP_POLL_S seconds (2-8 it/s: 4-16 iterations).
+STOP_LAG = 50
+STOP_POLL_S = 2.0
+STOP_TAIL_MAX = 2 * STOP_LAG   # iterations from the rule's first hold to the stop: the lag, or a late stop's
 STOP_RECORD = "probe_stop.json"
+
+
+def first_settled(speeds, res, tol, start=0):
+    """The first iteration count m > start at which the probe-stop rule holds on the data up
+    to it (probes_settled(speeds[:m], res[:m])), or None."""
+    n = min([len(speeds)] + [len(v) for v in res.values()])
+    for m in range(max(start, STOP_WINDOW_MIN) + 1, n + 1):
+        if probes_settled(speeds[:m], {f: v[:m] for f, v in res.items()}, tol):
+            return m
+    return None
 
 
 def settled_at(speeds, res, tol, stopped_at=None):
     """The iteration count at which the probe-stop rule is judged to hold, or None: at the
-    last iteration, or else at stopped_at, the iteration at which the runner asked the
-    solver to stop (stop_monitor records it), if the rule held there (on the data up to
-    it), the solver stopped within STOP_TAIL_MAX iterations of it, every probe after it
+    last iteration, or else at stopped_at, the first iteration at which it held (the
+    runner's stop_monitor records it and stops the solver STOP_LAG iterations later), if
+    the rule held there (on the data up to it), the solver stopped within STOP_TAIL_MAX
+    iterations of it, every probe after it
     stayed within tol x the fastest of its value there, and every residual is still 2.5
     decades down at the end. The rule's window slides, so a spread at the threshold can
     pass when the stop is asked and fail when the solver has stopped (CI, 2026-12-17:
@@ -280,7 +300,7 @@ def settled_at(speeds, res, tol, stopped_at=None):
 
 
 def stop_request(case):
-    """The iteration at which stop_monitor asked the solver to stop, or None."""
+    """The iteration at which the probe-stop rule first held (stop_monitor records it), or None."""
     try:
         with open(os.path.join(case, STOP_RECORD)) as f:
             return int(json.load(f)["iteration"])
@@ -288,29 +308,79 @@ def stop_request(case):
         return None
 
 
+def stop_record(case):
+    try:
+        with open(os.path.join(case, STOP_RECORD)) as f:
+            return json.load(f)
+    except (OSError, ValueError):
+        return {}
+
+
 def stop_monitor(case, p, progress_monitor):
-    """The progress monitor, and request_stop once the probe-stop rule holds."""
-    state = {"asked": False}
+    """(monitor, before_start) for caserunner.run_solver: the progress monitor, which also
+    judges the probe-stop rule at each new iteration and, at the first at which it holds (m),
+    asks the solver to write and stop at m + STOP_LAG (request_stop_at); and the hook that,
+    before a resumed solver starts, judges the history the killed run left (its logs and
+    probes), so that a stop already due is asked for from the start. If the monitor sees m
+    only when the solver is within STOP_MARGIN iterations of m + STOP_LAG, it asks for a stop
+    STOP_LAG iterations on from there and records the stop as late (where it lands then
+    depends on timing)."""
+    tol = p["probe_stop"]
+    state = {"asked": False, "checked": 0}
+
+    def history():
+        res, _ = parse_residuals(caserunner.read_logs(case, "simpleFoam"))   # over restarts too
+        _, U = read_probes(case)
+        return [[math.sqrt(sum(c * c for c in u)) for u in row] for row in U], res
+
+    def judge(now):
+        """The first iteration at which the rule holds, from the data not judged yet, or None."""
+        try:
+            speeds, res = history()
+        except (OSError, ValueError, IndexError):
+            return None, 0
+        m = first_settled(speeds, res, tol, state["checked"])
+        n = min([len(speeds)] + [len(v) for v in res.values()]) if res else 0
+        state["checked"] = max(state["checked"], n - 1)
+        return m, n
+
+    def ask(m, seen, start=None):
+        target, late = m + STOP_LAG, False
+        if start is not None and float(start) >= target:
+            caserunner.set_controls(case, endTime=start)     # the killed run had reached it: nothing to run
+        elif start is None and seen + STOP_MARGIN >= target:
+            target, late = seen + STOP_LAG, True
+            caserunner.request_stop_at(case, target)
+        else:
+            caserunner.request_stop_at(case, target)
+        caserunner.progress(f"simpleFoam: probes settled at iteration {m} (range < {tol:g} of the fastest over "
+                            f"the last max({STOP_WINDOW_MIN}, {STOP_WINDOW_FRACTION:.0%}) iterations): stopping at "
+                            f"iteration {target}" + (" (late: seen at iteration " + str(seen) + ")" if late else ""))
+        with atomic_open(os.path.join(case, STOP_RECORD)) as f:
+            json.dump({"iteration": m, "stop_at": target, "late": late, "rule": "probes_settled",
+                       "probe_stop": tol, "lag": STOP_LAG}, f)
+        state["asked"] = True
 
     def mon(log):
         progress_monitor(log)
-        if state["asked"] or p["probe_stop"] <= 0:
+        if state["asked"] or tol <= 0:
             return
-        try:
-            res, _ = parse_residuals(caserunner.read_logs(case, "simpleFoam"))   # over restarts too
-            _, U = read_probes(case)
-        except (OSError, ValueError, IndexError):
+        m, n = judge(True)
+        if m:
+            ask(m, n)
+
+    def before_start(case_, start):
+        state["asked"], state["checked"] = False, 0
+        if tol <= 0 or start is None:
             return
-        speeds = [[math.sqrt(sum(c * c for c in u)) for u in row] for row in U]
-        if probes_settled(speeds, res, p["probe_stop"]):
-            caserunner.progress(f"simpleFoam: probes settled at iteration {len(speeds)} (range < {p['probe_stop']:g} "
-                                f"of the fastest over the last max({STOP_WINDOW_MIN}, "
-                                f"{STOP_WINDOW_FRACTION:.0%}) iterations): stopping")
-            with atomic_open(os.path.join(case, STOP_RECORD)) as f:
-                json.dump({"iteration": len(speeds), "rule": "probes_settled", "probe_stop": p["probe_stop"]}, f)
-            caserunner.request_stop(case)
-            state["asked"] = True
-    return mon
+        m, n = judge(False)
+        if m:
+            ask(m, n, start)
+
+    return mon, before_start
+
+
+STOP_MARGIN = 15   # iterations the solver may be ahead of what the monitor read
 
 
 def analyse(case, p, names, tip_speed):
@@ -407,11 +477,19 @@ def main(argv=None):
         fill_template(case, p, geo)
         write_case_record(case, p, geo, a.mesh)
     n = p["nprocs"]
-    mon = stop_monitor(case, p, caserunner.monitor_steady("simpleFoam", p["max_iter"], case=case))
+    mon, before_start = stop_monitor(case, p, caserunner.monitor_steady("simpleFoam", p["max_iter"], case=case))
     try:
         if fresh:
             caserunner.import_gmsh(case, os.path.join(a.mesh, "hybridizer.msh"), WALLS, ZONES)
-        rc, t_solve, restarted = caserunner.run_solver(case, "simpleFoam", n, ("U", "p", "k", "epsilon", "phi"), mon)
+        rc, t_solve, restarted = caserunner.run_solver(
+            case, "simpleFoam", n, ("U", "p", "k", "epsilon", "phi"), mon,
+            controls={"endTime": p["max_iter"], "writeInterval": p["write_every"]}, before_start=before_start,
+            poll_s=STOP_POLL_S)
+        if rc == 0:
+            gone = caserunner.keep_last_times(case)
+            if gone:
+                caserunner.progress(f"simpleFoam: the last two written times kept, {', '.join(gone)} removed (what "
+                                    f"purgeWrite 2 leaves in an uninterrupted run)")
     except caserunner.FoamError as e:
         print(f"airflow: {e}", file=sys.stderr)
         return 3

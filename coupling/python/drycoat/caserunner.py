@@ -48,9 +48,10 @@ def progress(msg):
     print(f"progress: {msg}", flush=True)
 
 
-def run_app(case, args, log_name=None, nprocs=1, check=True, monitor=None):
+def run_app(case, args, log_name=None, nprocs=1, check=True, monitor=None, poll_s=None):
     """Run an OpenFOAM application in `case`, output to case/log.<name>. monitor(log_path)
-    is called about every PROGRESS_EVERY_S seconds while it runs. Returns (rc, wall s)."""
+    is called about every poll_s (default PROGRESS_EVERY_S) seconds while it runs. Returns
+    (rc, wall s)."""
     app = args[0]
     log = os.path.join(case, "log." + (log_name or app))
     cmd = list(args)
@@ -63,7 +64,7 @@ def run_app(case, args, log_name=None, nprocs=1, check=True, monitor=None):
         proc = subprocess.Popen(cmd, cwd=case, stdout=f, stderr=subprocess.STDOUT, env=env())
         while True:
             try:
-                rc = proc.wait(timeout=PROGRESS_EVERY_S if monitor else None)
+                rc = proc.wait(timeout=(poll_s or PROGRESS_EVERY_S) if monitor else None)
                 break
             except subprocess.TimeoutExpired:
                 monitor(log)
@@ -205,10 +206,35 @@ def set_start(case, start):
         f.write(txt)
 
 
+# OpenFOAM takes a change of system/controlDict for one only if its time stamp is more than
+# fileModificationSkew (10 s in /usr/share/openfoam/etc/controlDict) newer than the one it
+# read: a controlDict written just before the solver starts is dated back by this much, so
+# that a change made by the runner a few seconds into the run is seen (measured: a change 3 s
+# after the file was written was never taken, 2026-12-21)
+CONTROLDICT_BACKDATE_S = 60.0
+
+
+def set_controls(case, backdate=False, **entries):
+    """Set top-level entries of system/controlDict (e.g. endTime=600, stopAt="nextWrite").
+    backdate: date the file back by CONTROLDICT_BACKDATE_S (before the solver starts)."""
+    path = os.path.join(case, "system", "controlDict")
+    txt = read_text(path)
+    for k, v in entries.items():
+        txt, n = re.subn(rf"(?m)^{k}\s+[^;]*;", f"{k:<15s} {v};", txt)
+        if n != 1:
+            raise FoamError(f"{path}: no single '{k}' entry to set")
+    with atomic_open(path) as f:
+        f.write(txt)
+    if backdate:
+        t = time.time() - CONTROLDICT_BACKDATE_S
+        os.utime(path, (t, t))
+
+
 def request_stop(case):
     """Ask the running solver to write its current time and stop (stopAt writeNow in
     system/controlDict; the case's controlDict must have runTimeModifiable true, and the
-    solver reads it again before its next iteration)."""
+    solver reads it again before its next iteration). Where the stop happens depends on when
+    the solver sees the change: request_stop_at stops at a given iteration."""
     path = os.path.join(case, "system", "controlDict")
     txt = read_text(path)
     new = re.sub(r"(?m)^stopAt\s+\S+;", "stopAt          writeNow;", txt)
@@ -217,19 +243,54 @@ def request_stop(case):
             f.write(new)
 
 
-def clear_stop(case):
+def request_stop_at(case, iteration):
+    """Ask the running steady solver (writeControl timeStep, deltaT 1) to write iteration
+    `iteration` and stop there: stopAt nextWrite with writeInterval `iteration`. Measured with
+    simpleFoam (pitzDaily, 2026-12-21): asked at iteration 60 for 537 it wrote 537 and stopped;
+    asked at 100 for 70, past it, it went on to the next multiple (140), wrote it and stopped
+    -- a stop is always written. endTime set there instead would stop without writing."""
+    set_controls(case, stopAt="nextWrite", writeInterval=int(iteration))
+
+
+def clear_stop(case, controls=None):
+    """Undo a stop request before the solver is started again: stopAt endTime, and the
+    entries of `controls` (e.g. {"endTime": 2000, "writeInterval": 100}) as the case had them."""
     path = os.path.join(case, "system", "controlDict")
     txt = read_text(path)
     with atomic_open(path) as f:
-        f.write(re.sub(r"(?m)^stopAt\s+writeNow;", "stopAt          endTime;", txt))
+        f.write(re.sub(r"(?m)^stopAt\s+(writeNow|nextWrite);", "stopAt          endTime;", txt))
+    if controls:
+        set_controls(case, **controls)
 
 
-def run_solver(case, app, nprocs, restart_fields, monitor=None, initial_time=0.0):
+def keep_last_times(case, keep=2, initial_time=0.0):
+    """Remove every written time folder but the last `keep` (and the initial time), and the
+    set-aside <time>.incomplete folders of a killed run, in the case and each processor
+    folder: what purgeWrite 2 leaves after an uninterrupted run (a solver started again
+    purges only the times it wrote itself). Called once the solver has finished."""
+    dirs = [case] + [os.path.join(case, d) for d in sorted(os.listdir(case)) if re.fullmatch(r"processor[0-9]+", d)]
+    gone = []
+    for d in dirs:
+        times = [t for t in _times(d) if float(t) > initial_time * (1 + 1e-12)]
+        for t in times[:-keep] if keep else times:
+            shutil.rmtree(os.path.join(d, t))
+            gone.append(t)
+        for x in os.listdir(d):
+            if re.fullmatch(r"[0-9.eE+-]+\.incomplete[0-9]*", x):
+                shutil.rmtree(os.path.join(d, x))
+    return sorted(set(gone), key=float)
+
+
+def run_solver(case, app, nprocs, restart_fields, monitor=None, initial_time=0.0, controls=None, before_start=None,
+               poll_s=None):
     """Decompose (fresh runs), run `app` (on nprocs ranks), reconstruct the latest time.
     If the case holds a complete written time after its initial time (0, or the time a
     case started from another's fields was given), the solver continues from it
     (startFrom latestTime) and logs to log.<app>.<n>. Returns (rc, solver wall s, restart
-    time or None)."""
+    time or None). controls: the controlDict entries the case was made with (endTime,
+    writeInterval), set again before the solver starts (a stop request changed them);
+    before_start(case, start): called then, after them (e.g. to ask for a stop already due);
+    poll_s: seconds between calls of monitor (default PROGRESS_EVERY_S)."""
     # solver ranks a killed run left writing time folders into this case (an Open MPI rank
     # can outlive its mpirun): stopped before the case is resumed or cleared
     liggghts_run.stop_orphans(case, exes=(app, "orterun", "mpirun"), label="cfd")
@@ -237,7 +298,7 @@ def run_solver(case, app, nprocs, restart_fields, monitor=None, initial_time=0.0
     if start is not None:
         set_aside_after(case, start, app)   # a newer, cut-short time would be startFrom latestTime's pick
     set_start(case, start)
-    clear_stop(case)          # a run stopped by request_stop continues to its end time when rerun
+    clear_stop(case, controls)   # a run stopped by request_stop continues to its end time when rerun
     logs = solver_logs(case, app)
     if start is None:
         for d in os.listdir(case):
@@ -252,7 +313,10 @@ def run_solver(case, app, nprocs, restart_fields, monitor=None, initial_time=0.0
     else:
         progress(f"{app}: restarting from the written time {start} (a rerun after an interruption)")
         log_name = f"{app}.{len(logs)}" if logs else app
-    rc, wall = run_app(case, [app], nprocs=nprocs, check=False, log_name=log_name, monitor=monitor)
+    if before_start:
+        before_start(case, start)
+    set_controls(case, backdate=True)   # a change the monitor makes a few seconds on is seen
+    rc, wall = run_app(case, [app], nprocs=nprocs, check=False, log_name=log_name, monitor=monitor, poll_s=poll_s)
     if nprocs > 1 and os.path.isdir(os.path.join(case, "processor0")):
         run_app(case, ["reconstructPar", "-latestTime"], check=False)
     return rc, wall, start
@@ -370,11 +434,15 @@ def read_probes(case, field="U", name="probes", vectors=None):
 
 def monitor_steady(app, max_iter, probe_names=None, case=None):
     """A monitor for run_app: prints iteration, initial residuals, the probes' drift over
-    the last 20 % and the time left at the current rate."""
+    the last 20 % and the time left at the current rate, about every PROGRESS_EVERY_S
+    seconds (it may be called more often: run_app's poll_s)."""
     t0 = time.time()
-    state = {"first_it": None}
+    state = {"first_it": None, "printed": 0.0}
 
     def mon(log):
+        if time.time() - state["printed"] < PROGRESS_EVERY_S - 0.5:
+            return
+        state["printed"] = time.time()
         text = read_text(log, errors="replace")
         its = re.findall(r"(?m)^Time = ([0-9.eE+-]+)", text)
         if not its:
