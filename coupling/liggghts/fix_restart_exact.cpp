@@ -5,7 +5,6 @@
 #include <liggghts/error.h>
 #include <liggghts/fix_property_atom.h>
 #include <liggghts/modify.h>
-#include <liggghts/output.h>
 #include <liggghts/update.h>
 
 #include <cstdio>
@@ -13,6 +12,7 @@
 
 #include "per_atom.h"
 #include "restart_blob.h"
+#include "restart_sync.h"
 
 using namespace LAMMPS_NS;
 using namespace FixConst;
@@ -42,12 +42,13 @@ void FixRestartExact::pre_delete(bool) {
 
 int FixRestartExact::setmask() { return END_OF_STEP; }
 
-// A fix defined after this one that adds forces would add them again on top of the ones put
-// back (its setup runs after this one's)
+// A fix defined after this one that adds forces in post_force (and at its setup) would add them
+// on top of the ones put back: its setup runs after this one's. (setup_pre_force runs before
+// the pair forces, so pre_force fixes do not matter.)
 void FixRestartExact::init() {
   const int me = modify->find_fix(id);
   for (int i = me + 1; i < modify->nfix; ++i)
-    if (modify->fmask[i] & (POST_FORCE | PRE_FORCE | POST_FORCE_RESPA))
+    if (modify->fmask[i] & (POST_FORCE | POST_FORCE_RESPA))
       error->all(FLERR, ("fix restart/exact: fix " + std::string(modify->fix[i]->id) + " (" + modify->fix[i]->style +
                          ") is defined after fix " + id +
                          " and acts on the forces: define fix restart/exact after every fix that does")
@@ -76,15 +77,13 @@ void FixRestartExact::setup(int) {
 }
 
 // At a step that writes a restart file (Output::write follows end_of_step) fix contacthistory's
-// per-atom partners and histories are brought up to this step's: LIGGGHTS copies them from the
-// neighbour lists only at neighbour builds (pre_exchange, before the step's forces) and at the
-// write_restart command, not for the restart files written during a run. Copying again is what
-// the next neighbour build does anyway; the lists themselves are not touched.
+// per-atom partners and histories are brought up to this step's (restart_sync.h: LIGGGHTS
+// copies them only at neighbour builds, before the step's forces). contact/events,
+// frame/rotating and air/drag make the same copy; this fix makes it for every input, e.g. the
+// sector in the lab frame, which has none of them. Once per step, whichever asks first.
 void FixRestartExact::end_of_step() {
   keep();
-  if (output->restart_requested(update->ntimestep))
-    for (int i = 0; i < modify->nfix; ++i)
-      if (std::string(modify->fix[i]->style) == "contacthistory") modify->fix[i]->pre_exchange();
+  drycoat_restart::sync_pair_history(lmp);
 }
 
 void FixRestartExact::keep() {

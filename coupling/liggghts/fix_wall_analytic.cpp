@@ -150,12 +150,16 @@ void FixWallAnalytic::post_create() {
   force_ = modify->add_fix_property_atom(static_cast<int>(a.size()), const_cast<char **>(a.data()), style);
   force_->set_internal();
   // this step's contact, for dumps (the fix's per-atom output): normal and tangential force,
-  // largest overlap; not in restart files (written again at every step)
+  // largest overlap. Written again at every step, and kept in restart files: the setup of a
+  // run continued from one computes the restart step's forces from the full-step velocities
+  // (fix_restart_exact.md), and the dump frame of that step, which the continued run writes
+  // again, keeps the values the uninterrupted run had (setup)
   const std::string sid = std::string(id) + "_sample";
-  std::vector<const char *> b = {sid.c_str(), "all", "property/atom", sid.c_str(), "vector", "no", "no", "no"};
+  std::vector<const char *> b = {sid.c_str(), "all", "property/atom", sid.c_str(), "vector", "yes", "no", "no"};
   for (int k = 0; k < kSampleValues; ++k) b.push_back("0");
   sample_ = modify->add_fix_property_atom(static_cast<int>(b.size()), const_cast<char **>(b.data()), style);
   sample_->set_internal();
+  sample_restored_ = recent_restart && modify->fix_restart_in_progress() && modify->have_restart_data(sample_);
   array_atom = sample_->array_atom;
   drycoat_fix::add_grow_callback(lmp, this);
 }
@@ -257,7 +261,18 @@ void FixWallAnalytic::setup(int) {
   fix_time_ = 0;
   run_start_ = MPI_Wtime();
   run_first_step_ = update->ntimestep;
+  // continued from a restart file of this step: the sample keeps the uninterrupted run's values
+  const bool keep_sample = sample_restored_ && static_cast<double>(update->ntimestep) == restored_step_;
+  sample_restored_ = false;
+  std::vector<double> kept;
+  if (keep_sample)
+    for (int i = 0; i < atom->nlocal; ++i)
+      kept.insert(kept.end(), sample_->array_atom[i], sample_->array_atom[i] + kSampleValues);
   compute(false);   // as wall/gran at a run's setup: forces, no shear increment
+  if (keep_sample)
+    for (int i = 0; i < atom->nlocal; ++i)
+      std::copy(kept.begin() + static_cast<long>(i) * kSampleValues,
+                kept.begin() + static_cast<long>(i + 1) * kSampleValues, sample_->array_atom[i]);
   if (comm->me != 0) return;
   int ncyl = 0, nplane = 0, nturn = 0;
   for (const auto &w : walls_) {
@@ -474,4 +489,5 @@ void FixWallAnalytic::restart(char *buf) {
   const drycoat_restart::Reader r =
       drycoat_restart::read_fix_blob(error, buf, kRestartMagic, kRestartVersion, kRestartValues, style, id);
   drycoat_restart::restore_clock(lmp, r.values()[0], r.values()[1], id, style);
+  restored_step_ = r.values()[0];
 }

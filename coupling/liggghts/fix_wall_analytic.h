@@ -42,6 +42,8 @@ class FixWallAnalytic : public Fix {
   void restart(char *) override;
 
  private:
+  bool sample_restored_ = false;   // the sample's values came from a restart file
+  double restored_step_ = -1;      // the step of the restart file this fix was continued from
   bool walton_braun_ = true;
   std::vector<drycoat::AnalyticWall> walls_;   // as given (at t = 0)
   std::vector<drycoat::AnalyticWall> now_;     // at this step (the rigidly turning ones turned)
