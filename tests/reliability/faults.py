@@ -230,6 +230,21 @@ def kill_cfd_stop(work):
     diff = same_fields(straight, killed, str(ref["iterations"]))
     case("kill   CFD probe-stopped fields after the resumed run equal the uninterrupted run's, bit for bit", not diff,
          f"differ: {diff}")
+    # a stop request that reaches the solver late: here never (the monitor's first poll after
+    # the run has ended), so the solver runs on to max_iter; the run must still end at the
+    # uninterrupted run's stop iteration with its fields (done again from the last time before it)
+    late = os.path.join(work, "stop-late")
+    r3 = subprocess.run([PY, os.path.join(ROOT, "openfoam-cases/airflow.py"), "--mesh", mesh, "--case", late]
+                        + [a.replace("max_iter=1500", "max_iter=800") for a in args], capture_output=True, text=True,
+                        env=dict(os.environ, DRYCOAT_STOP_POLL_S="1e6"))
+    lconv = read_json(os.path.join(late, "convergence.json")) if os.path.exists(
+        os.path.join(late, "convergence.json")) else {}
+    redone = "was not written" in r3.stdout
+    ok = r3.returncode == 0 and redone and lconv.get("iterations") == ref["iterations"] and \
+        not same_fields(straight, late, str(ref["iterations"]))
+    case("kill   CFD stop request never seen while the solver ran: ends at the same iteration, same fields", ok,
+         f"exit {r3.returncode}, redone {redone}, iterations {lconv.get('iterations')} against {ref['iterations']}, "
+         f"times {caserunner.written_times(late)}: {r3.stderr.strip()[-300:]}")
     keys = ("status", "probes_settled_at", "probe_speeds", "final_residuals")
     case("kill   CFD verdict of the resumed run equals the uninterrupted run's",
          all(conv.get(k) == ref.get(k) for k in keys),
@@ -237,12 +252,12 @@ def kill_cfd_stop(work):
 
 
 def kill_sector(work):
-    # one cycle dumped every 100 steps, so that the first frame after a restart is close to it
-    # (the resumed state parts from the uninterrupted one at round-off and the bed is chaotic:
-    # measured 6e-4 d after 202 steps, 0.5 d after 3000). Both runs write restart files at the
-    # same steps: LAMMPS rebuilds the neighbour lists on every restart step (Neighbor::decide,
-    # restart_check), which changes the force summation order, so runs with other restart
-    # intervals part at round-off too.
+    # one cycle dumped every 100 steps: the resumed run must equal the uninterrupted one in every
+    # frame, from the first after the restart (fix restart/exact; without it they parted at
+    # once: 3.2 mm/s at the first step, 2.6 d at the end of a long run). Both runs write restart
+    # files at the same steps: LAMMPS rebuilds the neighbour lists on every restart step
+    # (Neighbor::decide, restart_requested), which changes the force summation order, so runs
+    # with other restart intervals part at round-off.
     every = 2000
     args = ["sector", "n_scale=0.1", "f=4", "cycles=1", "settle=0.05", "steps_per_contact=10", "dumps_per_cycle=577",
             f"restart_every={every}"]
@@ -276,6 +291,55 @@ def kill_sector(work):
          f"restarted from {rec.get('restarted_from_step')}")
     if ok:
         compare_resumed_sector(runs, rec["restarted_from_step"])
+
+
+def kill_chamber(work):
+    """The reduced chamber (rotor frame, exact walls: fix wall/analytic, contact/events,
+    exit/zone re-entries) killed with a restart file written and resumed: the particle dump,
+    both contact dumps and the report equal the uninterrupted run's, bit for bit."""
+    every = 8062 * 4                   # 4 dump / contact-sample intervals (nsteps // 20 = 8062)
+    args = ["chamber-dem", "particles=light", "n=200", "t_end=0.02", "dumps=100", "contact_samples=100",
+            f"restart_every={every}"]
+    runs = os.path.join(work, "runs")
+    r = allrun(args + ["name=straight"], runs, timeout=900)
+    if r.returncode != 0:
+        case("kill   chamber uninterrupted run", False, r.stderr[-300:])
+        return
+    rec = read_json(os.path.join(runs, "straight", "dem", "chamber.json"))
+    if every % rec["dump_every"]:
+        case("kill   chamber restarts on dump frames", False, f"dump_every {rec['dump_every']} does not divide {every}")
+        return
+    proc = subprocess.Popen([ALLRUN, *args, "name=killed", "--runs", runs], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL, start_new_session=True)
+    dem = os.path.join(runs, "killed", "dem")
+
+    def past_a_restart(text):
+        steps = [int(ln.split()[0]) for ln in text.splitlines() if ln.strip() and ln.split()[0].isdigit()]
+        restarts = [f for f in os.listdir(dem) if f.startswith("restart.run.")]
+        return restarts and steps and steps[-1] > 2 * every
+    hit = kill_when(proc, os.path.join(dem, "log.liggghts.run"), past_a_restart, 600)
+    r2 = allrun(args + ["name=killed"], runs, timeout=900)
+    rec2 = read_json(os.path.join(dem, "chamber.json")) if r2.returncode == 0 else {}
+    step = rec2.get("restarted_from_step")
+    case("kill   chamber DEM killed mid-run, rerun continues from its restart file",
+         hit and r2.returncode == 0 and step is not None,
+         f"killed={hit}, rerun exit {r2.returncode}: {r2.stderr.strip()[-300:]}; restarted from {step}")
+    if not (hit and step is not None):
+        return
+    differ = []
+    for f in ("dump.chamber", "dump.contacts_pp", "dump.contacts_pw"):
+        a = read_bytes(os.path.join(runs, "straight", "dem", f))
+        b = read_bytes(os.path.join(dem, f))
+        if a != b:
+            differ.append(f)
+    case(f"kill   chamber particle and contact dumps of the resumed run (from step {step}) equal the "
+         f"uninterrupted run's, bit for bit", not differ, f"differ: {differ}")
+    ra = read_json(os.path.join(runs, "straight", "report", "summary.json"))
+    rb = read_json(os.path.join(runs, "killed", "report", "summary.json"))
+    keys = sorted(k for k, v in ra.items() if isinstance(v, (int, float)) and not k.endswith("_s"))
+    bad = [k for k in keys if ra[k] != rb.get(k)]
+    case(f"kill   chamber report of the resumed run ({len(keys)} figures) equals the uninterrupted run's",
+         keys and not bad, "; ".join(f"{k} {ra[k]} / {rb.get(k)}" for k in bad[:4]))
 
 
 def compare_resumed_sector(runs, restart_step):
@@ -589,6 +653,7 @@ def main(argv=None):
             kill_cfd(os.path.join(work, "cfd"))
             kill_cfd_stop(os.path.join(work, "cfd"))
             kill_sector(os.path.join(work, "sector"))
+            kill_chamber(os.path.join(work, "chamber"))
     finally:
         if not a.keep:
             shutil.rmtree(work, ignore_errors=True)

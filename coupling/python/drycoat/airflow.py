@@ -255,10 +255,11 @@ def probes_settled(speeds, res, tol):
 # and the solver asked to stop STOP_LAG iterations after the first at which it holds: the stop
 # iteration is then a function of the history alone, the same in a run resumed after a kill
 # as in the uninterrupted run (#20 defect 10: asked "now", a resumed run stopped at 605
-# instead of 611). The monitor looks every STOP_POLL_S seconds (2-8 it/s: 4-16 iterations).
+# instead of 611). The monitor looks every STOP_POLL_S seconds (2-8 it/s: 6-24 iterations);
+# a request that reaches the solver late is made good (airflow.main).
 STOP_LAG = 50
-STOP_POLL_S = 2.0
-STOP_TAIL_MAX = 2 * STOP_LAG   # iterations from the rule's first hold to the stop: the lag, or a late stop's
+STOP_POLL_S = float(os.environ.get("DRYCOAT_STOP_POLL_S", "3"))   # the fault suite sets it to miss every poll
+STOP_TAIL_MAX = STOP_LAG   # iterations from the rule's first hold to the stop
 STOP_RECORD = "probe_stop.json"
 
 
@@ -317,70 +318,76 @@ def stop_record(case):
 
 
 def stop_monitor(case, p, progress_monitor):
-    """(monitor, before_start) for caserunner.run_solver: the progress monitor, which also
-    judges the probe-stop rule at each new iteration and, at the first at which it holds (m),
-    asks the solver to write and stop at m + STOP_LAG (request_stop_at); and the hook that,
-    before a resumed solver starts, judges the history the killed run left (its logs and
-    probes), so that a stop already due is asked for from the start. If the monitor sees m
-    only when the solver is within STOP_MARGIN iterations of m + STOP_LAG, it asks for a stop
-    STOP_LAG iterations on from there and records the stop as late (where it lands then
-    depends on timing)."""
+    """(monitor, before_start, due) for caserunner.run_solver. The monitor is the progress
+    monitor, which also judges the probe-stop rule at each new iteration and, at the first at
+    which it holds (m), asks the solver to write and stop at T = min(m + STOP_LAG, max_iter)
+    (request_stop_at) and records m and T (probe_stop.json). due() judges the history a
+    killed run left (its logs and probes) before a resumed solver starts: the T already due,
+    or None; before_start then asks for it from the start. A solver that reads the request
+    too late stops unwritten; main() finishes it from its last written time up to T. So T
+    and the fields at T are those of the uninterrupted run, however the monitor's polls fell."""
     tol = p["probe_stop"]
-    state = {"asked": False, "checked": 0}
+    state = {"asked": False, "checked": 0, "size": -1, "due": None}
 
     def history():
         res, _ = parse_residuals(caserunner.read_logs(case, "simpleFoam"))   # over restarts too
         _, U = read_probes(case)
         return [[math.sqrt(sum(c * c for c in u)) for u in row] for row in U], res
 
-    def judge(now):
+    def judge():
         """The first iteration at which the rule holds, from the data not judged yet, or None."""
         try:
             speeds, res = history()
         except (OSError, ValueError, IndexError):
-            return None, 0
+            return None
         m = first_settled(speeds, res, tol, state["checked"])
         n = min([len(speeds)] + [len(v) for v in res.values()]) if res else 0
         state["checked"] = max(state["checked"], n - 1)
-        return m, n
+        return m
 
-    def ask(m, seen, start=None):
-        target, late = m + STOP_LAG, False
-        if start is not None and float(start) >= target:
-            caserunner.set_controls(case, endTime=start)     # the killed run had reached it: nothing to run
-        elif start is None and seen + STOP_MARGIN >= target:
-            target, late = seen + STOP_LAG, True
-            caserunner.request_stop_at(case, target)
-        else:
-            caserunner.request_stop_at(case, target)
+    def record(m):
+        target = min(m + STOP_LAG, p["max_iter"])
+        rec = {"iteration": m, "stop_at": target, "rule": "probes_settled", "probe_stop": tol, "lag": STOP_LAG}
+        state["asked"] = True
+        if stop_record(case) == rec:
+            return target
+        with atomic_open(os.path.join(case, STOP_RECORD)) as f:
+            json.dump(rec, f)
         caserunner.progress(f"simpleFoam: probes settled at iteration {m} (range < {tol:g} of the fastest over "
                             f"the last max({STOP_WINDOW_MIN}, {STOP_WINDOW_FRACTION:.0%}) iterations): stopping at "
-                            f"iteration {target}" + (" (late: seen at iteration " + str(seen) + ")" if late else ""))
-        with atomic_open(os.path.join(case, STOP_RECORD)) as f:
-            json.dump({"iteration": m, "stop_at": target, "late": late, "rule": "probes_settled",
-                       "probe_stop": tol, "lag": STOP_LAG}, f)
-        state["asked"] = True
+                            f"iteration {target}")
+        return target
 
     def mon(log):
         progress_monitor(log)
         if state["asked"] or tol <= 0:
             return
-        m, n = judge(True)
+        try:
+            size = os.path.getsize(log)
+        except OSError:
+            return
+        if size == state["size"]:          # nothing new: no need to read the whole history again
+            return
+        state["size"] = size
+        m = judge()
         if m:
-            ask(m, n)
+            caserunner.request_stop_at(case, record(m))
+
+    def due():
+        """Before the solver (re)starts: the stop iteration the history already calls for."""
+        state.update(asked=False, checked=0, size=-1, due=None)
+        if tol <= 0:
+            return None
+        m = judge()
+        if m:
+            state["due"] = record(m)
+        return state["due"]
 
     def before_start(case_, start):
-        state["asked"], state["checked"] = False, 0
-        if tol <= 0 or start is None:
-            return
-        m, n = judge(False)
-        if m:
-            ask(m, n, start)
+        if state["due"] is not None:
+            caserunner.set_controls(case, endTime=state["due"], writeInterval=state["due"])
 
-    return mon, before_start
-
-
-STOP_MARGIN = 15   # iterations the solver may be ahead of what the monitor read
+    return mon, before_start, due
 
 
 def analyse(case, p, names, tip_speed):
@@ -477,16 +484,34 @@ def main(argv=None):
         fill_template(case, p, geo)
         write_case_record(case, p, geo, a.mesh)
     n = p["nprocs"]
-    mon, before_start = stop_monitor(case, p, caserunner.monitor_steady("simpleFoam", p["max_iter"], case=case))
+    mon, before_start, due = stop_monitor(case, p, caserunner.monitor_steady("simpleFoam", p["max_iter"], case=case))
+    fields = ("U", "p", "k", "epsilon", "phi")
+    controls = {"endTime": p["max_iter"], "writeInterval": p["write_every"]}
     try:
         if fresh:
             caserunner.import_gmsh(case, os.path.join(a.mesh, "hybridizer.msh"), WALLS, ZONES)
-        rc, t_solve, restarted = caserunner.run_solver(
-            case, "simpleFoam", n, ("U", "p", "k", "epsilon", "phi"), mon,
-            controls={"endTime": p["max_iter"], "writeInterval": p["write_every"]}, before_start=before_start,
-            poll_s=STOP_POLL_S)
+        target = None if fresh else due()      # a killed run may have reached the rule already
+        rc, t_solve, restarted = caserunner.run_solver(case, "simpleFoam", n, fields, mon, controls=controls,
+                                                       before_start=before_start, poll_s=STOP_POLL_S,
+                                                       at_most=target)
+        # the rule over the whole history, whatever the monitor's polls saw
+        target = due() if rc == 0 else None
+        last = caserunner.latest_restart_time(case, fields)
+        ran = max((len(v) for v in parse_residuals(caserunner.read_logs(case, "simpleFoam"))[0].values()), default=0)
+        # (a run the residual targets ended before T wrote its last iteration: nothing to do)
+        if rc == 0 and target is not None and (last is None or float(last) > target or ran > float(last)):
+            # the stop request reached the solver past T (it stopped unwritten), or the
+            # killed run's ranks wrote past it: the iterations up to T again, from the last
+            # written time before it (a restart is bit for bit the uninterrupted run)
+            caserunner.progress(f"simpleFoam: the stop at iteration {target} was not written (last written time "
+                                f"{last}): continuing to it from the last time before it")
+            due()
+            rc, t2, _ = caserunner.run_solver(case, "simpleFoam", n, fields, mon, controls=controls,
+                                              before_start=before_start, poll_s=STOP_POLL_S, at_most=target)
+            t_solve += t2
         if rc == 0:
-            gone = caserunner.keep_last_times(case)
+            rec = stop_record(case)
+            gone = caserunner.keep_last_times(case, drop_between=(rec["iteration"], rec["stop_at"]) if rec else None)
             if gone:
                 caserunner.progress(f"simpleFoam: the last two written times kept, {', '.join(gone)} removed (what "
                                     f"purgeWrite 2 leaves in an uninterrupted run)")

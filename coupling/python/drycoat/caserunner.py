@@ -178,9 +178,11 @@ def set_aside_after(case, start, label="caserunner"):
     return gone
 
 
-def latest_restart_time(case, fields, initial_time=0.0):
-    """The latest written time > initial_time with all fields complete, or None."""
+def latest_restart_time(case, fields, initial_time=0.0, at_most=None):
+    """The latest written time > initial_time (and <= at_most) with all fields complete, or None."""
     for t in reversed(written_times(case)):
+        if at_most is not None and float(t) > float(at_most) * (1 + 1e-12):
+            continue
         if float(t) > initial_time * (1 + 1e-9) and complete_time(case, t, fields):
             return t
     return None
@@ -245,11 +247,13 @@ def request_stop(case):
 
 def request_stop_at(case, iteration):
     """Ask the running steady solver (writeControl timeStep, deltaT 1) to write iteration
-    `iteration` and stop there: stopAt nextWrite with writeInterval `iteration`. Measured with
-    simpleFoam (pitzDaily, 2026-12-21): asked at iteration 60 for 537 it wrote 537 and stopped;
-    asked at 100 for 70, past it, it went on to the next multiple (140), wrote it and stopped
-    -- a stop is always written. endTime set there instead would stop without writing."""
-    set_controls(case, stopAt="nextWrite", writeInterval=int(iteration))
+    `iteration` and stop there: endTime and writeInterval both `iteration` (stopAt endTime).
+    Measured with simpleFoam (pitzDaily, 2026-12-21): asked at iteration 60 for 537 it wrote
+    537 and stopped. A solver that reads the change when it is past `iteration` stops at
+    once without writing its last iteration (endTime behind it): the caller must check that
+    the time was written (airflow.main finishes such a run again from its last written time).
+    (stopAt nextWrite instead would write, but it sets endTime to GREAT: unbounded.)"""
+    set_controls(case, stopAt="endTime", endTime=int(iteration), writeInterval=int(iteration))
 
 
 def clear_stop(case, controls=None):
@@ -258,31 +262,36 @@ def clear_stop(case, controls=None):
     path = os.path.join(case, "system", "controlDict")
     txt = read_text(path)
     with atomic_open(path) as f:
-        f.write(re.sub(r"(?m)^stopAt\s+(writeNow|nextWrite);", "stopAt          endTime;", txt))
+        f.write(re.sub(r"(?m)^stopAt\s+(writeNow|nextWrite|noWriteNow);", "stopAt          endTime;", txt))
     if controls:
         set_controls(case, **controls)
 
 
-def keep_last_times(case, keep=2, initial_time=0.0):
-    """Remove every written time folder but the last `keep` (and the initial time), and the
-    set-aside <time>.incomplete folders of a killed run, in the case and each processor
-    folder: what purgeWrite 2 leaves after an uninterrupted run (a solver started again
-    purges only the times it wrote itself). Called once the solver has finished."""
+def keep_last_times(case, keep=2, initial_time=0.0, drop_between=None):
+    """Remove every written time folder but the last `keep` (and the initial time), in the
+    case and each processor folder: what purgeWrite 2 leaves after an uninterrupted run (a
+    solver started again purges only the times it wrote itself). drop_between (a, b): times
+    strictly between a and b are removed first (those a solver may or may not have written
+    while a stop request reached it). Set-aside <time>.incomplete folders stay. Called once
+    the solver has finished; returns the times removed."""
     dirs = [case] + [os.path.join(case, d) for d in sorted(os.listdir(case)) if re.fullmatch(r"processor[0-9]+", d)]
     gone = []
     for d in dirs:
         times = [t for t in _times(d) if float(t) > initial_time * (1 + 1e-12)]
-        for t in times[:-keep] if keep else times:
+        if drop_between:
+            lo, hi = drop_between
+            drop = [t for t in times if float(lo) < float(t) < float(hi)]
+            times = [t for t in times if t not in drop]
+        else:
+            drop = []
+        for t in drop + (times[:-keep] if keep else times):
             shutil.rmtree(os.path.join(d, t))
             gone.append(t)
-        for x in os.listdir(d):
-            if re.fullmatch(r"[0-9.eE+-]+\.incomplete[0-9]*", x):
-                shutil.rmtree(os.path.join(d, x))
     return sorted(set(gone), key=float)
 
 
 def run_solver(case, app, nprocs, restart_fields, monitor=None, initial_time=0.0, controls=None, before_start=None,
-               poll_s=None):
+               poll_s=None, at_most=None):
     """Decompose (fresh runs), run `app` (on nprocs ranks), reconstruct the latest time.
     If the case holds a complete written time after its initial time (0, or the time a
     case started from another's fields was given), the solver continues from it
@@ -290,11 +299,12 @@ def run_solver(case, app, nprocs, restart_fields, monitor=None, initial_time=0.0
     time or None). controls: the controlDict entries the case was made with (endTime,
     writeInterval), set again before the solver starts (a stop request changed them);
     before_start(case, start): called then, after them (e.g. to ask for a stop already due);
-    poll_s: seconds between calls of monitor (default PROGRESS_EVERY_S)."""
+    poll_s: seconds between calls of monitor (default PROGRESS_EVERY_S); at_most: continue
+    from no written time after this one (later ones are set aside)."""
     # solver ranks a killed run left writing time folders into this case (an Open MPI rank
     # can outlive its mpirun): stopped before the case is resumed or cleared
     liggghts_run.stop_orphans(case, exes=(app, "orterun", "mpirun"), label="cfd")
-    start = latest_restart_time(case, restart_fields, initial_time)
+    start = latest_restart_time(case, restart_fields, initial_time, at_most)
     if start is not None:
         set_aside_after(case, start, app)   # a newer, cut-short time would be startFrom latestTime's pick
     set_start(case, start)
