@@ -46,6 +46,7 @@ int FixRestartExact::setmask() { return END_OF_STEP; }
 // on top of the ones put back: its setup runs after this one's. (setup_pre_force runs before
 // the pair forces, so pre_force fixes do not matter.)
 void FixRestartExact::init() {
+  drycoat_restart::apply_clock_origin(lmp);   // a continued run's clock as the uninterrupted run's (restart_sync.h)
   const int me = modify->find_fix(id);
   for (int i = me + 1; i < modify->nfix; ++i)
     if (modify->fmask[i] & (POST_FORCE | POST_FORCE_RESPA))

@@ -58,11 +58,42 @@ inline void sync_pair_history(LAMMPS_NS::LAMMPS *lmp) {
   }
 }
 
+// The clock of a run from step 0 with one time step is t(n) = (n - 0) dt (get_cur_time: atime 0,
+// atimestep 0). Set back at the restart step s as atime = t(s), atimestep = s, a continued run's
+// clock is t(s) + (n - s) dt: the same time up to round-off, which a chaotic bed then grows (the
+// reduced chamber continued from a restart file parted from the uninterrupted run ~340000 steps
+// on, 2026-12-21). So restore_clock notes the saved clock, and apply_clock_origin(), called by
+// fix restart/exact's init() -- after Integrate::init() has set atimestep to the current step,
+// before any fix's setup reads the clock --, gives the clock back its origin (0, 0) when the saved
+// time is exactly s dt with the run's dt: then t(n) = n dt as in the uninterrupted run.
+struct PendingClock {
+  LAMMPS_NS::LAMMPS *lmp = nullptr;
+  double step = -1, time = 0;
+};
+inline PendingClock &pending_clock() {
+  static PendingClock p;
+  return p;
+}
+
+inline void apply_clock_origin(LAMMPS_NS::LAMMPS *lmp) {
+  PendingClock &pc = pending_clock();
+  if (pc.lmp != lmp) return;
+  LAMMPS_NS::Update *update = lmp->update;
+  const bool same = static_cast<double>(update->ntimestep) == pc.step && update->atime == pc.time &&
+                    update->atimestep == update->ntimestep &&
+                    pc.time == static_cast<double>(update->ntimestep) * update->dt;
+  pc.lmp = nullptr;
+  if (!same) return;
+  update->atime = 0.0;
+  update->atimestep = 0;
+}
+
 // at Fix::restart: step and time as saved by write_restart (LIGGGHTS' clock, update->get_cur_time())
 inline void restore_clock(LAMMPS_NS::LAMMPS *lmp, double saved_step, double saved_time, const char *fix_id,
                           const char *fix_style) {
   LAMMPS_NS::Update *update = lmp->update;
   if (static_cast<double>(update->ntimestep) != saved_step) return;
+  pending_clock() = PendingClock{lmp, saved_step, saved_time};
   // get_cur_time() = atime + (ntimestep - atimestep) dt, and the run's Integrate::init() sets
   // atimestep = ntimestep: the run starts at atime (0 after read_restart)
   const double was = update->atime;
