@@ -84,6 +84,35 @@ class Parameters(unittest.TestCase):
         for t in b["types"]:
             self.assertAlmostEqual(t["rho2d"] * math.pi * t["d"] ** 2 / 4, t["mass"])
 
+    def test_size_spread_lays_a_random_bed_of_sphere_masses(self):
+        # issue 22: discs d (1 + s u), u uniform in [-1, 1], each with a sphere's mass, laid
+        # without overlap inside the container; the time step from the smallest disc
+        p = sector.parse_params(["bed=unary", "size_spread=0.1"])
+        b = sector.bed_setup(p)
+        parts = sector.initial_particles(p, b, random.Random(3))
+        d0 = 0.4e-3
+        d = np.array([q[1] for q in parts])
+        self.assertEqual(len(parts), 1399)
+        self.assertGreaterEqual(d.min(), 0.9 * d0)
+        self.assertLessEqual(d.max(), 1.1 * d0)
+        self.assertGreater(d.max() - d.min(), 0.19 * d0)                 # the whole range is drawn
+        self.assertAlmostEqual(d.mean() / d0, 1.0, delta=0.006)          # 4 standard errors of the mean
+        for q in parts:
+            self.assertAlmostEqual(q[2] * math.pi * q[1] ** 2 / 4, 2500 * math.pi * q[1] ** 3 / 6, delta=1e-18)
+        xy = np.array([(q[3], q[4]) for q in parts])
+        r = np.hypot(xy[:, 0], xy[:, 1])
+        self.assertTrue(np.all(r - d / 2 >= b["R1"]) and np.all(r + d / 2 <= b["R2"]))
+        gap = np.hypot(xy[:, None, 0] - xy[None, :, 0], xy[:, None, 1] - xy[None, :, 1]) - (d[:, None] + d[None, :]) / 2
+        np.fill_diagonal(gap, 1.0)
+        self.assertGreater(gap.min(), 0)
+        m_min = 2500 * math.pi * (0.9 * d0) ** 3 / 6
+        _, tc = sector.time_step(b, 20)
+        self.assertAlmostEqual(tc, min(contacts.dashpot_contact_time(230.5, 0.0013, m_min / 2),
+                                       contacts.dashpot_contact_time(461.0, 0.0027, m_min)))
+        # no spread: the table's diameter for every disc, the same start as before
+        p0 = sector.parse_params(["bed=unary"])
+        self.assertEqual({q[1] for q in sector.initial_particles(p0, sector.bed_setup(p0), random.Random(3))}, {d0})
+
     def test_binary_initial_layers(self):
         p = sector.parse_params(["bed=binary"])
         b = sector.bed_setup(p)

@@ -93,6 +93,9 @@ PARAMS = ParamSet("dem", [
           choices=("mesh", "analytic")),
     Param("contacts", "printed", "-", "table 7.1's contact values as printed, or derived consistently the way "
           "appendix C derives them (one e = 0.5; only the binary bed differs)", choices=("printed", "consistent")),
+    Param("size_spread", 0.0, "-", "half range of a uniform spread of each disc's diameter about the table's, as a "
+          "fraction (0: every disc of the table's nominal diameter, laid in hexagonal rows; > 0: laid in square rows "
+          "(1 + spread) d apart, so that the bed settles into a random packing, not a crystal)", (0.0, 0.3)),
     Param("restart_every", 100000, "-", "steps between LIGGGHTS restart files (a rerun after a kill continues "
           "from the latest)", (100, 10 ** 9)),
 ])
@@ -177,6 +180,7 @@ def bed_setup(p):
         t["n"] = max(1, int(round(t["n"] * p["n_scale"])))
         t["mass"] = p["rho_p"] * math.pi * t["d"] ** 3 / 6
         t["rho2d"] = 2.0 / 3.0 * p["rho_p"] * t["d"]
+        t["mass_min"] = t["mass"] * (1 - p["size_spread"]) ** 3    # the smallest disc of the spread
     if p["theta0_deg"] >= 0:
         b["theta0_deg"] = p["theta0_deg"]
     return b
@@ -187,9 +191,10 @@ def time_step(b, spc):
     ts = b["types"]
     for i, ti in enumerate(ts):
         for j, tj in enumerate(ts):
-            ms = ti["mass"] * tj["mass"] / (ti["mass"] + tj["mass"])
+            mi, mj = ti.get("mass_min", ti["mass"]), tj.get("mass_min", tj["mass"])
+            ms = mi * mj / (mi + mj)
             tcs.append(contacts.dashpot_contact_time(b["kn_pp"][i][j], b["eta_pp"][i][j], ms))
-        tcs.append(contacts.dashpot_contact_time(b["kn_pw"][i], b["eta_pw"][i], ti["mass"]))
+        tcs.append(contacts.dashpot_contact_time(b["kn_pw"][i], b["eta_pw"][i], ti.get("mass_min", ti["mass"])))
     tc = min(tcs)
     return tc / spc, tc
 
@@ -202,7 +207,12 @@ def container_to_lab(r, phi, theta=0.0):
 
 
 def initial_particles(p, b, rng):
-    """Discs on arcs from R2 inwards; binary: large layers first (at the bottom)."""
+    """Discs on arcs from R2 inwards; binary: large layers first (at the bottom). Without a
+    size spread the rows are hexagonal (sqrt(3)/2 d apart): the settled monodisperse bed is a
+    crystal with grain boundaries, whose shear strength no random packing has (issue 22).
+    With size_spread s each disc's diameter is d (1 + s u), u uniform in [-1, 1] (a sphere's
+    mass: rho2d = 2/3 rho d_i), and rows and discs are laid (1 + s) d gap apart, square: the
+    bed settles into a random packing."""
     R1, R2 = b["R1"], b["R2"]
     half = math.radians(b["psi_deg"]) / 2
     order = list(range(len(b["types"])))
@@ -217,8 +227,12 @@ def initial_particles(p, b, rng):
         left = t["n"]
         r -= 0  # continue from the last layer
         first = True
+        s = p["size_spread"]
+        if s > 0:
+            d = t["d"] * (1 + s)       # the layout's disc: the largest of the spread
         while left > 0:
-            r_c = r - d / 2 * gap if first else r - d * gap * math.sqrt(3) / 2
+            row = d * gap if s > 0 else d * gap * math.sqrt(3) / 2
+            r_c = r - d / 2 * gap if first else r - row
             first = False
             if r_c - d / 2 < R1:
                 raise ParamError(f"n_scale={p['n_scale']:g}: the {t['n']} {t['name']} discs "
@@ -232,8 +246,10 @@ def initial_particles(p, b, rng):
             for k in range(n_row):
                 phi = (k - (n_row - 1) / 2) * dphi
                 x, y = container_to_lab(r_c, phi)
-                v = p["v_init"] * d
-                out.append((ti + 1, d, t["rho2d"], x, y, rng.uniform(-v, v), rng.uniform(-v, v)))
+                di = t["d"] * (1 + s * rng.uniform(-1.0, 1.0)) if s > 0 else d
+                v = p["v_init"] * t["d"]
+                out.append((ti + 1, di, 2.0 / 3.0 * p["rho_p"] * di if s > 0 else t["rho2d"], x, y,
+                            rng.uniform(-v, v), rng.uniform(-v, v)))
                 left -= 1
             r = r_c
         r = r - d / 2 * gap
@@ -415,7 +431,7 @@ def oscillation_start(p, b, settled, zw, path, rng):
             vx, vy, wz = fr["vx"][k], fr["vy"][k], fr["omegaz"][k]
         if p["frame"] == "container":
             vx, vy, wz = vx + w0 * y, vy - w0 * x, wz - w0
-        parts.append((t, d, rho2d[t], x, y, vx, vy, wz))
+        parts.append((t, d, 2.0 / 3.0 * p["rho_p"] * d if p["size_spread"] > 0 else rho2d[t], x, y, vx, vy, wz))
     write_data(path, parts, b, zw)
 
 
