@@ -95,6 +95,25 @@ class Checks(unittest.TestCase):
             os.remove(os.path.join(d, "dump.sector"))
             self.assertIsNone(outputs.check_outputs(d))
 
+    def test_openfoam_field_cut_short(self):
+        # a full disk or a kill while the solver writes a time folder: the field lacks its
+        # closing divider; the folder check finds it (a set-aside <time>.incomplete is not looked at)
+        whole = ("FoamFile\n{\n    class volVectorField;\n}\n// * * //\ninternalField uniform (0 0 0);\n"
+                 "// ************************************************************************* //\n")
+        with tempfile.TemporaryDirectory() as d:
+            for t in ("0", "649", "600.incomplete"):
+                os.makedirs(os.path.join(d, "cfd", t))
+            write_text_atomic(os.path.join(d, "cfd", "0", "U"), whole)
+            write_text_atomic(os.path.join(d, "cfd", "649", "U"), whole)
+            write_text_atomic(os.path.join(d, "cfd", "600.incomplete", "U"), whole[:40])
+            os.makedirs(os.path.join(d, "cfd", "postProcessing", "probes", "0"))     # a function object's table
+            write_text_atomic(os.path.join(d, "cfd", "postProcessing", "probes", "0", "U"), "# Time  (1 2 3)\n")
+            self.assertIsNone(outputs.check_outputs(d))
+            write_text_atomic(os.path.join(d, "cfd", "649", "p"), whole[:-30])
+            why = outputs.check_outputs(d)
+            self.assertIn(os.path.join(d, "cfd", "649", "p"), why)
+            self.assertIn("cut short", why)
+
 
 class EngineRecordsOnlyCheckedOutputs(unittest.TestCase):
     """A scene of one stage that writes out/result.json: cut short (as on a full disk) the

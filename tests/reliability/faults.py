@@ -495,6 +495,54 @@ def full_disk(work):
             subprocess.run(["umount", "-l", runs], capture_output=True)
 
 
+AIR_DISK_MB = 16      # the tmpfs of the air run's full disk: the mesh fits, the solver's first writes do not
+AIR_DISK_ARGS = ["air", "mesh=coarse", "tol_p=0.1", "tol_U=0.1", "probe_tol=0.5", "max_iter=200", "write_every=10"]
+
+
+def full_disk_air(work):
+    """The air scene (mesh, simpleFoam on 2 ranks, pitot report) on a disk too small for it:
+    it fails with one line naming the file and the free space, records nothing with outputs
+    cut short; on a larger disk the same command finishes, with the uninterrupted run's
+    report (a rerun after a failed start used to lose the pitot report: an empty
+    fieldMinMax.dat of the failed run made OpenFOAM write fieldMinMax_0.dat beside it)."""
+    if os.geteuid() != 0:
+        print("  skipped  disk air (not root: cannot mount a tmpfs)", flush=True)
+        return
+    runs = os.path.join(work, "tmpfs-air")
+    os.makedirs(runs)
+    ref = allrun(AIR_DISK_ARGS + ["name=straight"], os.path.join(work, "runs"), timeout=900)
+    if ref.returncode != 0:
+        case("disk   air uninterrupted reference", False, ref.stderr[-300:])
+        return
+    m = subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={AIR_DISK_MB}m", "tmpfs", runs], capture_output=True,
+                       text=True)
+    if m.returncode != 0:
+        case("disk   mount a tmpfs", False, m.stderr.strip())
+        return
+    try:
+        r = allrun(AIR_DISK_ARGS + ["name=full"], runs, timeout=900)
+        folder = os.path.join(runs, "full")
+        case(f"disk   air on a {AIR_DISK_MB} MB disk: exit non-zero, one line naming the file and the free space",
+             one_line_naming_a_file(r, runs), f"exit {r.returncode}: {r.stderr.strip()[-400:]}")
+        why = records_hold(folder)
+        case("disk   ... no air stage recorded as done with outputs cut short", why is None, why)
+        subprocess.run(["mount", "-o", "remount,size=256m", runs], check=True)
+        r = allrun(AIR_DISK_ARGS + ["name=full"], runs, timeout=900)
+        a = read_json(os.path.join(work, "runs", "straight", "report", "pitot.json")) if ref.returncode == 0 else {}
+        b = read_json(os.path.join(folder, "report", "pitot.json")) if r.returncode == 0 else {}
+
+        def figures(d):       # the report's numbers (not its timings)
+            return [(c.get("iterations"), c.get("pipe_bulk_velocity"), c.get("speed_percentiles"),
+                     [row["computed"] for row in c.get("rows", [])]) for c in d.get("cases", [])]
+        ok = r.returncode == 0 and records_hold(folder) is None and a and figures(a) == figures(b)
+        case("disk   ... after the disk is enlarged the same command finishes, its pitot report the uninterrupted "
+             "run's", ok, f"exit {r.returncode}: {r.stdout.strip()[-300:]} {r.stderr.strip()[-300:]}")
+    finally:
+        subprocess.run(["umount", runs], capture_output=True)
+        if os.path.ismount(runs):
+            subprocess.run(["umount", "-l", runs], capture_output=True)
+
+
 def lock(work):
     runs = os.path.join(work, "runs")
     args = ["sector", "n_scale=0.3", "f=2", "cycles=2", "settle=0.05"]
@@ -642,6 +690,7 @@ def main(argv=None):
         if "disk" in groups:
             print("a full disk:", flush=True)
             full_disk(os.path.join(work, "disk"))
+            full_disk_air(os.path.join(work, "disk"))
         if "lock" in groups:
             print("two runs on one folder:", flush=True)
             lock(os.path.join(work, "lock"))

@@ -290,6 +290,24 @@ def keep_last_times(case, keep=2, initial_time=0.0, drop_between=None):
     return sorted(set(gone), key=float)
 
 
+def clear_post_processing(case, start):
+    """The function objects' output a run about to start from `start` (None: from the
+    beginning) writes again: postProcessing/<name>/<t> for every t >= start (all of it for
+    a fresh start). OpenFOAM does not overwrite a file that is there: it writes
+    <file>_<t>.dat beside it, and a killed (or full-disk) run's empty fieldMinMax.dat hid the
+    rerun's data from the pitot report (2026-12-21)."""
+    post = os.path.join(case, "postProcessing")
+    if not os.path.isdir(post):
+        return
+    if start is None:
+        shutil.rmtree(post)
+        return
+    for name in os.listdir(post):
+        for t in _times(os.path.join(post, name)):
+            if float(t) >= float(start) * (1 - 1e-12):
+                shutil.rmtree(os.path.join(post, name, t))
+
+
 def run_solver(case, app, nprocs, restart_fields, monitor=None, initial_time=0.0, controls=None, before_start=None,
                poll_s=None, at_most=None):
     """Decompose (fresh runs), run `app` (on nprocs ranks), reconstruct the latest time.
@@ -310,6 +328,7 @@ def run_solver(case, app, nprocs, restart_fields, monitor=None, initial_time=0.0
     set_start(case, start)
     clear_stop(case, controls)   # a run stopped by request_stop continues to its end time when rerun
     logs = solver_logs(case, app)
+    clear_post_processing(case, start)
     if start is None:
         for d in os.listdir(case):
             if re.fullmatch(r"processor[0-9]+", d):

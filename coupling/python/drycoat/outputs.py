@@ -142,9 +142,25 @@ def check_outputs(out_dir):
                     why = liggghts_log_problem(path, input_last_step(inp))
             elif is_dump(path):
                 why = dump_problem(path)
+            elif "." not in fn and TIME_FOLDER.fullmatch(os.path.basename(dirpath)) and \
+                    float(os.path.basename(dirpath)) > 0 and \
+                    "postProcessing" not in os.path.relpath(dirpath, out_dir).split(os.sep):
+                # a time the solver wrote (0: the initial fields, copied from the template)
+                why = foam_field_problem(path)
             if why:
                 return with_free_space(why, path)
     return None
+
+
+TIME_FOLDER = re.compile(r"[0-9]+(\.[0-9]+)?(e[+-]?[0-9]+)?")
+
+
+def foam_field_problem(path):
+    """None, or why the OpenFOAM field at path (a file in a time folder) is not whole: its
+    FoamFile header or the closing divider OpenFOAM writes last is missing (a full disk or a
+    kill while the solver wrote it)."""
+    from drycoat.caserunner import field_complete
+    return None if field_complete(path) else f"{path} is cut short (an OpenFOAM field without its closing line)"
 
 
 def with_free_space(why, path, low=100e6):
