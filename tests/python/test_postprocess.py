@@ -260,6 +260,24 @@ ExecutionTime = 0.9 s  ClockTime = 1 s
         self.assertEqual(airflow.first_settled(hist[:once - 1], res, 0.005), None)
         self.assertIsNone(airflow.first_settled(hist, res, 0.0))
 
+    def test_kept_times_after_a_probe_stop(self):
+        # the last two written times stay, and the times between the rule's first hold m and
+        # the stop T go (whether the solver reached one depends on timing) -- but never the
+        # last one: a run whose residual targets ended it between m and T (CI, 2026-12-21: the
+        # final time 624 removed, the pitot report read nothing)
+        from drycoat import caserunner
+        with tempfile.TemporaryDirectory() as case:
+            def times(ts):
+                for t in ts:
+                    os.makedirs(os.path.join(case, t))
+            times(["0", "400", "500", "600", "624"])
+            gone = caserunner.keep_last_times(case, drop_between=(599, 649))
+            self.assertEqual(gone, ["400", "600"])
+            self.assertEqual(sorted(os.listdir(case), key=float), ["0", "500", "624"])
+            times(["600", "649", "700.incomplete"])
+            caserunner.keep_last_times(case, drop_between=(599, 649))
+            self.assertEqual(sorted(os.listdir(case)), ["0", "500", "649", "700.incomplete"])   # 600, 624 < T go
+
     def test_the_air_of_a_two_phase_transport_dictionary(self):
         # drift-flux layout: the continuous phase's (second) sub-dictionary, nested ones inside it
         # skipped, the particles' rho (first in the file) not taken

@@ -279,8 +279,8 @@ def keep_last_times(case, keep=2, initial_time=0.0, drop_between=None):
     for d in dirs:
         times = [t for t in _times(d) if float(t) > initial_time * (1 + 1e-12)]
         if drop_between:
-            lo, hi = drop_between
-            drop = [t for t in times if float(lo) < float(t) < float(hi)]
+            lo, hi = drop_between      # never the last time: a run its residual targets ended before hi
+            drop = [t for t in times[:-1] if float(lo) < float(t) < float(hi)]
             times = [t for t in times if t not in drop]
         else:
             drop = []
