@@ -5,6 +5,7 @@
 #include <liggghts/error.h>
 #include <liggghts/fix_property_atom.h>
 #include <liggghts/modify.h>
+#include <liggghts/output.h>
 #include <liggghts/update.h>
 
 #include <cstdio>
@@ -74,7 +75,6 @@ void FixRestartExact::setup(int) {
     }
   }
   restored_step_ = -1;   // once: a later run of the same input starts from its own forces
-  keep();
 }
 
 // At a step that writes a restart file (Output::write follows end_of_step) fix contacthistory's
@@ -82,7 +82,9 @@ void FixRestartExact::setup(int) {
 // copies them only at neighbour builds, before the step's forces). contact/events,
 // frame/rotating and air/drag make the same copy; this fix makes it for every input, e.g. the
 // sector in the lab frame, which has none of them. Once per step, whichever asks first.
+// Only the forces of a step that writes a restart file are needed: copied there, not every step.
 void FixRestartExact::end_of_step() {
+  if (!output->restart_requested(update->ntimestep)) return;
   keep();
   drycoat_restart::sync_pair_history(lmp);
 }

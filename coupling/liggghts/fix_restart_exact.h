@@ -7,12 +7,12 @@
 // Defined after every fix that acts on the forces (it checks). Two things LIGGGHTS 3.8.0 misses:
 // (1) the forces: a continued run's setup computes the restart step's forces again from the
 // full-step velocities (the uninterrupted run had them from the half-step ones, a damping force
-// O(dt) apart). The fix keeps each step's force and torque in a fix property/atom (<ID>_ft,
-// written to restart files) and puts them back at the setup of the first run after read_restart.
-// (2) the pair contact history: a restart file written during a run holds the tangential history
-// as fix contacthistory last copied it from the neighbour lists (at the step's neighbour build,
-// before that step's increment). At a step that writes a restart file the fix has it copied
-// after the forces (FixContactHistory::pre_exchange, as write_restart does).
+// O(dt) apart). The fix keeps the force and torque of each step that writes a restart file in a fix property/atom
+// (<ID>_ft, written to restart files) and puts them back at the setup of the first run after read_restart. (2) the
+// pair contact history: a restart file written during a run holds the tangential history as fix contacthistory last
+// copied it from the neighbour lists (at the step's neighbour build, before that step's increment). At a step that
+// writes a restart file the fix has it copied after the forces (FixContactHistory::pre_exchange, as write_restart
+// does).
 #pragma once
 #include <liggghts/fix.h>
 
