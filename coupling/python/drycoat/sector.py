@@ -179,11 +179,17 @@ def bed_setup(p):
     for t in b["types"]:
         t["n"] = max(1, int(round(t["n"] * p["n_scale"])))
         t["mass"] = p["rho_p"] * math.pi * t["d"] ** 3 / 6
-        t["rho2d"] = 2.0 / 3.0 * p["rho_p"] * t["d"]
+        t["rho2d"] = disc_density(p["rho_p"], t["d"])
         t["mass_min"] = t["mass"] * (1 - p["size_spread"]) ** 3    # the smallest disc of the spread
     if p["theta0_deg"] >= 0:
         b["theta0_deg"] = p["theta0_deg"]
     return b
+
+
+def disc_density(rho, d):
+    """The area density LIGGGHTS' 2D discs of diameter d take (mass = pi r^2 rho2d) so that
+    each has the mass of a sphere of density rho: pi d^3 rho / 6."""
+    return 2.0 / 3.0 * rho * d
 
 
 def time_step(b, spc):
@@ -248,7 +254,7 @@ def initial_particles(p, b, rng):
                 x, y = container_to_lab(r_c, phi)
                 di = t["d"] * (1 + s * rng.uniform(-1.0, 1.0)) if s > 0 else d
                 v = p["v_init"] * t["d"]
-                out.append((ti + 1, di, 2.0 / 3.0 * p["rho_p"] * di if s > 0 else t["rho2d"], x, y,
+                out.append((ti + 1, di, disc_density(p["rho_p"], di) if s > 0 else t["rho2d"], x, y,
                             rng.uniform(-v, v), rng.uniform(-v, v)))
                 left -= 1
             r = r_c
@@ -431,7 +437,7 @@ def oscillation_start(p, b, settled, zw, path, rng):
             vx, vy, wz = fr["vx"][k], fr["vy"][k], fr["omegaz"][k]
         if p["frame"] == "container":
             vx, vy, wz = vx + w0 * y, vy - w0 * x, wz - w0
-        parts.append((t, d, 2.0 / 3.0 * p["rho_p"] * d if p["size_spread"] > 0 else rho2d[t], x, y, vx, vy, wz))
+        parts.append((t, d, disc_density(p["rho_p"], d) if p["size_spread"] > 0 else rho2d[t], x, y, vx, vy, wz))
     write_data(path, parts, b, zw)
 
 
