@@ -22,6 +22,7 @@ import time
 
 from drycoat import liggghts_run  # (stop_orphans: the same /proc search for a solver's ranks)
 from drycoat.fileio import atomic_open, read_bytes, read_text, write_text_atomic
+from drycoat.outputs import TIME_FOLDER, field_complete
 
 FOAM_ENV = {"WM_PROJECT_DIR": "/usr/share/openfoam"}
 PROGRESS_EVERY_S = 10.0
@@ -123,7 +124,7 @@ def _times(folder):
     out = []
     if os.path.isdir(folder):
         for d in os.listdir(folder):
-            if re.fullmatch(r"[0-9]+(\.[0-9]+)?(e[+-]?[0-9]+)?", d) and os.path.isdir(os.path.join(folder, d)):
+            if TIME_FOLDER.fullmatch(d) and os.path.isdir(os.path.join(folder, d)):
                 out.append(d)
     return sorted(out, key=float)
 
@@ -132,20 +133,6 @@ def written_times(case):
     """Times written by the solver (decomposed ones if the case was run in parallel)."""
     proc0 = os.path.join(case, "processor0")
     return _times(proc0) if os.path.isdir(proc0) else _times(case)
-
-
-def field_complete(path):
-    """True if the OpenFOAM field file at path was written to its end: its FoamFile header
-    at the start and the closing divider line OpenFOAM writes last (`// *** ... *** //`), in
-    ascii and in binary format alike. A kill or a full disk while writing leaves it short."""
-    try:
-        with open(path, "rb") as f:
-            head = f.read(4096)
-            f.seek(max(0, os.path.getsize(path) - 256))
-            tail = f.read()
-    except OSError:
-        return False
-    return b"FoamFile" in head and re.search(rb"// \*{20,} //\s*$", tail) is not None
 
 
 def complete_time(case, t, fields):

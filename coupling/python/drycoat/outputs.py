@@ -155,11 +155,24 @@ def check_outputs(out_dir):
 TIME_FOLDER = re.compile(r"[0-9]+(\.[0-9]+)?(e[+-]?[0-9]+)?")
 
 
+def field_complete(path):
+    """True if the OpenFOAM field file at path was written to its end: its FoamFile header
+    at the start and the closing divider line OpenFOAM writes last (`// *** ... *** //`), in
+    ascii and in binary format alike. A kill or a full disk while writing leaves it short."""
+    try:
+        with open(path, "rb") as f:
+            head = f.read(4096)
+            f.seek(max(0, os.path.getsize(path) - 256))
+            tail = f.read()
+    except OSError:
+        return False
+    return b"FoamFile" in head and re.search(rb"// \*{20,} //\s*$", tail) is not None
+
+
 def foam_field_problem(path):
     """None, or why the OpenFOAM field at path (a file in a time folder) is not whole: its
     FoamFile header or the closing divider OpenFOAM writes last is missing (a full disk or a
     kill while the solver wrote it)."""
-    from drycoat.caserunner import field_complete
     return None if field_complete(path) else f"{path} is cut short (an OpenFOAM field without its closing line)"
 
 
